@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(pois VERSION 0.1.0 DESCRIPTION "Policy Optimization via Importance Sampling" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(POIS_WERROR "Treat warnings as errors" OFF)
+option(POIS_BUILD_TESTS "Build the test suite" ON)
+option(POIS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+set(POIS_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/pois")
+set(POIS_PLUGIN_BUILD_DIR "${PROJECT_BINARY_DIR}/lib/pois")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for our own targets only (never exported to plugin authors).
+add_library(pois_warnings INTERFACE)
+target_compile_options(pois_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${POIS_WERROR}>:-Werror>)
+
+add_subdirectory(sdk)
+include(sdk/cmake/PoisPlugin.cmake)
+set(POIS_ABI_SOURCE "${PROJECT_SOURCE_DIR}/sdk/src/abi_tag.cpp")
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+
+if(POIS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

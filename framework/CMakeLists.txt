@@ -1,0 +1,16 @@
+# The host core: manifest, registry, sampler, estimators, algorithms, run loop.
+add_library(pois_framework STATIC)
+target_include_directories(pois_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pois_framework
+  PUBLIC pois::sdk tomlplusplus::tomlplusplus Threads::Threads
+  PRIVATE pois_warnings)
+target_compile_definitions(pois_framework PRIVATE
+  POIS_BUILD_PLUGIN_DIR="${POIS_PLUGIN_BUILD_DIR}"
+  POIS_PLUGIN_INSTALL_SUBDIR="${POIS_PLUGIN_INSTALL_DIR}")
+
+# One folder per module; each adds its sources with target_sources(pois_framework ...).
+foreach(module core manifest registry sampling estimators algorithms run)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,86 @@
+// The host's algorithms: what the run loop asks of them and what they report.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pois/component.hpp"
+#include "pois/distribution.hpp"
+#include "pois/divergence.hpp"
+#include "pois/optimization.hpp"
+#include "pois/params.hpp"
+#include "pois/policy.hpp"
+#include "sampling/batch.hpp"
+
+namespace pois {
+
+// Numbers an iteration reports (progress.csv columns); NaN where not applicable.
+struct IterationReport {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  double bound = nan;        // surrogate at the accepted point
+  double bound_start = nan;  // surrogate at the behavioural point (= estimate there)
+  double estimate = nan;     // J at the accepted point
+  double divergence = nan;   // d_2 (or its estimate) accepted vs behavioural
+  double ess = nan;          // effective sample size of the accepted point's weights
+  double gradient_norm = nan;  // sqrt(g^T G^-1 g) at the behavioural point
+  double step_size = nan;      // sum of accepted step sizes of the offline phase
+  int offline_iterations = 0;
+  int evaluations = 0;         // surrogate evaluations (line-search steps included)
+  int rollbacks = 0;           // NaN/inf evaluations rolled back
+  std::vector<std::string> events;  // warnings worth a line in the run log
+};
+
+// Whether the sampler acts with an action policy at `parameters`, or samples
+// per-episode controller parameters from a hyperpolicy at `parameters`.
+enum class Behaviour { action_based, parameter_based };
+
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+  virtual Behaviour behaviour() const = 0;
+  // Behavioural parameters for the next batch: theta (action-based) or rho (parameter-based).
+  virtual const Eigen::VectorXd& parameters() const = 0;
+  virtual void set_parameters(const Eigen::VectorXd& x) = 0;
+  // Offline phase on the batch collected at parameters(); moves parameters() on.
+  virtual IterationReport update(const Batch& batch) = 0;
+};
+
+// The components an algorithm works with (non-owning; the run keeps them alive).
+struct AlgorithmComponents {
+  ActionPolicy* policy = nullptr;                // action-based
+  ParameterDistribution* hyperpolicy = nullptr;  // parameter-based
+  Divergence* divergence = nullptr;
+  StepRule* step_rule = nullptr;  // exactly one of step_rule, optimizer
+  Optimizer* optimizer = nullptr;
+  Eigen::VectorXd initial_parameters;  // theta0 (action-based) or rho0 (parameter-based)
+};
+
+// A slot of the manifest an algorithm fills with a component.
+struct SlotInfo {
+  std::string name;            // manifest table: "policy", "hyperpolicy", ...
+  std::vector<Kind> kinds;     // kinds accepted in the slot
+  std::string default_plugin;  // empty: the manifest must name the component
+  std::string default_component;
+  std::string description;
+};
+
+struct AlgorithmInfo {
+  std::string name;  // manifest [algorithm] name
+  std::string summary;
+  Behaviour behaviour;
+  ParamSchema schema;  // the [algorithm] table's other keys
+  std::vector<SlotInfo> slots;  // besides [environment], which every algorithm has
+  std::unique_ptr<Algorithm> (*create)(const Params& settings, const AlgorithmComponents& components,
+                                       std::size_t episodes);
+};
+
+// Every algorithm the host implements.
+const std::vector<AlgorithmInfo>& algorithm_catalogue();
+const AlgorithmInfo* find_algorithm(std::string_view name);
+
+}  // namespace pois

@@ -1,0 +1,37 @@
+# pois_add_plugin(NAME <name> SOURCES <src>... [LINK <target>...] [NO_INSTALL])
+#
+# Builds the plugin library `pois-<name>.so`, which a manifest names as plugin = "<name>".
+# Used in the pois tree and, from the installed package, by out-of-tree projects.
+function(pois_add_plugin)
+  cmake_parse_arguments(ARG "NO_INSTALL" "NAME" "SOURCES;LINK" ${ARGN})
+  if(NOT ARG_NAME)
+    message(FATAL_ERROR "pois_add_plugin: NAME is required")
+  endif()
+  if(NOT ARG_NAME MATCHES "^[a-z][a-z0-9-]*$")
+    message(FATAL_ERROR "pois_add_plugin: NAME '${ARG_NAME}' must be lowercase letters, digits and '-'")
+  endif()
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "pois_add_plugin: SOURCES are required")
+  endif()
+  set(target pois-plugin-${ARG_NAME})
+  add_library(${target} MODULE ${ARG_SOURCES} ${POIS_ABI_SOURCE})
+  target_link_libraries(${target} PRIVATE pois::sdk ${ARG_LINK})
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME "pois-${ARG_NAME}"
+    CXX_STANDARD 20
+    CXX_STANDARD_REQUIRED ON
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  # Missing symbols fail at link time, not when a user's run loads the plugin.
+  target_link_options(${target} PRIVATE "LINKER:--no-undefined")
+  if(DEFINED POIS_PLUGIN_BUILD_DIR)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${POIS_PLUGIN_BUILD_DIR}")
+  endif()
+  if(TARGET pois_warnings)
+    target_link_libraries(${target} PRIVATE pois_warnings)
+  endif()
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS ${target} LIBRARY DESTINATION "${POIS_PLUGIN_INSTALL_DIR}")
+  endif()
+endfunction()

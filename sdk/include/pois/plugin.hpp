@@ -1,0 +1,101 @@
+// Registration of components. One macro per component, at namespace scope of any
+// translation unit of the plugin library:
+//
+//   POIS_ENVIRONMENT(cartpole, CartPole, "Cart-pole balancing (Box2D)")
+//   POIS_CONTROLLER(linear_controller, LinearController, "a = W s + b")
+//
+// The first argument is the component's name with '-' written as '_' (manifests say
+// "linear-controller"). The type provides `static pois::ParamSchema schema()` and a
+// constructor `(const pois::Params&, const pois::Context&)`; environments may instead be
+// a plain Task (see environment.hpp), constructed from `const pois::Params&`.
+//
+// Each registration exports one alias in the "pois" section, so the host lists a
+// library's components without running any of its code. pois_add_plugin() adds the
+// library's ABI tag.
+#pragma once
+
+#include <vector>  // boost/dll/alias.hpp under BOOST_DLL_USE_STD_FS needs it first
+
+#include <boost/dll/alias.hpp>
+
+#include "pois/component.hpp"
+#include "pois/distribution.hpp"
+#include "pois/divergence.hpp"
+#include "pois/environment.hpp"
+#include "pois/optimization.hpp"
+#include "pois/params.hpp"
+#include "pois/policy.hpp"
+#include "pois/version.hpp"
+
+namespace pois::plugin {
+
+// The record behind each exported alias. Plain function pointers: the host calls them
+// while it holds the library, and wraps what `create` returns in an owning handle.
+struct ComponentRecord {
+  Kind kind;
+  const char* identifier;  // the macro's first argument
+  const char* summary;
+  ParamSchema (*schema)();
+  Component* (*create)(const Params&, const Context&);
+};
+
+using RecordFunction = const ComponentRecord*();
+using AbiTagFunction = const char*();
+
+inline constexpr const char* section = "pois";
+inline constexpr const char* alias_prefix = "pois_component_";
+inline constexpr const char* abi_alias = "pois_abi_tag";
+
+template <class T>
+Component* create(const Params& params, const Context& context) {
+  if constexpr (Task<T>)
+    return new TaskEnvironment<T>(params, context);
+  else
+    return new T(params, context);
+}
+
+template <class T>
+ParamSchema schema() {
+  return T::schema();
+}
+
+template <Kind K, class T>
+constexpr void check_kind() {
+  if constexpr (K == Kind::environment)
+    static_assert(Task<T> || std::is_base_of_v<Environment, T>, "an environment must be a Task or derive from pois::Environment");
+  else if constexpr (K == Kind::action_policy)
+    static_assert(std::is_base_of_v<ActionPolicy, T>, "must derive from pois::ActionPolicy");
+  else if constexpr (K == Kind::controller)
+    static_assert(std::is_base_of_v<Controller, T>, "must derive from pois::Controller");
+  else if constexpr (K == Kind::parameter_distribution)
+    static_assert(std::is_base_of_v<ParameterDistribution, T>, "must derive from pois::ParameterDistribution");
+  else if constexpr (K == Kind::divergence)
+    static_assert(std::is_base_of_v<Divergence, T>, "must derive from pois::Divergence");
+  else if constexpr (K == Kind::step_rule)
+    static_assert(std::is_base_of_v<StepRule, T>, "must derive from pois::StepRule");
+  else if constexpr (K == Kind::optimizer)
+    static_assert(std::is_base_of_v<Optimizer, T>, "must derive from pois::Optimizer");
+}
+
+}  // namespace pois::plugin
+
+#define POIS_REGISTER_COMPONENT(KIND, IDENT, TYPE, SUMMARY)                                        \
+  namespace {                                                                                      \
+  const ::pois::plugin::ComponentRecord* pois_record_##IDENT() {                                   \
+    ::pois::plugin::check_kind<KIND, TYPE>();                                                      \
+    static const ::pois::plugin::ComponentRecord record{KIND, #IDENT, SUMMARY,                     \
+                                                        &::pois::plugin::schema<TYPE>,             \
+                                                        &::pois::plugin::create<TYPE>};            \
+    return &record;                                                                                \
+  }                                                                                                \
+  }                                                                                                \
+  BOOST_DLL_ALIAS_SECTIONED(pois_record_##IDENT, pois_component_##IDENT, pois)
+
+#define POIS_ENVIRONMENT(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::environment, IDENT, TYPE, SUMMARY)
+#define POIS_ACTION_POLICY(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::action_policy, IDENT, TYPE, SUMMARY)
+#define POIS_CONTROLLER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::controller, IDENT, TYPE, SUMMARY)
+#define POIS_PARAMETER_DISTRIBUTION(IDENT, TYPE, SUMMARY) \
+  POIS_REGISTER_COMPONENT(::pois::Kind::parameter_distribution, IDENT, TYPE, SUMMARY)
+#define POIS_DIVERGENCE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::divergence, IDENT, TYPE, SUMMARY)
+#define POIS_STEP_RULE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::step_rule, IDENT, TYPE, SUMMARY)
+#define POIS_OPTIMIZER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::optimizer, IDENT, TYPE, SUMMARY)

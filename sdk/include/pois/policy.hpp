@@ -1,0 +1,48 @@
+// Policies. Parameters are flat vectors owned by the caller and passed to every call, so
+// the offline phase can evaluate any candidate without mutating the policy. An instance
+// may keep scratch buffers: the host gives each sampling thread its own instance.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string_view>
+
+#include "pois/component.hpp"
+#include "pois/rng.hpp"
+
+namespace pois {
+
+// Stochastic, differentiable action policy pi_theta(a|s) of a distribution family.
+// The host samples, evaluates log-densities and their gradients from the family's
+// distribution parameters (see pois/gaussian.hpp), so a policy only maps states to
+// distribution parameters and back-propagates through that map.
+class POIS_INTERFACE ActionPolicy : public Component {
+ public:
+  virtual std::string_view family() const = 0;
+  virtual std::size_t parameter_count() const = 0;
+  virtual Eigen::VectorXd initial_parameters(Rng& rng) const = 0;
+  // Rows of `distribution` per column t of `observations` (obs_dim x T); for
+  // diagonal-gaussian: rows [0, A) the mean, rows [A, 2A) the log std.
+  virtual void forward(const Eigen::Ref<const Eigen::VectorXd>& theta,
+                       const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                       Eigen::Ref<Eigen::MatrixXd> distribution) = 0;
+  // Adds sum_t (d distribution_t / d theta)^T upstream_t to `gradient`.
+  virtual void backward(const Eigen::Ref<const Eigen::VectorXd>& theta,
+                        const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                        const Eigen::Ref<const Eigen::MatrixXd>& upstream,
+                        Eigen::Ref<Eigen::VectorXd> gradient) = 0;
+};
+
+// Deterministic controller a = u_theta(s), evaluated for a lane of states, each with its
+// own parameter vector (P-POIS samples one per episode).
+class POIS_INTERFACE Controller : public Component {
+ public:
+  virtual std::size_t parameter_count() const = 0;
+  virtual Eigen::VectorXd initial_parameters(Rng& rng) const = 0;
+  // actions.col(k) = u_{params.col(k)}(observations.col(k)). Must not allocate.
+  virtual void act(const Eigen::Ref<const Eigen::MatrixXd>& params,
+                   const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                   Eigen::Ref<Eigen::MatrixXd> actions) = 0;
+};
+
+}  // namespace pois
