@@ -1,4 +1,7 @@
 find_package(GTest REQUIRED)
+
+# Test plugins (tests/registry/testkit) are built here, apart from the real ones.
+set(POIS_TEST_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/test-plugins")
 include(GoogleTest)
 
 # pois_add_test(NAME <name> SOURCES <src>... [LINK <lib>...] [LABELS <label>...])

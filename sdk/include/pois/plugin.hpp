@@ -14,6 +14,7 @@
 // library's ABI tag.
 #pragma once
 
+#include <type_traits>
 #include <vector>  // boost/dll/alias.hpp under BOOST_DLL_USE_STD_FS needs it first
 
 #include <boost/dll/alias.hpp>
@@ -59,6 +60,12 @@ ParamSchema schema() {
   return T::schema();
 }
 
+static_assert(static_cast<int>(Kind::environment) == 0 && static_cast<int>(Kind::action_policy) == 1 &&
+                  static_cast<int>(Kind::controller) == 2 && static_cast<int>(Kind::parameter_distribution) == 3 &&
+                  static_cast<int>(Kind::divergence) == 4 && static_cast<int>(Kind::step_rule) == 5 &&
+                  static_cast<int>(Kind::optimizer) == 6,
+              "registration macros encode these kind codes");
+
 template <Kind K, class T>
 constexpr void check_kind() {
   if constexpr (K == Kind::environment)
@@ -79,23 +86,25 @@ constexpr void check_kind() {
 
 }  // namespace pois::plugin
 
-#define POIS_REGISTER_COMPONENT(KIND, IDENT, TYPE, SUMMARY)                                        \
+// KINDCODE is the numeric value of pois::Kind; it is part of the alias name so that
+// listing a library tells each component's kind without loading it.
+#define POIS_REGISTER_COMPONENT(KINDCODE, IDENT, TYPE, SUMMARY)                                   \
   namespace {                                                                                      \
   const ::pois::plugin::ComponentRecord* pois_record_##IDENT() {                                   \
-    ::pois::plugin::check_kind<KIND, TYPE>();                                                      \
-    static const ::pois::plugin::ComponentRecord record{KIND, #IDENT, SUMMARY,                     \
+    constexpr ::pois::Kind kind = static_cast<::pois::Kind>(KINDCODE);                             \
+    ::pois::plugin::check_kind<kind, TYPE>();                                                      \
+    static const ::pois::plugin::ComponentRecord record{kind, #IDENT, SUMMARY,                     \
                                                         &::pois::plugin::schema<TYPE>,             \
                                                         &::pois::plugin::create<TYPE>};            \
     return &record;                                                                                \
   }                                                                                                \
   }                                                                                                \
-  BOOST_DLL_ALIAS_SECTIONED(pois_record_##IDENT, pois_component_##IDENT, pois)
+  BOOST_DLL_ALIAS_SECTIONED(pois_record_##IDENT, pois_component_##KINDCODE##_##IDENT, pois)
 
-#define POIS_ENVIRONMENT(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::environment, IDENT, TYPE, SUMMARY)
-#define POIS_ACTION_POLICY(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::action_policy, IDENT, TYPE, SUMMARY)
-#define POIS_CONTROLLER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::controller, IDENT, TYPE, SUMMARY)
-#define POIS_PARAMETER_DISTRIBUTION(IDENT, TYPE, SUMMARY) \
-  POIS_REGISTER_COMPONENT(::pois::Kind::parameter_distribution, IDENT, TYPE, SUMMARY)
-#define POIS_DIVERGENCE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::divergence, IDENT, TYPE, SUMMARY)
-#define POIS_STEP_RULE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::step_rule, IDENT, TYPE, SUMMARY)
-#define POIS_OPTIMIZER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(::pois::Kind::optimizer, IDENT, TYPE, SUMMARY)
+#define POIS_ENVIRONMENT(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(0, IDENT, TYPE, SUMMARY)
+#define POIS_ACTION_POLICY(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(1, IDENT, TYPE, SUMMARY)
+#define POIS_CONTROLLER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(2, IDENT, TYPE, SUMMARY)
+#define POIS_PARAMETER_DISTRIBUTION(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(3, IDENT, TYPE, SUMMARY)
+#define POIS_DIVERGENCE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(4, IDENT, TYPE, SUMMARY)
+#define POIS_STEP_RULE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(5, IDENT, TYPE, SUMMARY)
+#define POIS_OPTIMIZER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(6, IDENT, TYPE, SUMMARY)

@@ -1,0 +1,13 @@
+# The host app. The default experiment is the ready-made classic cart-pole P-POIS
+# manifest, embedded at build time so `pois run` works with no file at all.
+set(POIS_DEFAULT_MANIFEST "${PROJECT_SOURCE_DIR}/apps/manifests/cartpole-classic-ppois.toml")
+file(READ "${POIS_DEFAULT_MANIFEST}" POIS_DEFAULT_MANIFEST_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${POIS_DEFAULT_MANIFEST}")
+configure_file(default_manifest.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/default_manifest.hpp" @ONLY)
+
+add_executable(pois main.cpp run_command.cpp plugins_command.cpp console_progress.cpp)
+target_include_directories(pois PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pois PRIVATE pois_framework CLI11::CLI11 pois_warnings)
+# The build-tree binary sits in bin/ beside lib/pois/, like the installed one.
+set_target_properties(pois PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+install(TARGETS pois RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

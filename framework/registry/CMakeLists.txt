@@ -1,0 +1,1 @@
+target_sources(pois_framework PRIVATE plugin_library.cpp registry.cpp guarded.cpp)

@@ -1,0 +1,214 @@
+#include "registry/guarded.hpp"
+
+#include <exception>
+#include <stdexcept>
+#include <utility>
+
+#include "core/errors.hpp"
+
+namespace pois {
+
+namespace {
+
+// A ComponentError already names its origin (a component calling back into the host and
+// through another component); other exceptions are translated.
+template <class F>
+decltype(auto) forward_call(const std::string& origin, F&& f) {
+  try {
+    return f();
+  } catch (const ComponentError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ComponentError(origin, e.what());
+  } catch (...) {
+    throw ComponentError(origin, "unknown exception");
+  }
+}
+
+struct Origin {
+  std::string origin;
+};
+
+class GuardedEnvironment final : public Environment, public Origin {
+ public:
+  GuardedEnvironment(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), e_(static_cast<Environment&>(*keep_)) {}
+  const Box& observation_space() const override {
+    return forward_call(origin, [&]() -> const Box& { return e_.observation_space(); });
+  }
+  const Box& action_space() const override {
+    return forward_call(origin, [&]() -> const Box& { return e_.action_space(); });
+  }
+  std::size_t lanes() const override { return forward_call(origin, [&] { return e_.lanes(); }); }
+  void reset(std::size_t lane, Rng& rng, double* observation) override {
+    forward_call(origin, [&] { e_.reset(lane, rng, observation); });
+  }
+  void step(const double* actions, const std::uint8_t* active, Rng* rngs, double* observations,
+            double* rewards, std::uint8_t* terminals) override {
+    forward_call(origin, [&] { e_.step(actions, active, rngs, observations, rewards, terminals); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  Environment& e_;
+};
+
+class GuardedActionPolicy final : public ActionPolicy, public Origin {
+ public:
+  GuardedActionPolicy(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), p_(static_cast<ActionPolicy&>(*keep_)) {}
+  std::string_view family() const override { return forward_call(origin, [&] { return p_.family(); }); }
+  std::size_t parameter_count() const override {
+    return forward_call(origin, [&] { return p_.parameter_count(); });
+  }
+  Eigen::VectorXd initial_parameters(Rng& rng) const override {
+    return forward_call(origin, [&] { return p_.initial_parameters(rng); });
+  }
+  void forward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& obs,
+               Eigen::Ref<Eigen::MatrixXd> dist) override {
+    forward_call(origin, [&] { p_.forward(theta, obs, dist); });
+  }
+  void backward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& obs,
+                const Eigen::Ref<const Eigen::MatrixXd>& upstream, Eigen::Ref<Eigen::VectorXd> grad) override {
+    forward_call(origin, [&] { p_.backward(theta, obs, upstream, grad); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  ActionPolicy& p_;
+};
+
+class GuardedController final : public Controller, public Origin {
+ public:
+  GuardedController(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), c_(static_cast<Controller&>(*keep_)) {}
+  std::size_t parameter_count() const override {
+    return forward_call(origin, [&] { return c_.parameter_count(); });
+  }
+  Eigen::VectorXd initial_parameters(Rng& rng) const override {
+    return forward_call(origin, [&] { return c_.initial_parameters(rng); });
+  }
+  void act(const Eigen::Ref<const Eigen::MatrixXd>& params, const Eigen::Ref<const Eigen::MatrixXd>& obs,
+           Eigen::Ref<Eigen::MatrixXd> actions) override {
+    forward_call(origin, [&] { c_.act(params, obs, actions); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  Controller& c_;
+};
+
+class GuardedDistribution final : public ParameterDistribution, public Origin {
+ public:
+  using V = Eigen::Ref<const Eigen::VectorXd>;
+  GuardedDistribution(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), d_(static_cast<ParameterDistribution&>(*keep_)) {}
+  std::string_view family() const override { return forward_call(origin, [&] { return d_.family(); }); }
+  std::size_t dimension() const override { return forward_call(origin, [&] { return d_.dimension(); }); }
+  std::size_t parameter_count() const override {
+    return forward_call(origin, [&] { return d_.parameter_count(); });
+  }
+  Eigen::VectorXd initial_parameters(const V& theta0) const override {
+    return forward_call(origin, [&] { return d_.initial_parameters(theta0); });
+  }
+  void sample(const V& rho, Rng& rng, Eigen::Ref<Eigen::VectorXd> theta) const override {
+    forward_call(origin, [&] { d_.sample(rho, rng, theta); });
+  }
+  void log_density(const V& rho, const Eigen::Ref<const Eigen::MatrixXd>& thetas,
+                   Eigen::Ref<Eigen::VectorXd> out) const override {
+    forward_call(origin, [&] { d_.log_density(rho, thetas, out); });
+  }
+  void log_density_gradient(const V& rho, const Eigen::Ref<const Eigen::MatrixXd>& thetas, const V& coefficients,
+                            Eigen::Ref<Eigen::VectorXd> gradient) const override {
+    forward_call(origin, [&] { d_.log_density_gradient(rho, thetas, coefficients, gradient); });
+  }
+  bool natural_direction(const V& rho, const V& g, Eigen::Ref<Eigen::VectorXd> out) const override {
+    return forward_call(origin, [&] { return d_.natural_direction(rho, g, out); });
+  }
+  void mean(const V& rho, Eigen::Ref<Eigen::VectorXd> theta) const override {
+    forward_call(origin, [&] { d_.mean(rho, theta); });
+  }
+  std::size_t distribution_size() const override {
+    return forward_call(origin, [&] { return d_.distribution_size(); });
+  }
+  void distribution(const V& rho, Eigen::Ref<Eigen::VectorXd> out) const override {
+    forward_call(origin, [&] { d_.distribution(rho, out); });
+  }
+  void distribution_backward(const V& rho, const V& upstream, Eigen::Ref<Eigen::VectorXd> gradient) const override {
+    forward_call(origin, [&] { d_.distribution_backward(rho, upstream, gradient); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  ParameterDistribution& d_;
+};
+
+class GuardedDivergence final : public Divergence, public Origin {
+ public:
+  using M = Eigen::Ref<const Eigen::MatrixXd>;
+  GuardedDivergence(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), d_(static_cast<Divergence&>(*keep_)) {}
+  std::string_view family() const override { return forward_call(origin, [&] { return d_.family(); }); }
+  double order() const override { return forward_call(origin, [&] { return d_.order(); }); }
+  void evaluate(const M& p, const M& q, Eigen::Ref<Eigen::VectorXd> values) const override {
+    forward_call(origin, [&] { d_.evaluate(p, q, values); });
+  }
+  void evaluate_with_gradient(const M& p, const M& q, Eigen::Ref<Eigen::VectorXd> values,
+                              Eigen::Ref<Eigen::MatrixXd> grad_p) const override {
+    forward_call(origin, [&] { d_.evaluate_with_gradient(p, q, values, grad_p); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  Divergence& d_;
+};
+
+class GuardedStepRule final : public StepRule, public Origin {
+ public:
+  GuardedStepRule(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), s_(static_cast<StepRule&>(*keep_)) {}
+  void begin_phase(std::size_t dimension) override { forward_call(origin, [&] { s_.begin_phase(dimension); }); }
+  StepResult step(Surrogate& f, const StepRequest& request) override {
+    return forward_call(origin, [&] { return s_.step(f, request); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  StepRule& s_;
+};
+
+class GuardedOptimizer final : public Optimizer, public Origin {
+ public:
+  GuardedOptimizer(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), o_(static_cast<Optimizer&>(*keep_)) {}
+  PhaseResult optimize(Surrogate& f, const Eigen::VectorXd& x0, const PhaseLimits& limits) override {
+    return forward_call(origin, [&] { return o_.optimize(f, x0, limits); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  Optimizer& o_;
+};
+
+}  // namespace
+
+std::shared_ptr<Component> guard_component(Kind kind, std::shared_ptr<Component> inner, std::string origin) {
+  switch (kind) {
+    case Kind::environment: return std::make_shared<GuardedEnvironment>(std::move(inner), std::move(origin));
+    case Kind::action_policy: return std::make_shared<GuardedActionPolicy>(std::move(inner), std::move(origin));
+    case Kind::controller: return std::make_shared<GuardedController>(std::move(inner), std::move(origin));
+    case Kind::parameter_distribution:
+      return std::make_shared<GuardedDistribution>(std::move(inner), std::move(origin));
+    case Kind::divergence: return std::make_shared<GuardedDivergence>(std::move(inner), std::move(origin));
+    case Kind::step_rule: return std::make_shared<GuardedStepRule>(std::move(inner), std::move(origin));
+    case Kind::optimizer: return std::make_shared<GuardedOptimizer>(std::move(inner), std::move(origin));
+  }
+  throw std::logic_error("unknown component kind");
+}
+
+std::string component_origin(const Component& c) {
+  if (auto* o = dynamic_cast<const Origin*>(&c)) return o->origin;
+  return {};
+}
+
+}  // namespace pois

@@ -1,0 +1,204 @@
+#include "registry/plugin_library.hpp"
+
+#include <vector>  // before boost/dll under BOOST_DLL_USE_STD_FS
+
+#include <boost/dll/library_info.hpp>
+#include <boost/dll/shared_library.hpp>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "pois/plugin.hpp"
+#include "pois/version.hpp"
+
+namespace pois {
+
+namespace {
+
+constexpr std::string_view file_prefix = "pois-";
+constexpr std::string_view file_suffix = ".so";
+
+std::map<std::string, std::string> split_tag(std::string_view tag) {
+  std::map<std::string, std::string> fields;
+  std::size_t start = 0;
+  while (start <= tag.size()) {
+    std::size_t end = tag.find(';', start);
+    if (end == std::string_view::npos) end = tag.size();
+    std::string_view field = tag.substr(start, end - start);
+    std::size_t eq = field.find('=');
+    if (eq != std::string_view::npos)
+      fields[std::string(field.substr(0, eq))] = std::string(field.substr(eq + 1));
+    else if (!field.empty())
+      fields[std::string(field)] = "";
+    start = end + 1;
+  }
+  return fields;
+}
+
+// "sdk: plugin 2, host 1; eigen-align: plugin 32/32, host 16/16"
+std::string describe_mismatch(std::string_view plugin, std::string_view host) {
+  auto p = split_tag(plugin), h = split_tag(host);
+  std::ostringstream os;
+  bool first = true;
+  auto add = [&](const std::string& key, const std::string& pv, const std::string& hv) {
+    os << (first ? "" : "; ") << key << ": plugin " << (pv.empty() ? "(none)" : pv) << ", host "
+       << (hv.empty() ? "(none)" : hv);
+    first = false;
+  };
+  for (const auto& [k, v] : h) {
+    auto it = p.find(k);
+    std::string pv = it == p.end() ? "" : it->second;
+    if (pv != v) add(k, pv, v);
+  }
+  for (const auto& [k, v] : p)
+    if (!h.count(k)) add(k, v, "");
+  return os.str();
+}
+
+std::vector<std::string> section_symbols(const std::filesystem::path& path, const char* section) {
+  try {
+    boost::dll::library_info info(path, false);
+    return info.symbols(section);
+  } catch (const std::exception& e) {
+    throw PluginLoadError(path.string() + ": not a loadable shared library (" + e.what() + ")");
+  }
+}
+
+}  // namespace
+
+std::string component_name_from_identifier(std::string_view identifier) {
+  std::string name(identifier);
+  for (char& c : name)
+    if (c == '_') c = '-';
+  return name;
+}
+
+std::string plugin_name_from_path(const std::filesystem::path& path) {
+  std::string file = path.filename().string();
+  if (file.size() <= file_prefix.size() + file_suffix.size() || !file.starts_with(file_prefix) ||
+      !file.ends_with(file_suffix))
+    return {};
+  return file.substr(file_prefix.size(), file.size() - file_prefix.size() - file_suffix.size());
+}
+
+struct PluginLibrary::Impl {
+  boost::dll::shared_library library;
+  std::vector<const plugin::ComponentRecord*> records;  // parallel to infos_
+};
+
+PluginLibrary::PluginLibrary(std::unique_ptr<Impl> impl, std::filesystem::path path, std::string name)
+    : impl_(std::move(impl)), path_(std::move(path)), name_(std::move(name)) {}
+
+PluginLibrary::~PluginLibrary() = default;
+
+static std::optional<std::pair<Kind, std::string>> parse_component_alias(std::string_view symbol) {
+  // pois_component_<kind code>_<identifier>
+  if (!symbol.starts_with(plugin::alias_prefix)) return std::nullopt;
+  symbol.remove_prefix(std::string_view(plugin::alias_prefix).size());
+  std::size_t sep = symbol.find('_');
+  if (sep == 0 || sep == std::string_view::npos || sep + 1 >= symbol.size()) return std::nullopt;
+  int code = 0;
+  for (char c : symbol.substr(0, sep)) {
+    if (c < '0' || c > '9') return std::nullopt;
+    code = code * 10 + (c - '0');
+  }
+  if (code >= static_cast<int>(std::size(all_kinds))) return std::nullopt;
+  return std::pair{static_cast<Kind>(code), component_name_from_identifier(symbol.substr(sep + 1))};
+}
+
+std::vector<std::pair<Kind, std::string>> PluginLibrary::list_without_loading(
+    const std::filesystem::path& path) {
+  std::vector<std::pair<Kind, std::string>> out;
+  for (const auto& symbol : section_symbols(path, plugin::section))
+    if (auto c = parse_component_alias(symbol)) out.push_back(std::move(*c));
+  return out;
+}
+
+std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw PluginLoadError(path.string() + ": no such plugin library");
+  // The tag is looked for before the library is loaded: a foreign library runs no code
+  // of ours and gets a clear message.
+  const auto aliases = section_symbols(path, "boostdll");
+  bool has_tag = false;
+  for (const auto& a : aliases) has_tag = has_tag || a == plugin::abi_alias;
+  if (!has_tag)
+    throw PluginLoadError(path.string() +
+                          ": not a pois plugin (it exports no ABI tag; build plugins with pois_add_plugin())");
+
+  auto impl = std::make_unique<Impl>();
+  try {
+    impl->library.load(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw PluginLoadError(path.string() + ": cannot be loaded: " + e.what());
+  }
+  const std::string host_tag = abi_tag();
+  std::string plugin_tag;
+  try {
+    plugin_tag = impl->library.get_alias<plugin::AbiTagFunction>(plugin::abi_alias)();
+  } catch (const std::exception& e) {
+    throw PluginLoadError(path.string() + ": cannot read the ABI tag: " + e.what());
+  }
+  if (plugin_tag != host_tag)
+    throw PluginLoadError(path.string() + ": ABI mismatch, rebuild the plugin against this pois (" +
+                          describe_mismatch(plugin_tag, host_tag) + ")");
+
+  std::string name = plugin_name_from_path(path);
+  if (name.empty()) name = path.stem().string();
+  std::shared_ptr<PluginLibrary> lib(new PluginLibrary(std::move(impl), path, name));
+  for (const auto& symbol : section_symbols(path, plugin::section)) {
+    const auto listed = parse_component_alias(symbol);
+    if (!listed) continue;
+    const plugin::ComponentRecord* record = nullptr;
+    try {
+      record = lib->impl_->library.get_alias<plugin::RecordFunction>(symbol)();
+    } catch (const std::exception& e) {
+      throw PluginLoadError(path.string() + ": cannot read component record " + symbol + ": " + e.what());
+    }
+    if (!record || !record->identifier || !record->schema || !record->create || record->kind != listed->first)
+      throw PluginLoadError(path.string() + ": malformed component record " + symbol);
+    ComponentInfo info;
+    info.kind = record->kind;
+    info.name = component_name_from_identifier(record->identifier);
+    info.summary = record->summary ? record->summary : "";
+    try {
+      info.schema = record->schema();
+    } catch (const std::exception& e) {
+      throw ComponentError(name + "/" + info.name, std::string("schema() threw: ") + e.what());
+    }
+    lib->infos_.push_back(std::move(info));
+    lib->impl_->records.push_back(record);
+  }
+  return lib;
+}
+
+const ComponentInfo* PluginLibrary::find(std::string_view component) const {
+  for (const auto& info : infos_)
+    if (info.name == component) return &info;
+  return nullptr;
+}
+
+std::shared_ptr<Component> PluginLibrary::create(const ComponentInfo& component, const Params& params,
+                                                  const Context& context) const {
+  const plugin::ComponentRecord* record = nullptr;
+  for (std::size_t i = 0; i < infos_.size(); ++i)
+    if (&infos_[i] == &component) record = impl_->records[i];
+  if (!record) throw std::logic_error("component " + component.name + " is not from " + name_);
+  Component* raw = nullptr;
+  try {
+    raw = record->create(params, context);
+  } catch (const std::exception& e) {
+    throw ComponentError(name_ + "/" + component.name, e.what());
+  } catch (...) {
+    throw ComponentError(name_ + "/" + component.name, "unknown exception");
+  }
+  if (!raw) throw ComponentError(name_ + "/" + component.name, "factory returned no object");
+  // The deleter holds the library: the object's destructor runs while its code is mapped.
+  std::shared_ptr<const PluginLibrary> keep = shared_from_this();
+  return std::shared_ptr<Component>(raw, [keep](Component* p) { delete p; });
+}
+
+}  // namespace pois

@@ -1,0 +1,70 @@
+// One loaded plugin library: its ABI tag checked, its component records read. Objects it
+// creates hold the library, so no object made by a plugin outlives its code.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "pois/component.hpp"
+#include "pois/params.hpp"
+
+namespace pois {
+
+// A library that cannot be used: missing, not a pois plugin, ABI mismatch, bad records.
+class PluginLoadError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ComponentInfo {
+  Kind kind;
+  std::string name;  // manifest spelling: "linear-controller"
+  std::string summary;
+  ParamSchema schema;
+};
+
+// Component names as manifests spell them: the registration identifier with '_' as '-'.
+std::string component_name_from_identifier(std::string_view identifier);
+
+class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
+ public:
+  // Loads `path` (RTLD_NOW | RTLD_LOCAL), checks the ABI tag before calling anything else
+  // of the library, and reads its component records.
+  static std::shared_ptr<PluginLibrary> load(const std::filesystem::path& path);
+  // The components a library registers, read from its symbol table without loading it.
+  static std::vector<std::pair<Kind, std::string>> list_without_loading(const std::filesystem::path& path);
+
+  ~PluginLibrary();
+  PluginLibrary(const PluginLibrary&) = delete;
+  PluginLibrary& operator=(const PluginLibrary&) = delete;
+
+  // "gaussian" for pois-gaussian.so.
+  const std::string& name() const { return name_; }
+  const std::filesystem::path& path() const { return path_; }
+  const std::vector<ComponentInfo>& components() const { return infos_; }
+  const ComponentInfo* find(std::string_view component) const;
+
+  // Calls the component's factory. The returned object keeps this library loaded.
+  // Exceptions from the factory become ComponentError("plugin/component", what).
+  std::shared_ptr<Component> create(const ComponentInfo& component, const Params& params,
+                                    const Context& context) const;
+
+ private:
+  struct Impl;
+  PluginLibrary(std::unique_ptr<Impl> impl, std::filesystem::path path, std::string name);
+  std::unique_ptr<Impl> impl_;
+  std::filesystem::path path_;
+  std::string name_;
+  std::vector<ComponentInfo> infos_;
+};
+
+// The plugin name of a library file: "pois-gaussian.so" -> "gaussian"; empty if the file
+// does not follow the naming.
+std::string plugin_name_from_path(const std::filesystem::path& path);
+
+}  // namespace pois

@@ -1,0 +1,117 @@
+#include "registry/registry.hpp"
+
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#ifndef POIS_BUILD_PLUGIN_DIR
+#define POIS_BUILD_PLUGIN_DIR ""
+#endif
+#ifndef POIS_PLUGIN_INSTALL_SUBDIR
+#define POIS_PLUGIN_INSTALL_SUBDIR "lib/pois"
+#endif
+
+namespace pois {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path executable_directory() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+bool is_path_like(const std::string& plugin) {
+  return plugin.find('/') != std::string::npos || plugin.ends_with(".so");
+}
+
+void add_unique(std::vector<fs::path>& dirs, const fs::path& d) {
+  if (d.empty()) return;
+  std::error_code ec;
+  if (!fs::is_directory(d, ec)) return;
+  fs::path c = fs::weakly_canonical(d, ec);
+  if (ec) c = d;
+  for (const auto& e : dirs)
+    if (e == c) return;
+  dirs.push_back(c);
+}
+
+}  // namespace
+
+Registry::Registry(std::vector<fs::path> first) {
+  for (const auto& d : first) add_unique(directories_, d);
+  for (const auto& d : standard_directories()) add_unique(directories_, d);
+}
+
+std::vector<fs::path> Registry::standard_directories() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("POIS_PLUGIN_PATH")) {
+    std::string s(env);
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      std::size_t end = s.find(':', start);
+      if (end == std::string::npos) end = s.size();
+      add_unique(dirs, s.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  fs::path exe_dir = executable_directory();
+  if (!exe_dir.empty()) add_unique(dirs, exe_dir.parent_path() / POIS_PLUGIN_INSTALL_SUBDIR);
+  add_unique(dirs, POIS_BUILD_PLUGIN_DIR);
+  return dirs;
+}
+
+fs::path Registry::locate(const std::string& plugin, const fs::path& base) const {
+  if (is_path_like(plugin)) {
+    fs::path p(plugin);
+    if (p.is_relative() && !base.empty()) p = base / p;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) throw PluginLoadError("plugin library " + p.string() + " does not exist");
+    return p;
+  }
+  const std::string file = "pois-" + plugin + ".so";
+  for (const auto& d : directories_) {
+    std::error_code ec;
+    if (fs::is_regular_file(d / file, ec)) return d / file;
+  }
+  std::ostringstream os;
+  os << "no plugin library \"" << plugin << "\" (" << file << ") in ";
+  if (directories_.empty()) os << "any plugin directory (none exists)";
+  for (std::size_t i = 0; i < directories_.size(); ++i) os << (i ? ", " : "") << directories_[i].string();
+  os << "; set [plugins] paths in the manifest or POIS_PLUGIN_PATH";
+  throw PluginLoadError(os.str());
+}
+
+std::shared_ptr<PluginLibrary> Registry::load(const std::string& plugin, const fs::path& base) {
+  fs::path p = locate(plugin, base);
+  std::error_code ec;
+  fs::path key = fs::weakly_canonical(p, ec);
+  if (ec) key = p;
+  auto it = loaded_.find(key);
+  if (it != loaded_.end()) return it->second;
+  auto lib = PluginLibrary::load(key);
+  loaded_.emplace(key, lib);
+  return lib;
+}
+
+std::vector<fs::path> Registry::discover() const {
+  std::vector<fs::path> out;
+  std::set<std::string> seen;
+  for (const auto& d : directories_) {
+    std::vector<fs::path> here;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(d, ec)) {
+      if (!entry.is_regular_file()) continue;
+      std::string name = plugin_name_from_path(entry.path());
+      if (!name.empty()) here.push_back(entry.path());
+    }
+    std::sort(here.begin(), here.end());
+    for (const auto& p : here)
+      if (seen.insert(plugin_name_from_path(p)).second) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace pois

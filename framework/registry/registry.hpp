@@ -1,0 +1,41 @@
+// Finds plugin libraries and keeps each loaded once per run.
+//
+// Search order for a plugin named in a manifest: the manifest's [plugins] paths, then
+// POIS_PLUGIN_PATH (colon-separated), then the installed plugin directory
+// (<prefix>/lib/pois beside the running executable), then the build tree.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "registry/plugin_library.hpp"
+
+namespace pois {
+
+class Registry {
+ public:
+  // `first` are searched before the standard directories (manifest paths).
+  explicit Registry(std::vector<std::filesystem::path> first = {});
+
+  // POIS_PLUGIN_PATH, the installed directory, the build tree; existing ones only.
+  static std::vector<std::filesystem::path> standard_directories();
+
+  const std::vector<std::filesystem::path>& directories() const { return directories_; }
+
+  // `plugin` is a name ("gaussian" -> pois-gaussian.so in the search directories) or a
+  // path (contains '/' or ends in ".so"; relative paths against `base`).
+  std::filesystem::path locate(const std::string& plugin, const std::filesystem::path& base = {}) const;
+  std::shared_ptr<PluginLibrary> load(const std::string& plugin, const std::filesystem::path& base = {});
+
+  // Every pois-*.so in the search directories, first occurrence of each name.
+  std::vector<std::filesystem::path> discover() const;
+
+ private:
+  std::vector<std::filesystem::path> directories_;
+  std::map<std::filesystem::path, std::shared_ptr<PluginLibrary>> loaded_;
+};
+
+}  // namespace pois

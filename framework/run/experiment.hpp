@@ -1,0 +1,44 @@
+// A run's parts built from a resolved manifest: the components (each guarded and owning
+// its library), the algorithm and the sampler. Building does everything but sampling,
+// so `pois validate` builds one to refuse what factories refuse.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "algorithms/algorithm.hpp"
+#include "manifest/resolve.hpp"
+#include "pois/environment.hpp"
+#include "sampling/sampler.hpp"
+
+namespace pois {
+
+class Experiment {
+ public:
+  // Throws InputError (a factory refused its parameters, families do not match, the
+  // algorithm refused its settings) naming the manifest table concerned.
+  explicit Experiment(const ResolvedManifest& manifest);
+  ~Experiment();
+
+  const ResolvedManifest& manifest() const { return manifest_; }
+  // Recorded in the run directory's manifest copy.
+  void set_output_directory(const std::string& directory) { manifest_.run.output = directory; }
+  Algorithm& algorithm() { return *algorithm_; }
+  Sampler& sampler() { return *sampler_; }
+  Batch& batch() { return batch_; }
+  std::size_t threads() const { return sampler_->settings().threads; }
+  // "a-pois on analytic/cartpole-classic with gaussian/linear-policy"
+  std::string description() const;
+
+ private:
+  std::shared_ptr<Component> create(const ComponentChoice& choice, const Context& context) const;
+
+  ResolvedManifest manifest_;
+  std::shared_ptr<Environment> probe_environment_;
+  std::shared_ptr<Component> policy_, hyperpolicy_, divergence_, step_;
+  std::unique_ptr<Algorithm> algorithm_;
+  std::unique_ptr<Sampler> sampler_;
+  Batch batch_;
+};
+
+}  // namespace pois

@@ -1,0 +1,223 @@
+#include "sampling/sampler.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <stdexcept>
+
+namespace pois {
+
+namespace {
+constexpr std::size_t no_episode = static_cast<std::size_t>(-1);
+}
+
+// Everything one thread needs, allocated once.
+struct Sampler::Worker {
+  std::shared_ptr<Environment> environment;
+  std::unique_ptr<Actor> actor;
+  Eigen::MatrixXd observations, actions;  // O x K, A x K
+  Eigen::VectorXd rewards;
+  std::vector<std::uint8_t> active, terminals;
+  std::vector<Rng> environment_rngs, policy_rngs;
+  std::vector<std::size_t> episode, t;
+  std::vector<double> discount, ret, undiscounted;
+};
+
+Sampler::Sampler(const SamplerSettings& settings, const EnvironmentFactory& make_environment,
+                 const ActorFactory& make_actor)
+    : settings_(settings) {
+  if (settings_.episodes == 0 || settings_.horizon == 0) throw std::invalid_argument("sampler: empty batch");
+  settings_.threads = std::max<std::size_t>(1, std::min(settings_.threads, settings_.episodes));
+  settings_.lanes = std::max<std::size_t>(1, settings_.lanes);
+  for (std::size_t i = 0; i < settings_.threads; ++i) {
+    auto w = std::make_unique<Worker>();
+    w->environment = make_environment(settings_.lanes);
+    const std::size_t k = w->environment->lanes();
+    if (k != settings_.lanes) throw std::runtime_error("environment made a different number of lanes than asked");
+    w->actor = make_actor(k);
+    observation_dim_ = w->environment->observation_space().dim();
+    action_dim_ = w->environment->action_space().dim();
+    parameter_dim_ = w->actor->episode_parameter_dim();
+    const auto K = static_cast<Eigen::Index>(k);
+    w->observations = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(observation_dim_), K);
+    w->actions = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(action_dim_), K);
+    w->rewards = Eigen::VectorXd::Zero(K);
+    w->active.assign(k, 0);
+    w->terminals.assign(k, 0);
+    w->environment_rngs.resize(k);
+    w->policy_rngs.resize(k);
+    w->episode.assign(k, no_episode);
+    w->t.assign(k, 0);
+    w->discount.assign(k, 1.0);
+    w->ret.assign(k, 0.0);
+    w->undiscounted.assign(k, 0.0);
+    workers_.push_back(std::move(w));
+  }
+  const auto N = static_cast<Eigen::Index>(settings_.episodes);
+  const auto H = static_cast<Eigen::Index>(settings_.horizon);
+  if (settings_.record_steps) {
+    slot_observations_.resize(static_cast<Eigen::Index>(observation_dim_), N * H);
+    slot_actions_.resize(static_cast<Eigen::Index>(action_dim_), N * H);
+    slot_rewards_.resize(N * H);
+  }
+  slot_parameters_.resize(static_cast<Eigen::Index>(parameter_dim_), N);
+  slot_returns_.resize(N);
+  slot_undiscounted_.resize(N);
+  slot_lengths_.assign(settings_.episodes, 0);
+  slot_terminated_.assign(settings_.episodes, 0);
+  errors_.resize(settings_.threads);
+  for (std::size_t i = 1; i < settings_.threads; ++i) threads_.emplace_back([this, i] { worker_loop(i); });
+}
+
+Sampler::~Sampler() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  start_cv_.notify_all();
+  for (auto& t : threads_) t.join();
+}
+
+void Sampler::worker_loop(std::size_t index) {
+  std::uint64_t seen = 0;
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      start_cv_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+      if (stopping_) return;
+      seen = generation_;
+    }
+    try {
+      work(*workers_[index]);
+    } catch (...) {
+      errors_[index] = std::current_exception();
+      next_episode_.store(settings_.episodes);  // the others stop taking episodes
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      --running_;
+    }
+    done_cv_.notify_all();
+  }
+}
+
+void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch) {
+  iteration_ = iteration;
+  next_episode_.store(0);
+  for (auto& w : workers_) w->actor->prepare(x);
+  std::fill(errors_.begin(), errors_.end(), nullptr);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_ = threads_.size();
+    ++generation_;
+  }
+  start_cv_.notify_all();
+  try {
+    work(*workers_[0]);
+  } catch (...) {
+    errors_[0] = std::current_exception();
+    next_episode_.store(settings_.episodes);
+  }
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_cv_.wait(lock, [&] { return running_ == 0; });
+  }
+  for (auto& e : errors_)
+    if (e) std::rethrow_exception(e);
+
+  // Episodes back to back, in index order.
+  const std::size_t N = settings_.episodes, H = settings_.horizon;
+  batch.offsets.resize(N + 1);
+  batch.offsets[0] = 0;
+  for (std::size_t i = 0; i < N; ++i) batch.offsets[i + 1] = batch.offsets[i] + slot_lengths_[i];
+  const auto T = static_cast<Eigen::Index>(batch.offsets[N]);
+  if (settings_.record_steps) {
+    batch.observations.resize(static_cast<Eigen::Index>(observation_dim_), T);
+    batch.actions.resize(static_cast<Eigen::Index>(action_dim_), T);
+    batch.rewards.resize(T);
+    for (std::size_t i = 0; i < N; ++i) {
+      const auto from = static_cast<Eigen::Index>(i * H), to = static_cast<Eigen::Index>(batch.offsets[i]);
+      const auto len = static_cast<Eigen::Index>(slot_lengths_[i]);
+      batch.observations.middleCols(to, len) = slot_observations_.middleCols(from, len);
+      batch.actions.middleCols(to, len) = slot_actions_.middleCols(from, len);
+      batch.rewards.segment(to, len) = slot_rewards_.segment(from, len);
+    }
+  } else {
+    batch.observations.resize(static_cast<Eigen::Index>(observation_dim_), 0);
+    batch.actions.resize(static_cast<Eigen::Index>(action_dim_), 0);
+    batch.rewards.resize(0);
+  }
+  batch.parameters = slot_parameters_;
+  batch.returns = slot_returns_;
+  batch.undiscounted_returns = slot_undiscounted_;
+  batch.terminated = slot_terminated_;
+}
+
+void Sampler::work(Worker& w) {
+  Environment& env = *w.environment;
+  Actor& actor = *w.actor;
+  const std::size_t K = env.lanes(), N = settings_.episodes, H = settings_.horizon;
+  const bool record = settings_.record_steps;
+  const double gamma = settings_.gamma;
+
+  auto start_episode = [&](std::size_t k) {
+    const std::size_t i = next_episode_.fetch_add(1);
+    if (i >= N) {
+      w.active[k] = 0;
+      w.episode[k] = no_episode;
+      return false;
+    }
+    w.episode[k] = i;
+    w.t[k] = 0;
+    w.discount[k] = 1.0;
+    w.ret[k] = 0.0;
+    w.undiscounted[k] = 0.0;
+    w.active[k] = 1;
+    w.environment_rngs[k] = Rng::derive(settings_.seed, iteration_, i, Rng::environment);
+    w.policy_rngs[k] = Rng::derive(settings_.seed, iteration_, i, Rng::policy);
+    Rng parameter_rng = Rng::derive(settings_.seed, iteration_, i, Rng::parameters);
+    actor.begin_episode(k, parameter_rng, parameter_dim_ ? slot_parameters_.col(static_cast<Eigen::Index>(i)).data() : nullptr);
+    env.reset(k, w.environment_rngs[k], w.observations.col(static_cast<Eigen::Index>(k)).data());
+    return true;
+  };
+
+  std::size_t active = 0;
+  for (std::size_t k = 0; k < K; ++k) active += start_episode(k) ? 1 : 0;
+  while (active > 0) {
+    if (record) {
+      for (std::size_t k = 0; k < K; ++k)
+        if (w.active[k])
+          slot_observations_.col(static_cast<Eigen::Index>(w.episode[k] * H + w.t[k])) =
+              w.observations.col(static_cast<Eigen::Index>(k));
+    }
+    actor.act(w.observations, w.policy_rngs.data(), w.actions);
+    if (record) {
+      for (std::size_t k = 0; k < K; ++k)
+        if (w.active[k])
+          slot_actions_.col(static_cast<Eigen::Index>(w.episode[k] * H + w.t[k])) =
+              w.actions.col(static_cast<Eigen::Index>(k));
+    }
+    env.step(w.actions.data(), w.active.data(), w.environment_rngs.data(), w.observations.data(), w.rewards.data(),
+             w.terminals.data());
+    for (std::size_t k = 0; k < K; ++k) {
+      if (!w.active[k]) continue;
+      const double r = w.rewards[static_cast<Eigen::Index>(k)];
+      const std::size_t i = w.episode[k];
+      if (record) slot_rewards_[static_cast<Eigen::Index>(i * H + w.t[k])] = r;
+      w.ret[k] += w.discount[k] * r;
+      w.undiscounted[k] += r;
+      w.discount[k] *= gamma;
+      ++w.t[k];
+      const bool terminal = w.terminals[k] != 0;
+      if (terminal || w.t[k] >= H) {
+        const auto ie = static_cast<Eigen::Index>(i);
+        slot_lengths_[i] = w.t[k];
+        slot_returns_[ie] = w.ret[k];
+        slot_undiscounted_[ie] = w.undiscounted[k];
+        slot_terminated_[i] = terminal ? 1 : 0;
+        if (!start_episode(k)) --active;
+      }
+    }
+  }
+}
+
+}  // namespace pois

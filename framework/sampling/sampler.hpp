@@ -1,0 +1,81 @@
+// Collects a batch of episodes on a pool of threads. Episode i of iteration j draws
+// everything from Rng::derive(seed, j, i, stream), and episodes are stored in index
+// order, so the batch is bit-for-bit the same for any number of threads or lanes
+// (given components that compute each lane's column independently, as the SDK asks).
+#pragma once
+
+#include <Eigen/Core>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "pois/environment.hpp"
+#include "sampling/actor.hpp"
+#include "sampling/batch.hpp"
+
+namespace pois {
+
+struct SamplerSettings {
+  std::uint64_t seed = 1;
+  std::size_t episodes = 100;
+  std::size_t horizon = 500;
+  double gamma = 1.0;
+  std::size_t threads = 1;
+  std::size_t lanes = 16;
+  bool record_steps = true;  // observations, actions, rewards per step (action-based methods)
+};
+
+class Sampler {
+ public:
+  using EnvironmentFactory = std::function<std::shared_ptr<Environment>(std::size_t lanes)>;
+  using ActorFactory = std::function<std::unique_ptr<Actor>(std::size_t lanes)>;
+
+  // Makes one environment (with `lanes` copies) and one actor per thread up front.
+  Sampler(const SamplerSettings& settings, const EnvironmentFactory& make_environment,
+          const ActorFactory& make_actor);
+  ~Sampler();
+  Sampler(const Sampler&) = delete;
+  Sampler& operator=(const Sampler&) = delete;
+
+  // Fills `batch` with the episodes of `iteration` at behavioural parameters `x`.
+  // An exception in any thread is rethrown here after all threads have stopped.
+  void collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch);
+
+  const SamplerSettings& settings() const { return settings_; }
+
+ private:
+  struct Lane;
+  struct Worker;
+  void work(Worker& w);
+  void worker_loop(std::size_t index);
+
+  SamplerSettings settings_;
+  std::size_t observation_dim_ = 0, action_dim_ = 0, parameter_dim_ = 0;
+  std::vector<std::unique_ptr<Worker>> workers_;
+
+  // Per-episode slots of capacity `horizon`, written by whichever thread runs the episode.
+  Eigen::MatrixXd slot_observations_, slot_actions_, slot_parameters_;
+  Eigen::VectorXd slot_rewards_, slot_returns_, slot_undiscounted_;
+  std::vector<std::size_t> slot_lengths_;
+  std::vector<std::uint8_t> slot_terminated_;
+
+  // The job of the current collect() call.
+  std::uint64_t iteration_ = 0;
+  std::atomic<std::size_t> next_episode_{0};
+
+  // Pool of threads beyond the calling one.
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable start_cv_, done_cv_;
+  std::uint64_t generation_ = 0;
+  std::size_t running_ = 0;
+  bool stopping_ = false;
+  std::vector<std::exception_ptr> errors_;
+};
+
+}  // namespace pois

@@ -1,0 +1,158 @@
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "registry/guarded.hpp"
+#include "registry/plugin_library.hpp"
+#include "registry/registry.hpp"
+
+namespace fs = std::filesystem;
+using namespace pois;
+
+namespace {
+
+const fs::path dir = POIS_TEST_PLUGIN_DIR;
+const fs::path testkit = dir / "pois-testkit.so";
+
+bool is_loaded(const fs::path& p) {
+  void* h = dlopen(p.c_str(), RTLD_NOW | RTLD_NOLOAD);
+  if (h) dlclose(h);
+  return h != nullptr;
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(PluginLibrary, LoadsAGoodPluginAndReadsItsComponents) {
+  auto lib = PluginLibrary::load(testkit);
+  EXPECT_EQ(lib->name(), "testkit");
+  ASSERT_NE(lib->find("walk"), nullptr);
+  EXPECT_EQ(lib->find("walk")->kind, Kind::environment);
+  ASSERT_NE(lib->find("gain-controller"), nullptr);
+  EXPECT_EQ(lib->find("gain-controller")->kind, Kind::controller);
+  const ParamSpec* start = lib->find("walk")->schema.find("start");
+  ASSERT_NE(start, nullptr);
+  EXPECT_EQ(start->type, ParamType::real);
+  EXPECT_EQ(std::get<double>(*start->default_value), 1.0);
+  EXPECT_EQ(lib->find("no-such"), nullptr);
+}
+
+TEST(PluginLibrary, ListsComponentsWithoutLoading) {
+  ASSERT_FALSE(is_loaded(testkit));
+  auto listed = PluginLibrary::list_without_loading(testkit);
+  EXPECT_FALSE(is_loaded(testkit)) << "listing must not load the library";
+  std::vector<std::string> names;
+  for (auto& [kind, name] : listed) names.push_back(std::string(kind_name(kind)) + ":" + name);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"controller:gain-controller", "controller:refusing-controller",
+                                              "environment:throwing-task", "environment:walk"}));
+}
+
+TEST(PluginLibrary, MissingFileIsAClearError) {
+  auto msg = error_of([] { PluginLibrary::load(dir / "pois-nothing.so"); });
+  EXPECT_NE(msg.find("no such plugin library"), std::string::npos) << msg;
+}
+
+TEST(PluginLibrary, LibraryWithoutTagIsRefusedBeforeLoading) {
+  auto msg = error_of([] { PluginLibrary::load(dir / "pois-foreign.so"); });
+  EXPECT_NE(msg.find("not a pois plugin"), std::string::npos) << msg;
+  EXPECT_FALSE(is_loaded(dir / "pois-foreign.so"));
+}
+
+TEST(PluginLibrary, AbiMismatchNamesTheDifferingFields) {
+  auto msg = error_of([] { PluginLibrary::load(dir / "pois-otherabi.so"); });
+  EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sdk: plugin 999, host 1"), std::string::npos) << msg;
+}
+
+TEST(PluginLibrary, FactoryExceptionBecomesAComponentError) {
+  auto lib = PluginLibrary::load(testkit);
+  try {
+    lib->create(*lib->find("refusing-controller"), Params::defaults(lib->find("refusing-controller")->schema), {});
+    FAIL() << "expected an exception";
+  } catch (const ComponentError& e) {
+    EXPECT_EQ(e.origin(), "testkit/refusing-controller");
+    EXPECT_NE(std::string(e.what()).find("refuses to be built"), std::string::npos);
+  }
+}
+
+TEST(PluginLibrary, MethodExceptionBecomesAComponentError) {
+  auto lib = PluginLibrary::load(testkit);
+  const ComponentInfo& info = *lib->find("throwing-task");
+  Context c;
+  c.lanes = 2;
+  auto env = std::static_pointer_cast<Environment>(
+      guard_component(info.kind, lib->create(info, Params::defaults(info.schema), c), "testkit/throwing-task"));
+  std::vector<double> obs(2), actions(2, 0.0), rewards(2);
+  std::vector<std::uint8_t> active(2, 1), terminals(2);
+  std::vector<Rng> rngs(2);
+  env->reset(0, rngs[0], obs.data());
+  try {
+    env->step(actions.data(), active.data(), rngs.data(), obs.data(), rewards.data(), terminals.data());
+    FAIL() << "expected an exception";
+  } catch (const ComponentError& e) {
+    EXPECT_EQ(e.origin(), "testkit/throwing-task");
+    EXPECT_NE(std::string(e.what()).find("boom in step"), std::string::npos);
+  }
+}
+
+TEST(PluginLibrary, ObjectsKeepTheirLibraryLoadedAndNoLonger) {
+  std::shared_ptr<Component> object;
+  {
+    auto lib = PluginLibrary::load(testkit);
+    const ComponentInfo& info = *lib->find("gain-controller");
+    Context c;
+    c.observation_space = Box::unbounded(1);
+    object = lib->create(info, Params::defaults(info.schema), c);
+  }
+  // The library object is gone; the component still works, its code still mapped.
+  ASSERT_TRUE(is_loaded(testkit));
+  auto& controller = static_cast<Controller&>(*object);
+  Eigen::MatrixXd params = Eigen::MatrixXd::Constant(1, 3, 2.0), obs(1, 3), actions(1, 3);
+  obs << 1, 2, 3;
+  controller.act(params, obs, actions);
+  EXPECT_DOUBLE_EQ(actions(0, 2), -6.0);
+  object.reset();
+  EXPECT_FALSE(is_loaded(testkit)) << "the last object gone, the library must be unloaded";
+}
+
+TEST(Registry, SearchesNamedDirectoriesFirstAndExplainsMisses) {
+  Registry registry({dir});
+  EXPECT_EQ(registry.directories().front(), fs::weakly_canonical(dir));
+  EXPECT_EQ(registry.locate("testkit"), fs::weakly_canonical(dir) / "pois-testkit.so");
+  auto msg = error_of([&] { registry.locate("absent"); });
+  EXPECT_NE(msg.find("no plugin library \"absent\" (pois-absent.so)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(fs::weakly_canonical(dir).string()), std::string::npos) << msg;
+  // The same library is loaded once.
+  EXPECT_EQ(registry.load("testkit").get(), registry.load("testkit").get());
+  // Paths are taken as paths.
+  EXPECT_EQ(registry.locate("pois-testkit.so", dir), dir / "pois-testkit.so");
+}
+
+TEST(Registry, ReadsPoisPluginPath) {
+  ::setenv("POIS_PLUGIN_PATH", ("/nonexistent:" + dir.string()).c_str(), 1);
+  auto dirs = Registry::standard_directories();
+  ::unsetenv("POIS_PLUGIN_PATH");
+  ASSERT_FALSE(dirs.empty());
+  EXPECT_EQ(dirs.front(), fs::weakly_canonical(dir));
+}
+
+TEST(Registry, DiscoversPluginFilesByName) {
+  Registry registry({dir});
+  std::vector<std::string> names;
+  for (const auto& p : registry.discover()) names.push_back(plugin_name_from_path(p));
+  EXPECT_NE(std::find(names.begin(), names.end(), "testkit"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "foreign"), names.end());
+}
