@@ -1,0 +1,55 @@
+#include "adam_step.hpp"
+
+#include <cmath>
+
+namespace pois::linesearch_plugin {
+
+ParamSchema AdamStep::schema() {
+  return ParamSchema()
+      .real("learning_rate", 0.01, "Adam step size")
+      .greater_than(0.0)
+      .real("beta1", 0.9, "decay of the first-moment estimate")
+      .range(0.0, 1.0, false, true)
+      .real("beta2", 0.999, "decay of the second-moment estimate")
+      .range(0.0, 1.0, false, true)
+      .real("epsilon", 1e-8, "added to the root of the second moment")
+      .greater_than(0.0);
+}
+
+AdamStep::AdamStep(const Params& params, const Context& /*context*/)
+    : AdamStep(params.real("learning_rate"), params.real("beta1"), params.real("beta2"), params.real("epsilon")) {}
+
+AdamStep::AdamStep(double learning_rate, double beta1, double beta2, double epsilon)
+    : learning_rate_(learning_rate), beta1_(beta1), beta2_(beta2), epsilon_(epsilon) {}
+
+void AdamStep::begin_phase(std::size_t dimension) {
+  m_.setZero(static_cast<Eigen::Index>(dimension));
+  v_.setZero(static_cast<Eigen::Index>(dimension));
+  t_ = 0;
+}
+
+StepResult AdamStep::step(Surrogate& f, const StepRequest& request) {
+  const Eigen::VectorXd& n = request.direction;
+  if (m_.size() != n.size()) begin_phase(static_cast<std::size_t>(n.size()));
+  ++t_;
+  m_ = beta1_ * m_ + (1.0 - beta1_) * n;
+  v_ = beta2_ * v_ + (1.0 - beta2_) * n.cwiseAbs2();
+  const double c1 = 1.0 - std::pow(beta1_, t_), c2 = 1.0 - std::pow(beta2_, t_);
+  Eigen::VectorXd candidate =
+      request.x0 + learning_rate_ * ((m_ / c1).array() / ((v_ / c2).array().sqrt() + epsilon_)).matrix();
+
+  StepResult result;
+  result.x = request.x0;
+  result.value = request.at_x0.value;
+  result.evaluations = 1;
+  if (f.evaluate(candidate, point_, Derivatives::none) && std::isfinite(point_.value) &&
+      point_.value >= request.at_x0.value) {
+    const double nn = n.norm();
+    result.step_size = nn > 0.0 ? (candidate - request.x0).norm() / nn : 0.0;
+    result.x = std::move(candidate);
+    result.value = point_.value;
+  }
+  return result;
+}
+
+}  // namespace pois::linesearch_plugin
