@@ -1,0 +1,8 @@
+target_sources(pois_framework PRIVATE
+  bound.cpp
+  pois_settings.cpp
+  bound_surrogate.cpp
+  offline_phase.cpp
+  p_pois.cpp
+  a_pois.cpp
+  catalogue.cpp)

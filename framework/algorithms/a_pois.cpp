@@ -1,0 +1,237 @@
+#include "algorithms/a_pois.hpp"
+
+#include <cmath>
+#include <limits>
+#include <pois/gaussian.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "estimators/importance_sampling.hpp"
+#include "estimators/log_sum_exp.hpp"
+
+namespace pois {
+
+namespace {
+const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c) {
+  if (!c.policy) throw std::invalid_argument("a-pois needs an action policy");
+  if (!c.divergence) throw std::invalid_argument("a-pois needs a divergence");
+  if ((c.step_rule == nullptr) == (c.optimizer == nullptr))
+    throw std::invalid_argument("a-pois needs exactly one of a step rule and an optimizer");
+  if (c.policy->family() != diagonal_gaussian)
+    throw std::invalid_argument("a-pois: policy family '" + std::string(c.policy->family()) +
+                                "' is not supported (the host evaluates diagonal-gaussian densities)");
+  if (c.divergence->family() != c.policy->family())
+    throw std::invalid_argument("a-pois: divergence family '" + std::string(c.divergence->family()) +
+                                "' does not match the policy's '" + std::string(c.policy->family()) + "'");
+  if (!(s.delta > 0.0 && s.delta < 1.0)) throw std::invalid_argument("a-pois: delta must be in (0, 1)");
+  const bool needs_d2 = s.bound == BoundKind::max_d2 || s.bound == BoundKind::std_d2;
+  if (needs_d2 && c.divergence->order() != 2.0)
+    throw std::invalid_argument("a-pois: bound '" + std::string(bound_name(s.bound)) +
+                                "' needs a Renyi divergence of order 2 (d2), the divergence has order " +
+                                std::to_string(c.divergence->order()));
+  return s;
+}
+}  // namespace
+
+APoisSurrogate::APoisSurrogate(ActionPolicy& policy, Divergence& divergence, const PoisSettings& settings)
+    : policy_(policy), divergence_(divergence), settings_(settings) {}
+
+std::size_t APoisSurrogate::dimension() const { return policy_.parameter_count(); }
+
+void APoisSurrogate::prepare(const Eigen::VectorXd& theta, const Batch& batch) {
+  const Eigen::Index n = static_cast<Eigen::Index>(batch.episodes());
+  const Eigen::Index t = static_cast<Eigen::Index>(batch.timesteps());
+  if (batch.returns.size() != n || batch.observations.cols() != t || batch.actions.cols() != t)
+    throw std::invalid_argument("a-pois: batch returns, observations and actions disagree with its offsets");
+  batch_ = &batch;
+  action_dim_ = batch.actions.rows();
+  values_ = batch.returns;
+  if (settings_.center_returns && n > 0) values_.array() -= values_.mean();
+  bound_ = Bound::make(settings_.bound, settings_.delta, values_);
+  natural_fallbacks_ = 0;
+
+  // resize() keeps the allocation when the shape is unchanged (same N and T as before).
+  const Eigen::Index rows = 2 * action_dim_;
+  behavioural_dist_.resize(rows, t);
+  target_dist_.resize(rows, t);
+  divergence_gradient_.resize(rows, t);
+  upstream_.resize(rows, t);
+  step_divergence_.resize(t);
+  log_behavioural_.resize(t);
+  log_weights_.resize(n);
+  coefficients_.resize(n);
+  total_coefficients_.resize(n);
+  episode_divergence_.resize(n);
+  divergence_share_.resize(n);
+  normalized_.resize(n);
+  cg_tmp_.resize(n);
+
+  policy_.forward(theta, batch.observations, behavioural_dist_);
+  for (Eigen::Index k = 0; k < t; ++k)
+    log_behavioural_(k) = gaussian::log_density(behavioural_dist_.col(k).data(), batch.actions.col(k).data(), action_dim_);
+}
+
+void APoisSurrogate::log_weights_at(const Eigen::VectorXd& x) {
+  const Batch& b = *batch_;
+  policy_.forward(x, b.observations, target_dist_);
+  for (std::size_t i = 0; i + 1 < b.offsets.size(); ++i) {
+    double l = 0.0;
+    for (std::size_t k = b.offsets[i]; k < b.offsets[i + 1]; ++k) {
+      const auto c = static_cast<Eigen::Index>(k);
+      l += gaussian::log_density(target_dist_.col(c).data(), b.actions.col(c).data(), action_dim_) -
+           log_behavioural_(c);
+    }
+    log_weights_(static_cast<Eigen::Index>(i)) = l;
+  }
+}
+
+bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) {
+  const Batch& b = *batch_;
+  const Eigen::Index n = log_weights_.size();
+  log_weights_at(x);
+  out.estimate = estimators::estimate(settings_.estimator, log_weights_, values_, coefficients_);
+
+  const bool gradients = what != Derivatives::none;
+  if (gradients)
+    divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, step_divergence_, divergence_gradient_);
+  else
+    divergence_.evaluate(target_dist_, behavioural_dist_, step_divergence_);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto lo = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i)]);
+    const auto hi = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i) + 1]);
+    episode_divergence_(i) = step_divergence_.segment(lo, hi - lo).sum();
+  }
+  // log d2hat = LSE_i(sum_t D_t) - log N; d d2hat / d D_t = d2hat * share_i.
+  const double lse = estimators::normalized_weights(episode_divergence_, divergence_share_);
+  const double d2 = std::exp(lse - std::log(static_cast<double>(n)));
+  out.divergence = d2;
+
+  last_ess_ = std::numeric_limits<double>::quiet_NaN();
+  if (bound_.uses_ess() || diagnostics_) last_ess_ = estimators::effective_sample_size(log_weights_);
+  out.value = bound_.value(out.estimate, d2, last_ess_);
+  if (!gradients) return true;
+
+  total_coefficients_ = coefficients_;
+  if (bound_.uses_ess())
+    estimators::effective_sample_size(log_weights_, bound_.ess_derivative(last_ess_), total_coefficients_);
+  const bool d2_finite = std::isfinite(d2);
+  const double d2_scale = bound_.uses_d2() && d2_finite ? bound_.d2_derivative(d2) * d2 : 0.0;
+
+  // Upstream per state: c_i d log pi / d dist_t + dL/dd2 d2hat share_i dD_t/d dist_t.
+  const auto fill_upstream = [&](const Eigen::VectorXd& c, double divergence_scale) {
+    upstream_.setZero();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double ci = c.size() ? c(i) : 0.0;
+      const double di = divergence_scale * (divergence_scale != 0.0 ? divergence_share_(i) : 0.0);
+      for (std::size_t k = b.offsets[static_cast<std::size_t>(i)]; k < b.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
+        const auto t = static_cast<Eigen::Index>(k);
+        if (ci != 0.0)
+          gaussian::add_log_density_gradient(target_dist_.col(t).data(), b.actions.col(t).data(), action_dim_, ci,
+                                             upstream_.col(t).data());
+        if (di != 0.0) upstream_.col(t) += di * divergence_gradient_.col(t);
+      }
+    }
+  };
+  const Eigen::Index p = x.size();
+  fill_upstream(total_coefficients_, d2_scale);
+  out.gradient.setZero(p);
+  policy_.backward(x, b.observations, upstream_, out.gradient);
+  if (what == Derivatives::all) {
+    fill_upstream(coefficients_, 0.0);
+    out.estimate_gradient.setZero(p);
+    policy_.backward(x, b.observations, upstream_, out.estimate_gradient);
+    static const Eigen::VectorXd none;
+    fill_upstream(none, d2_finite ? d2 : std::numeric_limits<double>::quiet_NaN());
+    out.divergence_gradient.setZero(p);
+    policy_.backward(x, b.observations, upstream_, out.divergence_gradient);
+  }
+  return true;
+}
+
+void APoisSurrogate::fisher_product(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+  // F v = sum_i wtilde_i g_i (g_i^T v) + damping v, without forming F.
+  cg_tmp_.noalias() = scores_.transpose() * v;
+  cg_tmp_.array() *= normalized_.array();
+  out.noalias() = scores_ * cg_tmp_;
+  out += settings_.fisher_damping * v;
+}
+
+void APoisSurrogate::direction(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::VectorXd& out) {
+  out.resize(g.size());
+  if (!settings_.natural_gradient) {
+    out = g;
+    return;
+  }
+  const Batch& b = *batch_;
+  const Eigen::Index n = log_weights_.size(), p = g.size();
+  log_weights_at(x);
+  estimators::normalized_weights(log_weights_, normalized_);
+  upstream_.setZero();
+  for (Eigen::Index t = 0; t < upstream_.cols(); ++t)
+    gaussian::add_log_density_gradient(target_dist_.col(t).data(), b.actions.col(t).data(), action_dim_, 1.0,
+                                       upstream_.col(t).data());
+  scores_.setZero(p, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto lo = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i)]);
+    const auto len = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i) + 1]) - lo;
+    if (len == 0) continue;
+    policy_.backward(x, b.observations.middleCols(lo, len), upstream_.middleCols(lo, len), scores_.col(i));
+  }
+  // Conjugate gradient on F n = g from n = 0.
+  out.setZero();
+  cg_r_ = g;
+  cg_p_ = g;
+  double rs = cg_r_.squaredNorm();
+  for (int k = 0; k < settings_.cg_iterations && rs > 1e-300; ++k) {
+    fisher_product(cg_p_, cg_q_);
+    const double pq = cg_p_.dot(cg_q_);
+    if (!(pq > 0.0)) break;
+    const double alpha = rs / pq;
+    out += alpha * cg_p_;
+    cg_r_ -= alpha * cg_q_;
+    const double rs_new = cg_r_.squaredNorm();
+    if (std::sqrt(rs_new) < 1e-12 * std::sqrt(g.squaredNorm())) break;
+    cg_p_ = cg_r_ + (rs_new / rs) * cg_p_;
+    rs = rs_new;
+  }
+  const double gn = g.dot(out);
+  if (!(gn > 0.0) || !std::isfinite(gn) || !out.allFinite()) {
+    out = g;
+    ++natural_fallbacks_;
+  }
+}
+
+APois::APois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes)
+    : APois(read_pois_settings(settings, a_pois_defaults()), components, episodes) {}
+
+APois::APois(const PoisSettings& settings, const AlgorithmComponents& components, std::size_t /*episodes*/)
+    : settings_(checked(settings, components)),
+      components_(components),
+      surrogate_(*components.policy, *components.divergence, settings_) {
+  set_parameters(components.initial_parameters);
+}
+
+void APois::set_parameters(const Eigen::VectorXd& x) {
+  if (x.size() != static_cast<Eigen::Index>(components_.policy->parameter_count()))
+    throw std::invalid_argument("a-pois: theta has " + std::to_string(x.size()) + " entries, the policy " +
+                                std::to_string(components_.policy->parameter_count()));
+  theta_ = x;
+}
+
+IterationReport APois::update(const Batch& batch) {
+  IterationReport report;
+  if (batch.episodes() == 0) {
+    report.events.push_back("empty batch; parameters unchanged");
+    return report;
+  }
+  surrogate_.prepare(theta_, batch);
+  const OfflineLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
+                             settings_.improvement_tolerance};
+  theta_ = run_offline_phase(surrogate_, components_.step_rule, components_.optimizer, theta_, limits, report);
+  if (surrogate_.natural_fallbacks() > 0)
+    report.events.push_back("estimated natural gradient fell back to the plain gradient " +
+                            std::to_string(surrogate_.natural_fallbacks()) + " time(s)");
+  return report;
+}
+
+}  // namespace pois

@@ -1,0 +1,79 @@
+// A-POIS (spec section 5): action-based POIS over a stochastic action policy.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "algorithms/algorithm.hpp"
+#include "algorithms/bound.hpp"
+#include "algorithms/bound_surrogate.hpp"
+#include "algorithms/offline_phase.hpp"
+#include "algorithms/pois_settings.hpp"
+
+namespace pois {
+
+// L(theta') = J(theta') - lambda sqrt(d2hat / N) (or an ESS/plain variant) on a batch of
+// trajectories collected with pi_theta:
+//   l_i = sum_t [log pi_theta'(a_t|s_t) - log pi_theta(a_t|s_t)]
+//   d2hat = (1/N) sum_i exp(sum_t D_2(pi_theta'(.|s_t) || pi_theta(.|s_t))), in log space.
+// Every evaluation makes one forward() over all T states of the batch and, with
+// gradients, one backward(); all buffers are sized in prepare() and reused.
+class APoisSurrogate final : public BoundSurrogate {
+ public:
+  APoisSurrogate(ActionPolicy& policy, Divergence& divergence, const PoisSettings& settings);
+
+  // Sets the batch (must outlive the phase) and the behavioural theta; fixes lambda.
+  void prepare(const Eigen::VectorXd& theta, const Batch& batch);
+  const Bound& bound() const { return bound_; }
+  // How often the estimated natural direction fell back to g (g^T F^-1 g < 0).
+  int natural_fallbacks() const { return natural_fallbacks_; }
+
+  std::size_t dimension() const override;
+  // n = g, or the CG solution of (sum_i wtilde_i g_i g_i^T + damping I) n = g.
+  void direction(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::VectorXd& out) override;
+
+ protected:
+  bool compute(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) override;
+
+ private:
+  void log_weights_at(const Eigen::VectorXd& x);  // forward + per-episode log-weights
+  void fisher_product(const Eigen::VectorXd& v, Eigen::VectorXd& out);
+
+  ActionPolicy& policy_;
+  Divergence& divergence_;
+  PoisSettings settings_;
+  Bound bound_;
+  const Batch* batch_ = nullptr;
+  Eigen::Index action_dim_ = 0;
+  int natural_fallbacks_ = 0;
+
+  Eigen::VectorXd values_;            // f_i
+  Eigen::MatrixXd behavioural_dist_;  // 2A x T, pi_theta at each visited state
+  Eigen::VectorXd log_behavioural_;   // T: log pi_theta(a_t|s_t)
+  Eigen::MatrixXd target_dist_, divergence_gradient_, upstream_;  // 2A x T
+  Eigen::VectorXd step_divergence_;   // T
+  Eigen::VectorXd log_weights_, coefficients_, total_coefficients_, episode_divergence_, divergence_share_;  // N
+  // Natural gradient: per-episode score vectors g_i (P x N), normalised weights, CG work.
+  Eigen::MatrixXd scores_;
+  Eigen::VectorXd normalized_, cg_r_, cg_p_, cg_q_, cg_tmp_;
+};
+
+// Spec section 5 on pois::Algorithm. Options: see pois_settings.hpp.
+class APois final : public Algorithm {
+ public:
+  APois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes);
+  APois(const PoisSettings& settings, const AlgorithmComponents& components, std::size_t episodes);
+
+  Behaviour behaviour() const override { return Behaviour::action_based; }
+  const Eigen::VectorXd& parameters() const override { return theta_; }
+  void set_parameters(const Eigen::VectorXd& x) override;
+  IterationReport update(const Batch& batch) override;
+
+ private:
+  PoisSettings settings_;
+  AlgorithmComponents components_;
+  APoisSurrogate surrogate_;
+  Eigen::VectorXd theta_;
+};
+
+}  // namespace pois

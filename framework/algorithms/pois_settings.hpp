@@ -1,0 +1,47 @@
+// The [algorithm] options shared by P-POIS and A-POIS, with one schema for both.
+//
+//   delta                   confidence of the bound, in (0, 1); lambda = M sqrt((1-delta)/delta)
+//   bound                   J | max-d2 | std-d2 | max-ess | std-ess (spec section 4)
+//   estimator               is (importance sampling) | sn (self-normalised)
+//   center_returns          subtract the batch mean return before estimating
+//   max_offline_iterations  step-rule calls per offline phase at most
+//   gradient_tolerance      stop when sqrt(g^T G^-1 g) is below this
+//   improvement_tolerance   stop when a step improves the bound by less than this
+//   natural_gradient        P-POIS: exact Fisher of the hyperpolicy; A-POIS: estimated
+//                           Fisher sum_i wtilde_i g_i g_i^T + fisher_damping I, solved by CG
+//   fisher_damping          (A-POIS) ridge added to the estimated Fisher
+//   cg_iterations           (A-POIS) conjugate-gradient iterations for F^-1 g
+#pragma once
+
+#include <pois/params.hpp>
+
+#include "algorithms/bound.hpp"
+#include "estimators/importance_sampling.hpp"
+
+namespace pois {
+
+struct PoisSettings {
+  double delta = 0.4;
+  BoundKind bound = BoundKind::max_d2;
+  estimators::Estimator estimator = estimators::Estimator::self_normalized;
+  bool center_returns = false;
+  int max_offline_iterations = 100;
+  double gradient_tolerance = 1e-4;
+  double improvement_tolerance = 1e-4;
+  bool natural_gradient = true;
+  double fisher_damping = 1e-2;
+  int cg_iterations = 10;
+};
+
+// Reference defaults (spec sections 5-6).
+PoisSettings p_pois_defaults();
+PoisSettings a_pois_defaults();
+
+// The schema declaring every option with `defaults`; the Fisher-estimate options only
+// when `estimated_fisher` (A-POIS).
+ParamSchema pois_schema(const PoisSettings& defaults, bool estimated_fisher);
+
+// Reads validated values; options the schema lacks keep the defaults given.
+PoisSettings read_pois_settings(const Params& params, const PoisSettings& defaults);
+
+}  // namespace pois
