@@ -28,6 +28,12 @@ const char* node_type_name(const toml::node& n) {
   }
 }
 
+// "a real", "an integer".
+std::string a_or_an(std::string_view word) {
+  const bool vowel = !word.empty() && std::string_view("aeiou").find(word.front()) != std::string_view::npos;
+  return std::string(vowel ? "an " : "a ") + std::string(word);
+}
+
 std::string join_names(const std::vector<std::string>& names) {
   std::string s;
   for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
@@ -48,15 +54,14 @@ Params read_params(const ManifestDocument& doc, const toml::table& table, const 
     if (!spec) {
       std::vector<std::string> known;
       for (const auto& s : schema.specs()) known.push_back(s.name);
-      for (const auto& r : reserved) known.push_back(r);
       std::sort(known.begin(), known.end());
       throw InputError(where, "unknown key \"" + k + "\" in [" + path + "] (" + owner +
                                   " accepts: " + join_names(known) + ")");
     }
     ParamValue value;
     auto wrong_type = [&] {
-      return InputError(where, "\"" + kp + "\" expects a " + param_type_name(spec->type) + ", got a " +
-                                   node_type_name(node));
+      return InputError(where, "\"" + kp + "\" expects " + a_or_an(param_type_name(spec->type)) + ", got " +
+                                   a_or_an(node_type_name(node)));
     };
     switch (spec->type) {
       case ParamType::boolean:
@@ -108,8 +113,8 @@ const toml::table* child_table(const ManifestDocument& doc, const std::string& n
   const toml::node* n = doc.root().get(name);
   if (!n) return nullptr;
   if (!n->is_table())
-    throw InputError(doc.location(*n, name), "\"" + name + "\" must be a table ([" + name + "]), got a " +
-                                                 node_type_name(*n));
+    throw InputError(doc.location(*n, name), "\"" + name + "\" must be a table ([" + name + "]), got " +
+                                                 a_or_an(node_type_name(*n)));
   return n->as_table();
 }
 
@@ -122,7 +127,7 @@ std::string string_key(const ManifestDocument& doc, const toml::table& t, const 
   }
   if (!n->is_string())
     throw InputError(doc.location(*n, path + "." + key),
-                     "\"" + path + "." + key + "\" expects a string, got a " + node_type_name(*n));
+                     "\"" + path + "." + key + "\" expects a string, got " + a_or_an(node_type_name(*n)));
   std::string v = n->as_string()->get();
   if (v.empty()) throw InputError(doc.location(*n, path + "." + key), "\"" + path + "." + key + "\" is empty");
   return v;
@@ -131,7 +136,7 @@ std::string string_key(const ManifestDocument& doc, const toml::table& t, const 
 std::string kinds_text(const std::vector<Kind>& kinds) {
   std::string s;
   for (std::size_t i = 0; i < kinds.size(); ++i)
-    s += std::string(i ? (i + 1 == kinds.size() ? " or " : ", ") : "") + "a " + std::string(kind_name(kinds[i]));
+    s += std::string(i ? (i + 1 == kinds.size() ? " or " : ", ") : "") + a_or_an(kind_name(kinds[i]));
   return s;
 }
 
@@ -309,10 +314,8 @@ std::string toml_string(const std::string& s) {
 std::string toml_real(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream os;
-  os << std::setprecision(17) << v;
-  std::string s = os.str();
-  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  std::string s = format_real(v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
 }
 

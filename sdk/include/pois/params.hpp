@@ -2,6 +2,7 @@
 // component receives. Only std types cross the plugin boundary.
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -30,6 +31,15 @@ inline const char* param_type_name(ParamType t) {
   return "?";
 }
 
+// Shortest text that reads back as the same double ("0.4", not "0.40000000000000002").
+inline std::string format_real(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
 using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
 
 inline ParamType param_value_type(const ParamValue& v) { return static_cast<ParamType>(v.index()); }
@@ -40,12 +50,12 @@ inline std::string format_param_value(const ParamValue& v) {
   switch (param_value_type(v)) {
     case ParamType::boolean: os << (std::get<bool>(v) ? "true" : "false"); break;
     case ParamType::integer: os << std::get<std::int64_t>(v); break;
-    case ParamType::real: os << std::get<double>(v); break;
+    case ParamType::real: os << format_real(std::get<double>(v)); break;
     case ParamType::string: os << '"' << std::get<std::string>(v) << '"'; break;
     case ParamType::real_list: {
       os << '[';
       const auto& l = std::get<std::vector<double>>(v);
-      for (std::size_t i = 0; i < l.size(); ++i) os << (i ? ", " : "") << l[i];
+      for (std::size_t i = 0; i < l.size(); ++i) os << (i ? ", " : "") << format_real(l[i]);
       os << ']';
       break;
     }
@@ -75,10 +85,7 @@ struct ParamSpec {
       bool lo_ok = !min || (min_exclusive ? x > *min : x >= *min);
       bool hi_ok = !max || (max_exclusive ? x < *max : x <= *max);
       if (lo_ok && hi_ok) return {};
-      std::ostringstream os;
-      os.precision(17);
-      os << "must be " << range_text() << ", got " << x;
-      return os.str();
+      return "must be " + range_text() + ", got " + format_real(x);
     };
     switch (type) {
       case ParamType::integer: return bounded(static_cast<double>(std::get<std::int64_t>(v)));
@@ -108,13 +115,13 @@ struct ParamSpec {
   // "in [0, 1]", "> 0", "any"; used by messages, `pois plugins --verbose` and docs.
   std::string range_text() const {
     std::ostringstream os;
-    os.precision(17);
     if (min && max)
-      os << "in " << (min_exclusive ? '(' : '[') << *min << ", " << *max << (max_exclusive ? ')' : ']');
+      os << "in " << (min_exclusive ? '(' : '[') << format_real(*min) << ", " << format_real(*max)
+         << (max_exclusive ? ')' : ']');
     else if (min)
-      os << (min_exclusive ? "> " : ">= ") << *min;
+      os << (min_exclusive ? "> " : ">= ") << format_real(*min);
     else if (max)
-      os << (max_exclusive ? "< " : "<= ") << *max;
+      os << (max_exclusive ? "< " : "<= ") << format_real(*max);
     else if (!choices.empty())
       os << "one of " << choices_text();
     else
