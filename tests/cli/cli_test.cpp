@@ -1,0 +1,203 @@
+// The `pois` executable as a user meets it: exit codes, messages, run directories.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string pois = POIS_EXECUTABLE;
+const std::string plugin_dir = POIS_TEST_PLUGIN_DIR;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pois-cli-test-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::vector<std::string>& args) {
+    std::string cmd = quote(pois);
+    for (const auto& a : args) cmd += " " + quote(a);
+    cmd += " >" + quote((dir_ / "stdout").string()) + " 2>" + quote((dir_ / "stderr").string());
+    int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir_ / "stdout");
+    r.err = slurp(dir_ / "stderr");
+    return r;
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  std::string walk_manifest(const std::string& env = "walk") {
+    return "[run]\nseed = 2\niterations = 4\nepisodes = 20\nhorizon = 30\nthreads = 2\n\n"
+           "[plugins]\npaths = [\"" + plugin_dir + "\"]\n\n"
+           "[algorithm]\nname = \"p-pois\"\ndelta = 0.4\n\n"
+           "[environment]\nplugin = \"testkit\"\ncomponent = \"" + env + "\"\n\n"
+           "[policy]\nplugin = \"gaussian\"\ncomponent = \"linear-controller\"\n";
+  }
+
+  fs::path dir_;
+};
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+TEST_F(Cli, VersionAndHelpExitZero) {
+  auto v = run({"--version"});
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("pois 0.1.0"), std::string::npos) << v.out;
+  auto h = run({"--help"});
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("run"), std::string::npos);
+  EXPECT_NE(h.out.find("validate"), std::string::npos);
+  EXPECT_NE(h.out.find("plugins"), std::string::npos);
+}
+
+TEST_F(Cli, BadFlagsAreBadInput) {
+  auto none = run({});
+  EXPECT_EQ(none.code, 2) << none.err;
+  auto bogus = run({"run", "--bogus"});
+  EXPECT_EQ(bogus.code, 2);
+  EXPECT_NE(bogus.err.find("--bogus"), std::string::npos) << bogus.err;
+  auto missing = run({"validate"});
+  EXPECT_EQ(missing.code, 2);
+}
+
+TEST_F(Cli, ValidateReportsFileLineAndColumn) {
+  auto ok = write("ok.toml", walk_manifest());
+  auto good = run({"validate", ok.string()});
+  EXPECT_EQ(good.code, 0) << good.err;
+  EXPECT_NE(good.out.find("valid"), std::string::npos);
+
+  auto bad = write("bad.toml", walk_manifest() + "bias = \"yes\"\n");
+  auto r = run({"validate", bad.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind(bad.string() + ":22:8: \"policy.bias\" expects a boolean, got a string", 0), 0u) << r.err;
+
+  auto absent = run({"validate", (dir_ / "absent.toml").string()});
+  EXPECT_EQ(absent.code, 2);
+  EXPECT_NE(absent.err.find("cannot read manifest file"), std::string::npos) << absent.err;
+}
+
+TEST_F(Cli, SetOverridesAreTypedAndNamed) {
+  auto ok = write("ok.toml", walk_manifest());
+  auto r = run({"validate", ok.string(), "--set", "run.seed=abc"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("--set run.seed=abc: \"run.seed\" expects an integer, got a string", 0), 0u) << r.err;
+  auto range = run({"validate", ok.string(), "--set", "run.episodes=0"});
+  EXPECT_EQ(range.code, 2);
+  EXPECT_NE(range.err.find("--set run.episodes=0"), std::string::npos) << range.err;
+}
+
+TEST_F(Cli, RunWritesProgressManifestAndSummary) {
+  auto m = write("walk.toml", walk_manifest());
+  const fs::path out = dir_ / "run";
+  auto r = run({"run", m.string(), "--out", out.string(), "--set", "run.iterations=3", "--set", "run.seed=5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("iter 3/3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("complete: 3 iterations, 60 episodes"), std::string::npos) << r.out;
+
+  auto rows = lines(slurp(out / "progress.csv"));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].rfind("iteration,episodes,timesteps,return_mean,return_std,return_min,return_max,wall_s", 0), 0u)
+      << rows[0];
+  EXPECT_EQ(rows[1].rfind("1,20,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[3].rfind("3,60,", 0), 0u) << rows[3];
+
+  const std::string copy = slurp(out / "manifest.toml");
+  EXPECT_NE(copy.find("seed = 5\n"), std::string::npos) << copy;
+  EXPECT_NE(copy.find("iterations = 3\n"), std::string::npos) << copy;
+  EXPECT_NE(copy.find("component = \"parabolic\""), std::string::npos) << copy;  // the default, written out
+  EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"complete\""), std::string::npos);
+
+  // The resolved copy is itself a manifest that reproduces the run.
+  const fs::path again = dir_ / "again";
+  auto r2 = run({"run", (out / "manifest.toml").string(), "--out", again.string()});
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  auto rows2 = lines(slurp(again / "progress.csv"));
+  ASSERT_EQ(rows2.size(), rows.size());
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    // Everything up to wall_s is reproducible.
+    auto cut = [](const std::string& s) {
+      std::size_t pos = 0;
+      for (int c = 0; c < 7; ++c) pos = s.find(',', pos) + 1;
+      return s.substr(0, pos);
+    };
+    EXPECT_EQ(cut(rows2[i]), cut(rows[i]));
+  }
+}
+
+TEST_F(Cli, RefusesToOverwriteARunUnlessForced) {
+  auto m = write("walk.toml", walk_manifest());
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(run({"run", m.string(), "--out", out.string(), "--quiet"}).code, 0);
+  auto again = run({"run", m.string(), "--out", out.string()});
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("already holds a run"), std::string::npos) << again.err;
+  EXPECT_EQ(run({"run", m.string(), "--out", out.string(), "--force", "--quiet"}).code, 0);
+}
+
+TEST_F(Cli, AFailingComponentIsReportedWithItsNameAndExitsOne) {
+  auto m = write("throw.toml", walk_manifest("throwing-task") + "\n");
+  const fs::path out = dir_ / "run";
+  auto r = run({"run", m.string(), "--out", out.string(), "--set", "environment.after=3"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("testkit/throwing-task: boom in step"), std::string::npos) << r.err;
+  EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"failed\""), std::string::npos);
+}
+
+TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {
+  auto plain = run({"plugins", "--path", plugin_dir});
+  EXPECT_EQ(plain.code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("walk"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("linear-controller"), std::string::npos) << plain.out;
+
+  auto verbose = run({"plugins", "--verbose", "--path", plugin_dir});
+  // The foreign and other-ABI test libraries are reported, and make the exit code 2.
+  EXPECT_EQ(verbose.code, 2);
+  EXPECT_NE(verbose.err.find("ABI mismatch"), std::string::npos) << verbose.err;
+  EXPECT_NE(verbose.err.find("not a pois plugin"), std::string::npos) << verbose.err;
+  EXPECT_NE(verbose.out.find("start"), std::string::npos) << verbose.out;
+  EXPECT_NE(verbose.out.find("in [-5, 5]"), std::string::npos) << verbose.out;
+  EXPECT_NE(verbose.out.find("p-pois"), std::string::npos) << verbose.out;
+  EXPECT_NE(verbose.out.find("max_offline_iterations"), std::string::npos) << verbose.out;
+
+  auto bad = run({"plugins", "--path", (dir_ / "nowhere").string()});
+  EXPECT_EQ(bad.code, 2);
+}
