@@ -28,9 +28,10 @@ Eigen::MatrixXd lqg_riccati(const LqgModel& m, double gamma) {
         m.Q + gamma * m.A.transpose() * P * m.A - gamma * gamma * BtPA.transpose() * S.ldlt().solve(BtPA);
     next = 0.5 * (next + next.transpose());
     if (!next.allFinite()) break;
-    const double change = (next - P).norm();
+    // Max-abs norms: a diverging P must not make both sides of the test infinite.
+    const double change = (next - P).lpNorm<Eigen::Infinity>();
     P.swap(next);
-    if (change <= 1e-14 * (1.0 + P.norm())) return P;
+    if (change <= 1e-14 * (1.0 + P.lpNorm<Eigen::Infinity>())) return P;
   }
   throw std::runtime_error("lqg_riccati: the Riccati iteration did not converge (is (A, B) stabilisable?)");
 }
