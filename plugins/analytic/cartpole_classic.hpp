@@ -4,7 +4,8 @@
 //   action a in [-1, 1]; force = force_limit * clip(a, -1, 1)
 //   observation (x, x_dot, theta, theta_dot), theta = 0 upright
 //   reward 1 for every step, the terminating step included (as gym), so H = 500 caps at 500
-//   terminal when |x| > x_limit or |theta| > theta_limit_deg (post-step state)
+//   terminal when |x| > x_limit or |theta| > theta_limit_deg (post-step state), or on a NaN
+//   state or action
 //   initial state: each component uniform in [-init_range, init_range]
 #pragma once
 
@@ -46,7 +47,11 @@ class CartPoleClassic {
     observation[1] = state_[1];
     observation[2] = state_[2];
     observation[3] = state_[3];
-    const bool terminal = (std::abs(state_[0]) > x_limit_) | (std::abs(state_[2]) > theta_limit_);
+    // Written as "not inside" so a NaN state ends the episode; a NaN action (which makes
+    // the velocities NaN first) ends it at once rather than collecting reward 1 to the
+    // horizon. Non-short-circuit operators keep it branch-free.
+    const bool terminal =
+        !((std::abs(state_[0]) <= x_limit_) & (std::abs(state_[2]) <= theta_limit_)) | std::isnan(force);
     return {1.0, terminal};
   }
 

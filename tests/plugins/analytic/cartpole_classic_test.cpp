@@ -74,6 +74,15 @@ TEST(CartPoleClassic, TerminatesOnPositionAndAngleAndPaysTheTerminatingStep) {
   }
 }
 
+TEST(CartPoleClassic, NanActionEndsTheEpisode) {
+  auto task = make();
+  task.set_state({0.0, 0.0, 0.0, 0.0});
+  double obs[4];
+  Rng rng(1);
+  const double nan = std::nan("");
+  EXPECT_TRUE(task.step(&nan, rng, obs).terminal);
+}
+
 // Without control the pole falls within the horizon; a linear controller (the kind the
 // framework learns) balances it for all 500 steps, capping the return at 500.
 TEST(CartPoleClassic, UncontrolledFallsAndLinearControllerReachesTheCap) {
