@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -57,6 +58,9 @@ double lqg_expected_return(const LqgModel& m, const Eigen::MatrixXd& K, const Ei
   double total = 0.0, discount = 1.0;
   for (int t = 0; t < horizon; ++t) {
     const double cost = (m.Q * M).trace() + (m.R * K * M * K.transpose()).trace() + action_noise_cost;
+    // Costs are traces of PSD products, so a non-finite one is overflow of a diverging
+    // closed loop: the return is -inf, never NaN.
+    if (!std::isfinite(cost)) return -std::numeric_limits<double>::infinity();
     total -= discount * cost;
     discount *= gamma;
     M = F * M * F.transpose() + injected;

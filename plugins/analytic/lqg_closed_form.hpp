@@ -42,7 +42,8 @@ Eigen::MatrixXd lqg_riccati(const LqgModel& model, double gamma);
 Eigen::MatrixXd lqg_optimal_gain(const LqgModel& model, double gamma);
 
 // E[sum_{t<horizon} gamma^t r_t] of a = K s + N(0, Sigma) (Sigma = 0: deterministic).
-// gamma in [0, 1]; K is m x n, Sigma m x m.
+// gamma in [0, 1]; K is m x n, Sigma m x m. A closed loop that diverges until the second
+// moment overflows gives -infinity (never NaN).
 double lqg_expected_return(const LqgModel& model, const Eigen::MatrixXd& K, const Eigen::MatrixXd& Sigma,
                            int horizon, double gamma);
 

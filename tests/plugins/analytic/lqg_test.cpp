@@ -78,6 +78,14 @@ TEST(Lqg, OneStepReturnIsTheExpectedFirstCost) {
   EXPECT_EQ(lqg_expected_return(m, K, Sigma, 0, 0.9), 0.0);
 }
 
+TEST(Lqg, DivergingClosedLoopGivesMinusInfinityNotNan) {
+  Lqg task(lqg_params(2, {1.0}, {1.0}, {1.0}, {1.0}, 0.0, "uniform", 1.0));
+  const Eigen::MatrixXd K = Eigen::MatrixXd::Identity(2, 2);  // s' = 2 s
+  const double j = lqg_expected_return(task.model(), K, Eigen::MatrixXd::Zero(2, 2), 2000, 1.0);
+  EXPECT_TRUE(std::isinf(j) && j < 0) << j;
+  EXPECT_TRUE(std::isfinite(lqg_expected_return(task.model(), K, Eigen::MatrixXd::Zero(2, 2), 20, 1.0)));
+}
+
 struct MonteCarlo {
   double mean, standard_error;
 };
