@@ -16,7 +16,8 @@ option(POIS_BUILD_TESTS "Build the test suite" ON)
 option(POIS_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 include(GNUInstallDirs)
-set(POIS_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/pois")
+# Fixed (not CMAKE_INSTALL_LIBDIR) so the app finds plugins at <prefix>/lib/pois on every layout.
+set(POIS_PLUGIN_INSTALL_DIR "lib/pois")
 set(POIS_PLUGIN_BUILD_DIR "${PROJECT_BINARY_DIR}/lib/pois")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

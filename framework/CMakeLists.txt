@@ -6,6 +6,7 @@ target_link_libraries(pois_framework
   PRIVATE pois_warnings)
 target_compile_definitions(pois_framework PRIVATE
   POIS_BUILD_PLUGIN_DIR="${POIS_PLUGIN_BUILD_DIR}"
+  POIS_BUILD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   POIS_PLUGIN_INSTALL_SUBDIR="${POIS_PLUGIN_INSTALL_DIR}")
 
 # One folder per module; each adds its sources with target_sources(pois_framework ...).

@@ -7,6 +7,9 @@
 #ifndef POIS_BUILD_PLUGIN_DIR
 #define POIS_BUILD_PLUGIN_DIR ""
 #endif
+#ifndef POIS_BUILD_BIN_DIR
+#define POIS_BUILD_BIN_DIR ""
+#endif
 #ifndef POIS_PLUGIN_INSTALL_SUBDIR
 #define POIS_PLUGIN_INSTALL_SUBDIR "lib/pois"
 #endif
@@ -57,9 +60,14 @@ std::vector<fs::path> Registry::standard_directories() {
       start = end + 1;
     }
   }
-  fs::path exe_dir = executable_directory();
+  const fs::path exe_dir = executable_directory();
   if (!exe_dir.empty()) add_unique(dirs, exe_dir.parent_path() / POIS_PLUGIN_INSTALL_SUBDIR);
-  add_unique(dirs, POIS_BUILD_PLUGIN_DIR);
+  // The build tree only for programs of the build tree (an installed pois never looks
+  // there, even while the build tree still exists).
+  std::error_code ec;
+  const fs::path build_bin = fs::weakly_canonical(POIS_BUILD_BIN_DIR, ec);
+  const bool in_build_tree = !exe_dir.empty() && (exe_dir == build_bin);
+  if (in_build_tree) add_unique(dirs, POIS_BUILD_PLUGIN_DIR);
   return dirs;
 }
 

@@ -28,7 +28,15 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+// Appended piecewise: GCC 12's -Wrestrict misfires on "'" + s + "'" at -O2.
+std::string quote(const std::string& s) {
+  std::string q;
+  q.reserve(s.size() + 2);
+  q.push_back('\'');
+  q.append(s);
+  q.push_back('\'');
+  return q;
+}
 
 class Cli : public ::testing::Test {
  protected:
@@ -42,8 +50,9 @@ class Cli : public ::testing::Test {
 
   Result run(const std::vector<std::string>& args) {
     std::string cmd = quote(pois);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " >" + quote((dir_ / "stdout").string()) + " 2>" + quote((dir_ / "stderr").string());
+    for (const auto& a : args) cmd.append(" ").append(quote(a));
+    cmd.append(" >").append(quote((dir_ / "stdout").string()));
+    cmd.append(" 2>").append(quote((dir_ / "stderr").string()));
     int status = std::system(cmd.c_str());
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
