@@ -1,0 +1,1 @@
+pois_add_test(NAME nlopt_optimizer_test SOURCES nlopt_optimizer_test.cpp LINK pois_nlopt_components)
