@@ -139,7 +139,8 @@ class Phase {
       const Derivatives level =
           grad ? (mode_ == Mode::trust_region ? Derivatives::all : Derivatives::value) : Derivatives::none;
       ++objective_calls_;
-      if (!evaluate(x, level)) return stop_non_finite(n, grad);
+      if (!evaluate(x, level)) return reject_non_finite(n, grad, -std::numeric_limits<double>::infinity());
+      consecutive_rejections_ = 0;
       const bool trust = mode_ == Mode::trust_region;
       if (grad) {
         const Eigen::VectorXd& g = trust ? point_.estimate_gradient : point_.gradient;
@@ -157,10 +158,8 @@ class Phase {
       return 0.0;
     }
     try {
-      if (!evaluate(x, grad ? Derivatives::all : Derivatives::none)) {
-        stop_non_finite(n, grad);
-        return 0.0;
-      }
+      if (!evaluate(x, grad ? Derivatives::all : Derivatives::none))
+        return reject_non_finite(n, grad, std::numeric_limits<double>::infinity());
       if (grad) std::memcpy(grad, point_.divergence_gradient.data(), n * sizeof(double));
       return point_.divergence - (d_max_ - margin_);
     } catch (...) {
@@ -177,6 +176,8 @@ class Phase {
   int objective_calls() const { return objective_calls_; }
   const std::exception_ptr& error() const { return error_; }
   bool non_finite() const { return non_finite_; }
+  int rejections() const { return rejections_; }
+  static constexpr int max_consecutive_rejections = 20;
   const SurrogatePoint& point() const { return point_; }
 
  private:
@@ -206,10 +207,18 @@ class Phase {
     if (grad) std::fill(grad, grad + n, 0.0);
     return mode_ == Mode::trust_region ? best_estimate_ : best_value_;
   }
-  double stop_non_finite(unsigned n, double* grad) {
-    non_finite_ = true;
-    halt();
-    return fallback_objective(n, grad);
+  // A non-finite point (d2 overflow: a target much wider than the behaviour) is infinitely
+  // bad, not an error: NLopt gets -inf (objective) or +inf (constraint) and backs off; its
+  // value never enters the record. Many in a row mean NLopt cannot recover: stop.
+  double reject_non_finite(unsigned n, double* grad, double value) {
+    ++rejections_;
+    if (grad) std::fill(grad, grad + n, 0.0);
+    if (++consecutive_rejections_ >= max_consecutive_rejections) {
+      non_finite_ = true;
+      halt();
+      return fallback_objective(n, grad);
+    }
+    return value;
   }
   double stop_exception(unsigned n, double* grad) {
     if (!error_) error_ = std::current_exception();
@@ -237,7 +246,7 @@ class Phase {
   double best_estimate_ = -std::numeric_limits<double>::infinity();
   double best_divergence_ = 1.0;
 
-  int evaluations_ = 0, objective_calls_ = 0;
+  int evaluations_ = 0, objective_calls_ = 0, rejections_ = 0, consecutive_rejections_ = 0;
   bool stopping_ = false, non_finite_ = false;
   std::exception_ptr error_;
 };
@@ -296,6 +305,8 @@ ParamSchema NloptOptimizer::schema() {
   s.real("initial_step", 0.1, "derivative-free methods: initial step per coordinate (0: NLopt's choice)")
       .at_least(0.0);
   s.real("max_time", 0.0, "NLopt maxtime in seconds per phase (0: off)").at_least(0.0);
+  s.boolean("warm_start", true,
+            "trust-region: start NLopt from the natural-gradient step to d2 ~ 1 + (d_max - 1)/2, not x0");
   return s;
 }
 
@@ -309,7 +320,8 @@ NloptOptimizer::NloptOptimizer(const Params& params, const Context& /*context*/)
       ftol_abs_(params.real("ftol_abs")),
       constraint_tolerance_(params.real("constraint_tolerance")),
       initial_step_(params.real("initial_step")),
-      max_time_(params.real("max_time")) {
+      max_time_(params.real("max_time")),
+      warm_start_(params.boolean("warm_start")) {
   if (params.string("mode") != "bound" && params.string("mode") != "trust-region")
     throw std::invalid_argument("parameter 'mode': must be \"bound\" or \"trust-region\", got \"" +
                                 params.string("mode") + "\"");
@@ -335,8 +347,9 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
 
   Phase phase(f, mode_, d_max_, n);
   // x0 first: it is the fallback, and its gradient decides whether to start at all.
+  const bool warm = trust && warm_start_;
   const Derivatives start_level =
-      gradient ? (trust ? Derivatives::all : Derivatives::value) : Derivatives::none;
+      (gradient || warm) ? (trust ? Derivatives::all : Derivatives::value) : Derivatives::none;
   bool start_ok = false;
   try {
     start_ok = phase.evaluate(x0.data(), start_level);
@@ -377,6 +390,35 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
     }
   }
 
+  // Trust region: at x0 the divergence is stationary (d2 = 1, gradient 0), so a method that
+  // linearises the constraint there (SLSQP) steps far outside and crawls back. Start NLopt
+  // instead from the natural-gradient step of the estimate sized by the second-order link
+  // d2 ~ 1 + dx^T F dx to half the radius, halved until feasible.
+  Eigen::VectorXd start = x0;
+  if (warm && n > 0) {
+    try {
+      const Eigen::VectorXd g = phase.point().estimate_gradient;
+      Eigen::VectorXd direction(static_cast<Eigen::Index>(n));
+      f.direction(x0, g, direction);
+      const double slope = g.dot(direction);
+      if (std::isfinite(slope) && slope > 0.0) {
+        double t = std::sqrt(0.5 * (d_max_ - 1.0) / slope);
+        Eigen::VectorXd trial(static_cast<Eigen::Index>(n));
+        for (int k = 0; k < 20; ++k, t *= 0.5) {
+          trial = x0 + t * direction;
+          if (phase.evaluate(trial.data(), Derivatives::none) &&
+              phase.point().divergence <= d_max_ - 1e-9 * d_max_) {
+            start = trial;
+            break;
+          }
+        }
+      }
+    } catch (...) {
+      result.warnings.push_back("nlopt: surrogate threw while warm-starting; starting at x0: " +
+                                exception_text(std::current_exception()));
+    }
+  }
+
   std::string failure;  // why NLopt stopped early, if it did
   try {
     nlopt::opt opt(lookup(method_).algorithm, static_cast<unsigned>(n));
@@ -392,7 +434,7 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
     opt.set_ftol_abs(ftol_abs_);
     if (max_time_ > 0.0) opt.set_maxtime(max_time_);
     if (!gradient && initial_step_ > 0.0) opt.set_initial_step(initial_step_);
-    std::vector<double> x(x0.data(), x0.data() + n);
+    std::vector<double> x(start.data(), start.data() + n);
     double fx = 0.0;
     result.status = result_text(opt.optimize(x, fx));
   } catch (const nlopt::roundoff_limited&) {
@@ -420,6 +462,13 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
                               "; keeping the best " + (trust ? "feasible " : "") + "point seen");
   }
 
+  if (phase.rejections() > 0)
+    result.warnings.push_back("nlopt " + std::string(lookup(method_).name) + ": " +
+                              std::to_string(phase.rejections()) +
+                              " non-finite surrogate evaluations rejected (divergence overflow or NaN)");
+  if (trust && failure.empty() && phase.best_x() == x0)
+    result.warnings.push_back("nlopt " + std::string(lookup(method_).name) +
+                              ": no feasible point improved the estimate; staying at x0");
   result.x = phase.best_x();
   result.value = phase.best_value();
   result.iterations = phase.objective_calls();

@@ -23,6 +23,12 @@
 //                    heuristic). Ignored by gradient-based methods.
 //   max_time         NLopt maxtime in seconds (0: off, the default; runs are then
 //                    reproducible).
+//   warm_start       trust-region mode (default true): NLopt starts from the natural-gradient
+//                    step of the estimate, t n with n = G^-1 dJ (Surrogate::direction) and t
+//                    sized so that 1 + t^2 dJ^T n = 1 + (d_max - 1)/2, halved until feasible.
+//                    At x0 the divergence is stationary, and SLSQP, which linearises the
+//                    constraint there, otherwise jumps far outside and stalls. x0 remains the
+//                    fallback.
 //
 // PhaseLimits: max_iterations, improvement_tolerance and gradient_tolerance are the host's
 // settings for step rules; NLopt's own criteria above replace them, except that a phase
@@ -68,6 +74,7 @@ class NloptOptimizer final : public Optimizer {
   double constraint_tolerance_;
   double initial_step_;
   double max_time_;
+  bool warm_start_;
 };
 
 // Whether the algorithm uses gradients / takes nonlinear inequality constraints.

@@ -108,9 +108,15 @@ class Bound {
     double bound, estimate, d2;
   };
 
-  // Bound at x; when grad is non-null, also dL/dx. A non-finite bound means d2 overflowed
-  // (the target more than sqrt(2) times wider than the behaviour in some coordinate).
-  Value evaluate(const Rho& x, Rho* grad) {
+  // dJ/dx and dd2/dx, for tools that treat the divergence as a constraint.
+  struct Parts {
+    Rho estimate_gradient, divergence_gradient;
+  };
+
+  // Bound at x; when grad is non-null, also dL/dx (and the parts' gradients when `parts` is
+  // non-null). A non-finite bound means d2 overflowed (the target more than sqrt(2) times
+  // wider than the behaviour in some coordinate).
+  Value evaluate(const Rho& x, Rho* grad, Parts* parts = nullptr) {
     const std::size_t n = returns_.size();
     std::array<double, weights> inv_sd{};
     for (int j = 0; j < weights; ++j) inv_sd[j] = std::exp(-x[weights + j]);
@@ -162,11 +168,18 @@ class Bound {
         g[weights + j] += c * (d * d * inv_var - 1.0);
       }
     }
+    if (parts) parts->estimate_gradient = g;
     // d sqrt(d2/N)/dx = 1/2 sqrt(d2/N) dD2/dx.
     const double scale = lambda_ * 0.5 * root;
     for (int j = 0; j < weights; ++j) {
-      g[j] -= scale * 2.0 * dmu[j] / v[j];
-      g[weights + j] -= scale * (2.0 * sp2[j] * dmu[j] * dmu[j] / (v[j] * v[j]) + sp2[j] / v[j] - 1.0);
+      const double dmean = 2.0 * dmu[j] / v[j];
+      const double dlog_sd = 2.0 * sp2[j] * dmu[j] * dmu[j] / (v[j] * v[j]) + sp2[j] / v[j] - 1.0;
+      g[j] -= scale * dmean;
+      g[weights + j] -= scale * dlog_sd;
+      if (parts) {
+        parts->divergence_gradient[j] = d2 * dmean;
+        parts->divergence_gradient[weights + j] = d2 * dlog_sd;
+      }
     }
     return out;
   }

@@ -78,6 +78,26 @@ TEST(HandwrittenBound, GradientMatchesCentralFiniteDifferences) {
   }
 }
 
+TEST(HandwrittenBound, PartsGradientsMatchCentralFiniteDifferences) {
+  const hw::Rho rho = some_rho();
+  hw::Bound f = synthetic_bound(rho);
+  hw::Rho x = rho;
+  for (int k = 0; k < hw::dimension; ++k) x[k] += 0.04 * ((k * 3) % 5 - 2);
+  hw::Rho g;
+  hw::Bound::Parts parts;
+  f.evaluate(x, &g, &parts);
+  const double h = 1e-5;
+  for (int k = 0; k < hw::dimension; ++k) {
+    hw::Rho xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    const auto p = f.evaluate(xp, nullptr), m = f.evaluate(xm, nullptr);
+    const double fd_j = (p.estimate - m.estimate) / (2.0 * h), fd_d2 = (p.d2 - m.d2) / (2.0 * h);
+    EXPECT_LT(std::abs(parts.estimate_gradient[k] - fd_j), 1e-5 * std::max(1.0, std::abs(fd_j))) << k;
+    EXPECT_LT(std::abs(parts.divergence_gradient[k] - fd_d2), 1e-5 * std::max(1.0, std::abs(fd_d2))) << k;
+  }
+}
+
 TEST(HandwrittenCartPole, FollowsTheClassicDynamics) {
   hw::CartPole env;  // upright at rest: a push accelerates the cart and tips the pole back
   EXPECT_FALSE(env.step(1.0));

@@ -293,7 +293,9 @@ TEST(NloptOptimizer, RoundoffLimitedIsReportedWithTheBestPoint) {
 TEST(NloptOptimizer, SlsqpEndingOnTheTrustRegionBoundaryIsFeasible) {
   // SLSQP converges to the boundary with d2 - d_max ~ +1e-13; without the margin the
   // solution would be discarded as infeasible and the phase would stay at x0.
-  NloptOptimizer opt(params_for("slsqp", "trust-region"), pois::Context{});
+  pois::Params p = params_for("slsqp", "trust-region");
+  p.set("warm_start", false);
+  NloptOptimizer opt(p, pois::Context{});
   LinearEstimateQuadraticDivergence f;
   const pois::PhaseResult r = opt.optimize(f, Eigen::VectorXd::Zero(3), pois::PhaseLimits{});
   EXPECT_LE(f.divergence(r.x), 1.1);
