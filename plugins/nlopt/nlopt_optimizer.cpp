@@ -95,6 +95,7 @@ class Phase {
   // NLopt sees the region shrunk by `margin`, so its boundary iterates, which violate
   // the constraint by roundoff (SLSQP ends at d2 - d_max ~ 1e-13), stay truly feasible.
   void set_margin(double margin) { margin_ = margin; }
+  void set_finite_rejections(bool finite) { finite_rejections_ = finite; }
 
   // Evaluates x at `level` (or reuses the cached point); returns false when the
   // surrogate reports a non-finite quantity. Throws what the surrogate throws.
@@ -131,6 +132,8 @@ class Phase {
     best_value_ = p.value;
     best_estimate_ = p.estimate;
     best_divergence_ = p.divergence;
+    worst_objective_ = mode_ == Mode::trust_region ? p.estimate : p.value;
+    worst_constraint_ = p.divergence - d_max_;
   }
 
   double objective(unsigned n, const double* x, double* grad) {
@@ -139,9 +142,13 @@ class Phase {
       const Derivatives level =
           grad ? (mode_ == Mode::trust_region ? Derivatives::all : Derivatives::value) : Derivatives::none;
       ++objective_calls_;
-      if (!evaluate(x, level)) return reject_non_finite(n, grad, -std::numeric_limits<double>::infinity());
-      consecutive_rejections_ = 0;
       const bool trust = mode_ == Mode::trust_region;
+      if (!evaluate(x, level))
+        return reject_non_finite(n, grad,
+                                 finite_rejections_ ? worst_objective_ - (1.0 + std::abs(worst_objective_))
+                                                    : -std::numeric_limits<double>::infinity());
+      consecutive_rejections_ = 0;
+      worst_objective_ = std::min(worst_objective_, trust ? point_.estimate : point_.value);
       if (grad) {
         const Eigen::VectorXd& g = trust ? point_.estimate_gradient : point_.gradient;
         std::memcpy(grad, g.data(), n * sizeof(double));
@@ -159,7 +166,10 @@ class Phase {
     }
     try {
       if (!evaluate(x, grad ? Derivatives::all : Derivatives::none))
-        return reject_non_finite(n, grad, std::numeric_limits<double>::infinity());
+        return reject_non_finite(n, grad,
+                                 finite_rejections_ ? worst_constraint_ + 1.0 + std::abs(worst_constraint_)
+                                                    : std::numeric_limits<double>::infinity());
+      worst_constraint_ = std::max(worst_constraint_, point_.divergence - d_max_);
       if (grad) std::memcpy(grad, point_.divergence_gradient.data(), n * sizeof(double));
       return point_.divergence - (d_max_ - margin_);
     } catch (...) {
@@ -208,8 +218,10 @@ class Phase {
     return mode_ == Mode::trust_region ? best_estimate_ : best_value_;
   }
   // A non-finite point (d2 overflow: a target much wider than the behaviour) is infinitely
-  // bad, not an error: NLopt gets -inf (objective) or +inf (constraint) and backs off; its
-  // value never enters the record. Many in a row mean NLopt cannot recover: stop.
+  // bad, not an error: gradient-based methods get -inf (objective) or +inf (constraint) and
+  // back off; derivative-free ones get a finite value worse than any seen, because COBYLA
+  // 2.7.1 loops forever on infinities. The point never enters the record. Many in a row
+  // mean NLopt cannot recover: stop.
   double reject_non_finite(unsigned n, double* grad, double value) {
     ++rejections_;
     if (grad) std::fill(grad, grad + n, 0.0);
@@ -234,6 +246,8 @@ class Phase {
   Mode mode_;
   double d_max_;
   double margin_ = 0.0;
+  bool finite_rejections_ = false;
+  double worst_objective_ = 0.0, worst_constraint_ = 0.0;  // over accepted points
   nlopt::opt* opt_ = nullptr;
 
   Eigen::VectorXd x_, cached_x_;
@@ -368,6 +382,7 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
     return result;
   }
   phase.set_start(x0, phase.point());
+  phase.set_finite_rejections(!gradient);
   result.value = phase.best_value();
 
   if (gradient && !trust && n > 0) {

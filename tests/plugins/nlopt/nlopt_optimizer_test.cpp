@@ -302,6 +302,33 @@ TEST(NloptOptimizer, SlsqpEndingOnTheTrustRegionBoundaryIsFeasible) {
   EXPECT_GT(f.estimate(r.x), 0.99 * f.estimate(f.solution(1.1))) << r.status;
 }
 
+// Non-finite outside x[0] <= 0.5 (like d2 overflowing beyond sqrt(2) sigma): every method
+// must terminate (COBYLA 2.7.1 loops forever when handed infinities) and stay inside.
+class NonFiniteRegion : public ConcaveQuadratic {
+ public:
+  bool evaluate(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) override {
+    if (x[0] > 0.5) {
+      out.value = -std::numeric_limits<double>::infinity();
+      out.divergence = std::numeric_limits<double>::infinity();
+      return false;
+    }
+    return ConcaveQuadratic::evaluate(x, out, what);
+  }
+};
+
+TEST_P(EveryAlgorithm, RejectsANonFiniteRegionAndTerminatesInside) {
+  NloptOptimizer opt(params_for(GetParam()), pois::Context{});
+  NonFiniteRegion f;
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(3);
+  const pois::PhaseResult r = opt.optimize(f, x0, pois::PhaseLimits{});
+  EXPECT_LE(r.x[0], 0.5);
+  EXPECT_GT(r.value, value_at(x0)) << r.status;
+  EXPECT_DOUBLE_EQ(r.value, f.best_value);
+  bool reported = false;
+  for (const auto& w : r.warnings) reported = reported || w.find("non-finite") != std::string::npos;
+  EXPECT_TRUE(reported) << r.status;
+}
+
 TEST(NloptOptimizer, AFailureAtTheStartReturnsTheStart) {
   NloptOptimizer opt(params_for("mma"), pois::Context{});
   FailingQuadratic f(1, FailingQuadratic::Failure::exception);
