@@ -94,6 +94,23 @@ INSTANTIATE_TEST_SUITE_P(Nlopt, OnCartPole,
                            return s;
                          });
 
+TEST(OnCartPole, GradientMethodsReachTheBoundOfTheHandWrittenLineSearch) {
+  // The baseline's offline phase (natural gradient, parabolic line search) on the same
+  // batch; NLopt's local maximisers of the same bound must do at least as well.
+  CartPoleBound f;
+  int evaluations = 0;
+  const hw::Rho rho = hw::offline_phase(f.bound(), hw::Rho{}, 100, evaluations);
+  const double line_search = f.bound().evaluate(rho, nullptr).bound;
+  for (const char* a : {"lbfgs", "mma", "ccsaq", "slsqp"}) {
+    pois::Params p = pois::Params::defaults(NloptOptimizer::schema());
+    p.set("algorithm", std::string(a));
+    NloptOptimizer opt(p, pois::Context{});
+    const pois::PhaseResult r = opt.optimize(f, Eigen::VectorXd::Zero(hw::dimension), pois::PhaseLimits{});
+    std::printf("%s %.4f vs line search %.4f (%d evaluations)\n", a, r.value, line_search, evaluations);
+    EXPECT_GE(r.value, line_search - 1e-3) << a;
+  }
+}
+
 class TrustRegionOnCartPole : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(TrustRegionOnCartPole, StaysInTheRegionAndImprovesTheEstimate) {
