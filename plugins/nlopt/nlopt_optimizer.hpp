@@ -4,7 +4,9 @@
 //   "bound"         maximise the surrogate value L(x) (SurrogatePoint::value), unconstrained.
 //   "trust-region"  maximise the estimate J(x) (SurrogatePoint::estimate) subject to
 //                   d2(x) <= d_max (SurrogatePoint::divergence), given to NLopt as the
-//                   inequality constraint fc(x) = d2(x) - d_max <= 0.
+//                   inequality constraint fc(x) = d2(x) - d_max <= 0 (NLopt sees d_max
+//                   lowered by constraint_tolerance + 1e-9 d_max, so the points it accepts
+//                   on the boundary are feasible despite roundoff).
 //
 // Parameters:
 //   algorithm        "lbfgs" (LD_LBFGS), "mma" (LD_MMA), "ccsaq" (LD_CCSAQ), "slsqp" (LD_SLSQP),
@@ -35,12 +37,19 @@
 // whose starting gradient norm sqrt(g^T n) is below gradient_tolerance (gradient-based
 // methods in mode "bound") returns x0 without calling NLopt.
 //
-// Failures (roundoff limited, returned by NLopt or thrown by the surrogate as
-// nlopt::roundoff_limited, forced stop, an exception inside the surrogate, a non-finite
-// surrogate value) never escape: the best point seen inside the callbacks is returned and
-// the failure is named in PhaseResult::status and warnings. The result is never worse than
-// x0: in mode "bound" its value is >= L(x0); in mode "trust-region" it is feasible and its
-// estimate is >= J(x0).
+// Non-finite points (the surrogate returns false, e.g. d2 overflowing when a target is more
+// than sqrt(2) times wider than the behaviour) are rejected, not fatal: gradient-based
+// methods are told -inf (objective) / +inf (constraint), derivative-free ones a finite value
+// worse than any seen (COBYLA 2.7.1 loops forever on infinities); 20 in a row stop NLopt.
+// Rejections are counted in a warning. Other failures (roundoff limited, returned by NLopt or
+// thrown by the surrogate as nlopt::roundoff_limited; an exception inside the surrogate,
+// caught in the callback, which then calls force_stop; any other NLopt failure) never
+// escape: the best point seen inside the callbacks is returned and the failure is named in
+// PhaseResult::status and warnings. The result is never worse than x0: in mode "bound" its
+// value is >= L(x0); in mode "trust-region" it has d2 <= d_max and an estimate >= J(x0)
+// (PhaseResult::value is then the bound L at that point). PhaseResult::iterations counts
+// NLopt's objective calls, evaluations the surrogate evaluations (the one-point cache shares
+// one evaluation between objective and constraint).
 #pragma once
 
 #include <Eigen/Core>
