@@ -1,0 +1,1 @@
+pois_add_test(NAME linesearch_plugin_test SOURCES step_rule_test.cpp LINK pois_linesearch_components)
