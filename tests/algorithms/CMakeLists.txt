@@ -1,0 +1,6 @@
+pois_add_test(NAME algorithms_test
+  SOURCES estimators_test.cpp surrogate_gradient_test.cpp offline_phase_test.cpp catalogue_test.cpp
+  LINK pois_framework pois_gaussian_components pois_linesearch_components)
+pois_add_test(NAME algorithms_learning_test
+  SOURCES learning_test.cpp
+  LINK pois_framework pois_gaussian_components pois_linesearch_components)
