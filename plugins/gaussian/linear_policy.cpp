@@ -46,9 +46,10 @@ Eigen::VectorXd LinearPolicy::initial_parameters(Rng& rng) const {
 void LinearPolicy::clip_into_scratch(const Eigen::Ref<const Eigen::MatrixXd>& observations) {
   if (observations.rows() != obs_dim_)
     throw std::invalid_argument("linear-policy: observations have the wrong number of rows");
-  // resize() does not reallocate when the size is unchanged.
-  clipped_.resize(obs_dim_, observations.cols());
-  clipped_ = observations.cwiseMax(-clip_).cwiseMin(clip_);
+  // The scratch only grows: calls on blocks of different widths (per-episode backward
+  // passes) reuse the same storage.
+  if (clipped_.cols() < observations.cols()) clipped_.resize(obs_dim_, observations.cols());
+  clipped_.leftCols(observations.cols()) = observations.cwiseMax(-clip_).cwiseMin(clip_);
 }
 
 void LinearPolicy::forward(const Eigen::Ref<const Eigen::VectorXd>& theta,
@@ -56,7 +57,7 @@ void LinearPolicy::forward(const Eigen::Ref<const Eigen::VectorXd>& theta,
                            Eigen::Ref<Eigen::MatrixXd> distribution) {
   clip_into_scratch(observations);
   const Eigen::Map<const Eigen::MatrixXd> w(theta.data(), act_dim_, obs_dim_);
-  distribution.topRows(act_dim_).noalias() = w * clipped_;
+  distribution.topRows(act_dim_).noalias() = w * clipped_.leftCols(observations.cols());
   if (bias_) distribution.topRows(act_dim_).colwise() += theta.segment(act_dim_ * obs_dim_, act_dim_);
   distribution.bottomRows(act_dim_).colwise() = theta.tail(act_dim_);
 }
@@ -66,7 +67,7 @@ void LinearPolicy::backward(const Eigen::Ref<const Eigen::VectorXd>& /*theta*/,
                             const Eigen::Ref<const Eigen::MatrixXd>& upstream, Eigen::Ref<Eigen::VectorXd> gradient) {
   clip_into_scratch(observations);
   Eigen::Map<Eigen::MatrixXd> gw(gradient.data(), act_dim_, obs_dim_);
-  gw.noalias() += upstream.topRows(act_dim_) * clipped_.transpose();
+  gw.noalias() += upstream.topRows(act_dim_) * clipped_.leftCols(observations.cols()).transpose();
   if (bias_) gradient.segment(act_dim_ * obs_dim_, act_dim_) += upstream.topRows(act_dim_).rowwise().sum();
   gradient.tail(act_dim_) += upstream.bottomRows(act_dim_).rowwise().sum();
 }

@@ -4,3 +4,6 @@ pois_add_test(NAME algorithms_test
 pois_add_test(NAME algorithms_learning_test
   SOURCES learning_test.cpp
   LINK pois_framework pois_gaussian_components pois_linesearch_components)
+pois_add_test(NAME algorithms_allocation_test
+  SOURCES allocation_test.cpp
+  LINK pois_framework pois_gaussian_components pois_linesearch_components)

@@ -1,0 +1,130 @@
+// Surrogate evaluations allocate nothing once their buffers exist: counted by replacing
+// the global allocation functions in this executable only.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <vector>
+
+#include "algorithms/a_pois.hpp"
+#include "algorithms/p_pois.hpp"
+#include "renyi_divergence.hpp"
+#include "toy_problems.hpp"
+
+// Eigen allocates with malloc, not operator new, so malloc itself is replaced (glibc
+// supports replacing the malloc family in the executable) and forwarded to glibc.
+namespace {
+std::atomic<long> allocations{0};
+}
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t n) {
+  ++allocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t m) {
+  ++allocations;
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, std::size_t n) {
+  ++allocations;
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t a, std::size_t n) {
+  ++allocations;
+  return __libc_memalign(a, n);
+}
+void* aligned_alloc(std::size_t a, std::size_t n) {
+  ++allocations;
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** out, std::size_t a, std::size_t n) {
+  ++allocations;
+  *out = __libc_memalign(a, n);
+  return *out ? 0 : 12;  // ENOMEM
+}
+void free(void* p) { __libc_free(p); }
+}
+
+namespace {
+
+template <class F>
+long count_allocations(F&& f) {
+  const long before = allocations.load();
+  f();
+  return allocations.load() - before;
+}
+
+TEST(Allocation, CounterSeesEigenAndNewAllocations) {
+  EXPECT_GT(count_allocations([] {
+              Eigen::VectorXd v = Eigen::VectorXd::Random(100);
+              EXPECT_GT(v.size(), 0);
+            }),
+            0);
+  EXPECT_GT(count_allocations([] { std::vector<double> v(100, 1.0); }), 0);
+}
+
+TEST(Allocation, PPoisSurrogateEvaluationsDoNotAllocate) {
+  pois::Rng rng(71);
+  auto nu = pois::testing::make_hyperpolicy(5);
+  pois::gaussian_plugin::RenyiDivergence d2(2.0);
+  const Eigen::VectorXd rho = nu.initial_parameters(Eigen::VectorXd::Zero(5));
+  const pois::Batch batch = pois::testing::parameter_batch(
+      nu, rho, 100, [](const Eigen::VectorXd& t) { return -t.squaredNorm(); }, 0.1, rng);
+  for (auto bound : {pois::BoundKind::max_d2, pois::BoundKind::std_ess}) {
+    pois::PoisSettings s = pois::p_pois_defaults();
+    s.bound = bound;
+    pois::PPoisSurrogate f(nu, d2, s);
+    f.prepare(rho, batch.parameters, batch.returns);
+    Eigen::VectorXd x = rho, n(rho.size());
+    x(0) += 0.1;
+    pois::SurrogatePoint p;
+    f.evaluate(x, p, pois::Derivatives::all);  // sizes the point's vectors
+    EXPECT_EQ(count_allocations([&] {
+                for (int k = 0; k < 10; ++k) {
+                  f.evaluate(x, p, pois::Derivatives::none);
+                  f.evaluate(x, p, pois::Derivatives::value);
+                  f.evaluate(x, p, pois::Derivatives::all);
+                  f.direction(x, p.gradient, n);
+                }
+              }),
+              0);
+  }
+}
+
+TEST(Allocation, APoisSurrogateEvaluationsDoNotAllocate) {
+  pois::Rng rng(72);
+  auto policy = pois::testing::make_policy(3, 2, true);
+  pois::gaussian_plugin::RenyiDivergence d2(2.0);
+  const Eigen::VectorXd theta = policy.initial_parameters(rng);
+  const pois::Batch batch = pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(2, 3), 30, 5, rng);
+  for (bool natural : {false, true}) {
+    pois::PoisSettings s = pois::a_pois_defaults();
+    s.natural_gradient = natural;
+    pois::APoisSurrogate f(policy, d2, s);
+    f.prepare(theta, batch);
+    Eigen::VectorXd x = theta, n(theta.size());
+    x(0) += 0.1;
+    pois::SurrogatePoint p;
+    f.evaluate(x, p, pois::Derivatives::all);
+    f.direction(x, p.gradient, n);  // sizes the natural-gradient work buffers
+    EXPECT_EQ(count_allocations([&] {
+                for (int k = 0; k < 10; ++k) {
+                  f.evaluate(x, p, pois::Derivatives::none);
+                  f.evaluate(x, p, pois::Derivatives::value);
+                  f.evaluate(x, p, pois::Derivatives::all);
+                  f.direction(x, p.gradient, n);
+                }
+              }),
+              0)
+        << "natural " << natural;
+  }
+}
+
+}  // namespace
