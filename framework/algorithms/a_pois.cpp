@@ -36,7 +36,9 @@ const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c)
 APoisSurrogate::APoisSurrogate(ActionPolicy& policy, Divergence& divergence, const PoisSettings& settings)
     : policy_(policy), divergence_(divergence), settings_(settings) {}
 
-std::size_t APoisSurrogate::dimension() const { return policy_.parameter_count(); }
+std::size_t APoisSurrogate::dimension() const {
+  return policy_.parameter_count();
+}
 
 void APoisSurrogate::prepare(const Eigen::VectorXd& theta, const Batch& batch) {
   const Eigen::Index n = static_cast<Eigen::Index>(batch.episodes());
@@ -68,7 +70,8 @@ void APoisSurrogate::prepare(const Eigen::VectorXd& theta, const Batch& batch) {
 
   policy_.forward(theta, batch.observations, behavioural_dist_);
   for (Eigen::Index k = 0; k < t; ++k)
-    log_behavioural_(k) = gaussian::log_density(behavioural_dist_.col(k).data(), batch.actions.col(k).data(), action_dim_);
+    log_behavioural_(k) =
+        gaussian::log_density(behavioural_dist_.col(k).data(), batch.actions.col(k).data(), action_dim_);
 }
 
 void APoisSurrogate::log_weights_at(const Eigen::VectorXd& x) {
@@ -93,7 +96,8 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
 
   const bool gradients = what != Derivatives::none;
   if (gradients)
-    divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, step_divergence_, divergence_gradient_);
+    divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, step_divergence_,
+                                       divergence_gradient_);
   else
     divergence_.evaluate(target_dist_, behavioural_dist_, step_divergence_);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -123,11 +127,12 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
     for (Eigen::Index i = 0; i < n; ++i) {
       const double ci = c.size() ? c(i) : 0.0;
       const double di = divergence_scale * (divergence_scale != 0.0 ? divergence_share_(i) : 0.0);
-      for (std::size_t k = b.offsets[static_cast<std::size_t>(i)]; k < b.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
+      for (std::size_t k = b.offsets[static_cast<std::size_t>(i)];
+           k < b.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
         const auto t = static_cast<Eigen::Index>(k);
         if (ci != 0.0)
-          gaussian::add_log_density_gradient(target_dist_.col(t).data(), b.actions.col(t).data(), action_dim_, ci,
-                                             upstream_.col(t).data());
+          gaussian::add_log_density_gradient(target_dist_.col(t).data(), b.actions.col(t).data(), action_dim_,
+                                             ci, upstream_.col(t).data());
         if (di != 0.0) upstream_.col(t) += di * divergence_gradient_.col(t);
       }
     }
@@ -227,7 +232,8 @@ IterationReport APois::update(const Batch& batch) {
   surrogate_.prepare(theta_, batch);
   const OfflineLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
                              settings_.improvement_tolerance};
-  theta_ = run_offline_phase(surrogate_, components_.step_rule, components_.optimizer, theta_, limits, report);
+  theta_ =
+      run_offline_phase(surrogate_, components_.step_rule, components_.optimizer, theta_, limits, report);
   if (surrogate_.natural_fallbacks() > 0)
     report.events.push_back("estimated natural gradient fell back to the plain gradient " +
                             std::to_string(surrogate_.natural_fallbacks()) + " time(s)");

@@ -47,12 +47,13 @@ class APoisSurrogate final : public BoundSurrogate {
   Eigen::Index action_dim_ = 0;
   int natural_fallbacks_ = 0;
 
-  Eigen::VectorXd values_;            // f_i
-  Eigen::MatrixXd behavioural_dist_;  // 2A x T, pi_theta at each visited state
-  Eigen::VectorXd log_behavioural_;   // T: log pi_theta(a_t|s_t)
+  Eigen::VectorXd values_;                                        // f_i
+  Eigen::MatrixXd behavioural_dist_;                              // 2A x T, pi_theta at each visited state
+  Eigen::VectorXd log_behavioural_;                               // T: log pi_theta(a_t|s_t)
   Eigen::MatrixXd target_dist_, divergence_gradient_, upstream_;  // 2A x T
-  Eigen::VectorXd step_divergence_;   // T
-  Eigen::VectorXd log_weights_, coefficients_, total_coefficients_, episode_divergence_, divergence_share_;  // N
+  Eigen::VectorXd step_divergence_;                               // T
+  Eigen::VectorXd log_weights_, coefficients_, total_coefficients_, episode_divergence_,
+      divergence_share_;  // N
   // Natural gradient: per-episode score vectors g_i (P x N), normalised weights, CG work.
   Eigen::MatrixXd scores_;
   Eigen::VectorXd normalized_, cg_r_, cg_p_, cg_q_, cg_tmp_;

@@ -18,11 +18,16 @@ BoundKind parse_bound(std::string_view name) {
 
 std::string_view bound_name(BoundKind kind) {
   switch (kind) {
-    case BoundKind::plain: return "J";
-    case BoundKind::max_d2: return "max-d2";
-    case BoundKind::std_d2: return "std-d2";
-    case BoundKind::max_ess: return "max-ess";
-    case BoundKind::std_ess: return "std-ess";
+    case BoundKind::plain:
+      return "J";
+    case BoundKind::max_d2:
+      return "max-d2";
+    case BoundKind::std_d2:
+      return "std-d2";
+    case BoundKind::max_ess:
+      return "max-ess";
+    case BoundKind::std_ess:
+      return "std-ess";
   }
   return "?";
 }

@@ -8,7 +8,8 @@ bool BoundSurrogate::evaluate(const Eigen::VectorXd& x, SurrogatePoint& out, Der
   ++evaluations_;
   bool ok = compute(x, out, what) && std::isfinite(out.value) && std::isfinite(out.estimate);
   if (ok && what != Derivatives::none) ok = out.gradient.allFinite();
-  if (ok && what == Derivatives::all) ok = out.estimate_gradient.allFinite() && out.divergence_gradient.allFinite();
+  if (ok && what == Derivatives::all)
+    ok = out.estimate_gradient.allFinite() && out.divergence_gradient.allFinite();
   if (!ok) ++failures_;
   return ok;
 }

@@ -33,8 +33,16 @@ std::vector<AlgorithmInfo> build_catalogue() {
          "gaussian",
          "diagonal-gaussian",
          "distribution nu_rho over the controller's parameters"},
-        {"divergence", {Kind::divergence}, "gaussian", "renyi", "exact divergence of the hyperpolicy's family"},
-        {"step", {Kind::step_rule, Kind::optimizer}, "linesearch", "parabolic", "offline step rule or optimizer"},
+        {"divergence",
+         {Kind::divergence},
+         "gaussian",
+         "renyi",
+         "exact divergence of the hyperpolicy's family"},
+        {"step",
+         {Kind::step_rule, Kind::optimizer},
+         "linesearch",
+         "parabolic",
+         "offline step rule or optimizer"},
     };
     p.create = &make_p_pois;
     all.push_back(std::move(p));
@@ -48,7 +56,11 @@ std::vector<AlgorithmInfo> build_catalogue() {
     a.slots = {
         {"policy", {Kind::action_policy}, "", "", "stochastic differentiable policy pi_theta(a|s)"},
         {"divergence", {Kind::divergence}, "gaussian", "renyi", "exact divergence of the policy's family"},
-        {"step", {Kind::step_rule, Kind::optimizer}, "linesearch", "parabolic", "offline step rule or optimizer"},
+        {"step",
+         {Kind::step_rule, Kind::optimizer},
+         "linesearch",
+         "parabolic",
+         "offline step rule or optimizer"},
     };
     a.create = &make_a_pois;
     all.push_back(std::move(a));

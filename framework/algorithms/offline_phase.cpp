@@ -22,7 +22,8 @@ void describe_accepted_point(BoundSurrogate& f, const Eigen::VectorXd& x, Iterat
 }  // namespace
 
 Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimizer* optimizer,
-                                  const Eigen::VectorXd& x0, const OfflineLimits& limits, IterationReport& report) {
+                                  const Eigen::VectorXd& x0, const OfflineLimits& limits,
+                                  IterationReport& report) {
   if ((step_rule == nullptr) == (optimizer == nullptr))
     throw std::invalid_argument("offline phase: exactly one of a step rule and an optimizer is needed");
   f.reset_counters();
@@ -52,7 +53,8 @@ Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimi
     for (auto& w : result.warnings) report.events.push_back(std::move(w));
     if (!result.status.empty()) report.events.push_back("optimizer: " + result.status);
     Eigen::VectorXd x = x0;
-    if (result.x.size() == x0.size() && f.evaluate(result.x, next, Derivatives::none) && next.value >= at.value)
+    if (result.x.size() == x0.size() && f.evaluate(result.x, next, Derivatives::none) &&
+        next.value >= at.value)
       x = result.x;
     else if (result.x.size() != x0.size() || result.x != x0)
       report.events.push_back("optimizer result is not better than the behavioural point; rolled back");

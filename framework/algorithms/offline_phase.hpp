@@ -21,6 +21,7 @@ struct OfflineLimits {
 // the phase rolls back to the last good point. Returns the accepted point (x0 when nothing
 // better was found) and fills every field of `report`.
 Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimizer* optimizer,
-                                  const Eigen::VectorXd& x0, const OfflineLimits& limits, IterationReport& report);
+                                  const Eigen::VectorXd& x0, const OfflineLimits& limits,
+                                  IterationReport& report);
 
 }  // namespace pois

@@ -17,7 +17,8 @@ const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c)
     throw std::invalid_argument("p-pois needs exactly one of a step rule and an optimizer");
   if (c.divergence->family() != c.hyperpolicy->family())
     throw std::invalid_argument("p-pois: divergence family '" + std::string(c.divergence->family()) +
-                                "' does not match the hyperpolicy's '" + std::string(c.hyperpolicy->family()) + "'");
+                                "' does not match the hyperpolicy's '" +
+                                std::string(c.hyperpolicy->family()) + "'");
   if (!(s.delta > 0.0 && s.delta < 1.0)) throw std::invalid_argument("p-pois: delta must be in (0, 1)");
   const bool needs_d2 = s.bound == BoundKind::max_d2 || s.bound == BoundKind::std_d2;
   if (needs_d2 && c.divergence->order() != 2.0)
@@ -39,7 +40,9 @@ PPoisSurrogate::PPoisSurrogate(ParameterDistribution& hyperpolicy, Divergence& d
   upstream_.resize(s);
 }
 
-std::size_t PPoisSurrogate::dimension() const { return hyperpolicy_.parameter_count(); }
+std::size_t PPoisSurrogate::dimension() const {
+  return hyperpolicy_.parameter_count();
+}
 
 void PPoisSurrogate::prepare(const Eigen::VectorXd& rho, const Eigen::MatrixXd& thetas,
                              const Eigen::VectorXd& returns) {
@@ -68,7 +71,8 @@ bool PPoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
   const bool gradients = what != Derivatives::none;
   hyperpolicy_.distribution(x, target_dist_.col(0));
   if (gradients)
-    divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, divergence_value_, divergence_gradient_);
+    divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, divergence_value_,
+                                       divergence_gradient_);
   else
     divergence_.evaluate(target_dist_, behavioural_dist_, divergence_value_);
   const double d2 = std::exp(divergence_value_(0));

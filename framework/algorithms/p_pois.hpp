@@ -38,9 +38,9 @@ class PPoisSurrogate final : public BoundSurrogate {
   bool natural_fallback_ = false;
 
   const Eigen::MatrixXd* thetas_ = nullptr;
-  Eigen::VectorXd values_;                 // f_i: returns, centred when asked
-  Eigen::VectorXd log_behavioural_;        // log nu_rho(theta_i)
-  Eigen::MatrixXd behavioural_dist_;       // family parameters of nu_rho (one column)
+  Eigen::VectorXd values_;            // f_i: returns, centred when asked
+  Eigen::VectorXd log_behavioural_;   // log nu_rho(theta_i)
+  Eigen::MatrixXd behavioural_dist_;  // family parameters of nu_rho (one column)
   Eigen::VectorXd log_weights_, coefficients_, total_coefficients_;
   Eigen::MatrixXd target_dist_, divergence_gradient_;
   Eigen::VectorXd divergence_value_, upstream_;

@@ -28,8 +28,8 @@ ParamSchema pois_schema(const PoisSettings& d, bool estimated_fisher) {
       .range(0.0, 1.0, true, true)
       .choice("bound", std::string(bound_name(d.bound)), {"J", "max-d2", "std-d2", "max-ess", "std-ess"},
               "surrogate: plain estimate, or estimate minus a d2 or ESS penalty scaled by max|R| or std(R)")
-      .choice("estimator", d.estimator == estimators::Estimator::importance_sampling ? "is" : "sn", {"is", "sn"},
-              "importance sampling (unbiased) or self-normalised (bounded)")
+      .choice("estimator", d.estimator == estimators::Estimator::importance_sampling ? "is" : "sn",
+              {"is", "sn"}, "importance sampling (unbiased) or self-normalised (bounded)")
       .boolean("center_returns", d.center_returns, "subtract the batch mean return first")
       .integer("max_offline_iterations", d.max_offline_iterations, "offline steps per batch at most")
       .at_least(1)
@@ -53,7 +53,8 @@ PoisSettings read_pois_settings(const Params& p, const PoisSettings& d) {
   if (p.contains("bound")) s.bound = parse_bound(p.string("bound"));
   if (p.contains("estimator")) s.estimator = estimators::parse_estimator(p.string("estimator"));
   if (p.contains("center_returns")) s.center_returns = p.boolean("center_returns");
-  if (p.contains("max_offline_iterations")) s.max_offline_iterations = static_cast<int>(p.integer("max_offline_iterations"));
+  if (p.contains("max_offline_iterations"))
+    s.max_offline_iterations = static_cast<int>(p.integer("max_offline_iterations"));
   if (p.contains("gradient_tolerance")) s.gradient_tolerance = p.real("gradient_tolerance");
   if (p.contains("improvement_tolerance")) s.improvement_tolerance = p.real("improvement_tolerance");
   if (p.contains("natural_gradient")) s.natural_gradient = p.boolean("natural_gradient");

@@ -35,7 +35,8 @@ double shifted_exponentials(const Eigen::Ref<const Eigen::VectorXd>& l, Eigen::R
 }  // namespace
 
 double importance_sampling(const Eigen::Ref<const Eigen::VectorXd>& log_weights,
-                           const Eigen::Ref<const Eigen::VectorXd>& values, Eigen::Ref<Eigen::VectorXd> coefficients) {
+                           const Eigen::Ref<const Eigen::VectorXd>& values,
+                           Eigen::Ref<Eigen::VectorXd> coefficients) {
   const Eigen::Index n = log_weights.size();
   if (n == 0) return 0.0;
   double sum = 0.0;
@@ -52,7 +53,8 @@ double importance_sampling(const Eigen::Ref<const Eigen::VectorXd>& log_weights,
 }
 
 double self_normalized(const Eigen::Ref<const Eigen::VectorXd>& log_weights,
-                       const Eigen::Ref<const Eigen::VectorXd>& values, Eigen::Ref<Eigen::VectorXd> coefficients) {
+                       const Eigen::Ref<const Eigen::VectorXd>& values,
+                       Eigen::Ref<Eigen::VectorXd> coefficients) {
   const Eigen::Index n = log_weights.size();
   if (n == 0) return 0.0;
   double sum = 0.0;

@@ -20,11 +20,13 @@ Estimator parse_estimator(std::string_view name);
 // huge weights give inf, never inf * 0. coefficients (size N, may alias nothing):
 // c_i = w_i f_i / N.
 double importance_sampling(const Eigen::Ref<const Eigen::VectorXd>& log_weights,
-                           const Eigen::Ref<const Eigen::VectorXd>& values, Eigen::Ref<Eigen::VectorXd> coefficients);
+                           const Eigen::Ref<const Eigen::VectorXd>& values,
+                           Eigen::Ref<Eigen::VectorXd> coefficients);
 
 // J_SN = sum_i wtilde_i f_i; c_i = wtilde_i (f_i - J_SN).
 double self_normalized(const Eigen::Ref<const Eigen::VectorXd>& log_weights,
-                       const Eigen::Ref<const Eigen::VectorXd>& values, Eigen::Ref<Eigen::VectorXd> coefficients);
+                       const Eigen::Ref<const Eigen::VectorXd>& values,
+                       Eigen::Ref<Eigen::VectorXd> coefficients);
 
 // Dispatches on `which`.
 double estimate(Estimator which, const Eigen::Ref<const Eigen::VectorXd>& log_weights,

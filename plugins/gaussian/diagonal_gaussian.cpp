@@ -21,10 +21,18 @@ DiagonalGaussian::DiagonalGaussian(const Params& params, const Context& context)
   if (dim_ == 0) throw std::invalid_argument("diagonal-gaussian needs a parameter dimension > 0");
 }
 
-std::string_view DiagonalGaussian::family() const { return diagonal_gaussian; }
-std::size_t DiagonalGaussian::dimension() const { return static_cast<std::size_t>(dim_); }
-std::size_t DiagonalGaussian::parameter_count() const { return static_cast<std::size_t>(2 * dim_); }
-std::size_t DiagonalGaussian::distribution_size() const { return static_cast<std::size_t>(2 * dim_); }
+std::string_view DiagonalGaussian::family() const {
+  return diagonal_gaussian;
+}
+std::size_t DiagonalGaussian::dimension() const {
+  return static_cast<std::size_t>(dim_);
+}
+std::size_t DiagonalGaussian::parameter_count() const {
+  return static_cast<std::size_t>(2 * dim_);
+}
+std::size_t DiagonalGaussian::distribution_size() const {
+  return static_cast<std::size_t>(2 * dim_);
+}
 
 Eigen::VectorXd DiagonalGaussian::initial_parameters(const Eigen::Ref<const Eigen::VectorXd>& theta0) const {
   if (theta0.size() != dim_) throw std::invalid_argument("diagonal-gaussian: theta0 has the wrong size");
@@ -87,7 +95,8 @@ bool DiagonalGaussian::natural_direction(const Eigen::Ref<const Eigen::VectorXd>
   return true;
 }
 
-void DiagonalGaussian::mean(const Eigen::Ref<const Eigen::VectorXd>& rho, Eigen::Ref<Eigen::VectorXd> theta) const {
+void DiagonalGaussian::mean(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                            Eigen::Ref<Eigen::VectorXd> theta) const {
   theta = rho.head(dim_);
 }
 

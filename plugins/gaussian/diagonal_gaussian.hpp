@@ -18,19 +18,23 @@ class DiagonalGaussian final : public ParameterDistribution {
   std::size_t dimension() const override;
   std::size_t parameter_count() const override;
   Eigen::VectorXd initial_parameters(const Eigen::Ref<const Eigen::VectorXd>& theta0) const override;
-  void sample(const Eigen::Ref<const Eigen::VectorXd>& rho, Rng& rng, Eigen::Ref<Eigen::VectorXd> theta) const override;
-  void log_density(const Eigen::Ref<const Eigen::VectorXd>& rho, const Eigen::Ref<const Eigen::MatrixXd>& thetas,
+  void sample(const Eigen::Ref<const Eigen::VectorXd>& rho, Rng& rng,
+              Eigen::Ref<Eigen::VectorXd> theta) const override;
+  void log_density(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                   const Eigen::Ref<const Eigen::MatrixXd>& thetas,
                    Eigen::Ref<Eigen::VectorXd> out) const override;
   void log_density_gradient(const Eigen::Ref<const Eigen::VectorXd>& rho,
                             const Eigen::Ref<const Eigen::MatrixXd>& thetas,
                             const Eigen::Ref<const Eigen::VectorXd>& coefficients,
                             Eigen::Ref<Eigen::VectorXd> gradient) const override;
   // Exact Fisher in (mu, log sigma): diag(1/sigma^2, 2).
-  bool natural_direction(const Eigen::Ref<const Eigen::VectorXd>& rho, const Eigen::Ref<const Eigen::VectorXd>& g,
+  bool natural_direction(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                         const Eigen::Ref<const Eigen::VectorXd>& g,
                          Eigen::Ref<Eigen::VectorXd> out) const override;
   void mean(const Eigen::Ref<const Eigen::VectorXd>& rho, Eigen::Ref<Eigen::VectorXd> theta) const override;
   std::size_t distribution_size() const override;
-  void distribution(const Eigen::Ref<const Eigen::VectorXd>& rho, Eigen::Ref<Eigen::VectorXd> out) const override;
+  void distribution(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                    Eigen::Ref<Eigen::VectorXd> out) const override;
   // Adds the vector-Jacobian product (identity map) to `gradient`.
   void distribution_backward(const Eigen::Ref<const Eigen::VectorXd>& rho,
                              const Eigen::Ref<const Eigen::VectorXd>& upstream,

@@ -6,14 +6,21 @@
 
 namespace pois::gaussian_plugin {
 
-ParamSchema KlDivergence::schema() { return ParamSchema(); }
+ParamSchema KlDivergence::schema() {
+  return ParamSchema();
+}
 
 KlDivergence::KlDivergence(const Params& /*params*/, const Context& /*context*/) {}
 
-std::string_view KlDivergence::family() const { return diagonal_gaussian; }
-double KlDivergence::order() const { return 1.0; }
+std::string_view KlDivergence::family() const {
+  return diagonal_gaussian;
+}
+double KlDivergence::order() const {
+  return 1.0;
+}
 
-void KlDivergence::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
+void KlDivergence::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                            const Eigen::Ref<const Eigen::MatrixXd>& q,
                             Eigen::Ref<Eigen::VectorXd> values) const {
   if (p.rows() != q.rows() || p.cols() != q.cols() || p.rows() % 2 != 0)
     throw std::invalid_argument("kl: p and q must have the same shape, 2d rows [mean; log std]");

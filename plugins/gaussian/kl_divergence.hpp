@@ -18,8 +18,9 @@ class KlDivergence final : public Divergence {
   double order() const override;
   void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
                 Eigen::Ref<Eigen::VectorXd> values) const override;
-  void evaluate_with_gradient(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
-                              Eigen::Ref<Eigen::VectorXd> values, Eigen::Ref<Eigen::MatrixXd> grad_p) const override;
+  void evaluate_with_gradient(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                              const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::Ref<Eigen::VectorXd> values,
+                              Eigen::Ref<Eigen::MatrixXd> grad_p) const override;
 };
 
 }  // namespace pois::gaussian_plugin

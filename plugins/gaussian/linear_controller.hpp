@@ -18,7 +18,8 @@ class LinearController final : public Controller {
   std::size_t parameter_count() const override;
   Eigen::VectorXd initial_parameters(Rng& rng) const override;
   // Raw loops over lanes: no temporaries, no allocation.
-  void act(const Eigen::Ref<const Eigen::MatrixXd>& params, const Eigen::Ref<const Eigen::MatrixXd>& observations,
+  void act(const Eigen::Ref<const Eigen::MatrixXd>& params,
+           const Eigen::Ref<const Eigen::MatrixXd>& observations,
            Eigen::Ref<Eigen::MatrixXd> actions) override;
 
  private:

@@ -28,7 +28,9 @@ LinearPolicy::LinearPolicy(const Params& params, const Context& context)
     throw std::invalid_argument("linear-policy needs non-empty observation and action spaces");
 }
 
-std::string_view LinearPolicy::family() const { return diagonal_gaussian; }
+std::string_view LinearPolicy::family() const {
+  return diagonal_gaussian;
+}
 
 std::size_t LinearPolicy::parameter_count() const {
   return static_cast<std::size_t>(act_dim_ * obs_dim_ + (bias_ ? act_dim_ : 0) + act_dim_);
@@ -64,7 +66,8 @@ void LinearPolicy::forward(const Eigen::Ref<const Eigen::VectorXd>& theta,
 
 void LinearPolicy::backward(const Eigen::Ref<const Eigen::VectorXd>& /*theta*/,
                             const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                            const Eigen::Ref<const Eigen::MatrixXd>& upstream, Eigen::Ref<Eigen::VectorXd> gradient) {
+                            const Eigen::Ref<const Eigen::MatrixXd>& upstream,
+                            Eigen::Ref<Eigen::VectorXd> gradient) {
   clip_into_scratch(observations);
   Eigen::Map<Eigen::MatrixXd> gw(gradient.data(), act_dim_, obs_dim_);
   gw.noalias() += upstream.topRows(act_dim_) * clipped_.leftCols(observations.cols()).transpose();

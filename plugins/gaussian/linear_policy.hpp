@@ -19,10 +19,13 @@ class LinearPolicy final : public ActionPolicy {
   std::string_view family() const override;
   std::size_t parameter_count() const override;
   Eigen::VectorXd initial_parameters(Rng& rng) const override;
-  void forward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& observations,
+  void forward(const Eigen::Ref<const Eigen::VectorXd>& theta,
+               const Eigen::Ref<const Eigen::MatrixXd>& observations,
                Eigen::Ref<Eigen::MatrixXd> distribution) override;
-  void backward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                const Eigen::Ref<const Eigen::MatrixXd>& upstream, Eigen::Ref<Eigen::VectorXd> gradient) override;
+  void backward(const Eigen::Ref<const Eigen::VectorXd>& theta,
+                const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                const Eigen::Ref<const Eigen::MatrixXd>& upstream,
+                Eigen::Ref<Eigen::VectorXd> gradient) override;
 
  private:
   void clip_into_scratch(const Eigen::Ref<const Eigen::MatrixXd>& observations);

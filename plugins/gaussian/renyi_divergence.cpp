@@ -12,7 +12,8 @@ namespace {
 void check_shapes(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
                   const char* who) {
   if (p.rows() != q.rows() || p.cols() != q.cols() || p.rows() % 2 != 0)
-    throw std::invalid_argument(std::string(who) + ": p and q must have the same shape, 2d rows [mean; log std]");
+    throw std::invalid_argument(std::string(who) +
+                                ": p and q must have the same shape, 2d rows [mean; log std]");
 }
 }  // namespace
 
@@ -29,10 +30,15 @@ RenyiDivergence::RenyiDivergence(double alpha) : alpha_(alpha) {
     throw std::invalid_argument("renyi: alpha = 1 is the KL divergence; use the 'kl' divergence instead");
 }
 
-std::string_view RenyiDivergence::family() const { return diagonal_gaussian; }
-double RenyiDivergence::order() const { return alpha_; }
+std::string_view RenyiDivergence::family() const {
+  return diagonal_gaussian;
+}
+double RenyiDivergence::order() const {
+  return alpha_;
+}
 
-void RenyiDivergence::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
+void RenyiDivergence::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                               const Eigen::Ref<const Eigen::MatrixXd>& q,
                                Eigen::Ref<Eigen::VectorXd> values) const {
   check_shapes(p, q, "renyi");
   const Eigen::Index d = p.rows() / 2;

@@ -21,8 +21,9 @@ class RenyiDivergence final : public Divergence {
   double order() const override;
   void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
                 Eigen::Ref<Eigen::VectorXd> values) const override;
-  void evaluate_with_gradient(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
-                              Eigen::Ref<Eigen::VectorXd> values, Eigen::Ref<Eigen::MatrixXd> grad_p) const override;
+  void evaluate_with_gradient(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                              const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::Ref<Eigen::VectorXd> values,
+                              Eigen::Ref<Eigen::MatrixXd> grad_p) const override;
 
  private:
   double alpha_;

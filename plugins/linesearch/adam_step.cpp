@@ -17,7 +17,8 @@ ParamSchema AdamStep::schema() {
 }
 
 AdamStep::AdamStep(const Params& params, const Context& /*context*/)
-    : AdamStep(params.real("learning_rate"), params.real("beta1"), params.real("beta2"), params.real("epsilon")) {}
+    : AdamStep(params.real("learning_rate"), params.real("beta1"), params.real("beta2"),
+               params.real("epsilon")) {}
 
 AdamStep::AdamStep(double learning_rate, double beta1, double beta2, double epsilon)
     : learning_rate_(learning_rate), beta1_(beta1), beta2_(beta2), epsilon_(epsilon) {}

@@ -42,7 +42,8 @@ StepResult ParabolicLineSearch::step(Surrogate& f, const StepRequest& request) {
     candidate_ = request.x0 + alpha * request.direction;
     ++result.evaluations;
     const bool ok = f.evaluate(candidate_, point_, Derivatives::none);
-    const double gain = ok && std::isfinite(point_.value) ? point_.value - l0 : -std::numeric_limits<double>::infinity();
+    const double gain =
+        ok && std::isfinite(point_.value) ? point_.value - l0 : -std::numeric_limits<double>::infinity();
     if (gain <= prev + tolerance_) break;
     prev = gain;
     best_alpha = alpha;

@@ -49,7 +49,9 @@ int posix_memalign(void** out, std::size_t a, std::size_t n) {
   *out = __libc_memalign(a, n);
   return *out ? 0 : 12;  // ENOMEM
 }
-void free(void* p) { __libc_free(p); }
+void free(void* p) {
+  __libc_free(p);
+}
 }
 
 namespace {
@@ -103,7 +105,8 @@ TEST(Allocation, APoisSurrogateEvaluationsDoNotAllocate) {
   auto policy = pois::testing::make_policy(3, 2, true);
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   const Eigen::VectorXd theta = policy.initial_parameters(rng);
-  const pois::Batch batch = pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(2, 3), 30, 5, rng);
+  const pois::Batch batch =
+      pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(2, 3), 30, 5, rng);
   for (bool natural : {false, true}) {
     pois::PoisSettings s = pois::a_pois_defaults();
     s.natural_gradient = natural;

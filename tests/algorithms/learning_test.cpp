@@ -33,9 +33,9 @@ TEST(PPoisLearning, ReachesTheMaximiserOfAConcaveQuadratic) {
     const pois::IterationReport r = alg.update(batch);
     ASSERT_TRUE(alg.parameters().allFinite());
     if (std::getenv("POIS_TEST_VERBOSE"))
-      std::printf("%2d mean %+.3f %+.3f std %.3f %.3f bound %.3f->%.3f iters %d evals %d\n", it, alg.parameters()(0),
-                  alg.parameters()(1), std::exp(alg.parameters()(2)), std::exp(alg.parameters()(3)), r.bound_start,
-                  r.bound, r.offline_iterations, r.evaluations);
+      std::printf("%2d mean %+.3f %+.3f std %.3f %.3f bound %.3f->%.3f iters %d evals %d\n", it,
+                  alg.parameters()(0), alg.parameters()(1), std::exp(alg.parameters()(2)),
+                  std::exp(alg.parameters()(3)), r.bound_start, r.bound, r.offline_iterations, r.evaluations);
   }
   EXPECT_LT((alg.parameters().head(2) - opt).norm(), 0.2) << alg.parameters().transpose();
   EXPECT_LT(std::exp(alg.parameters()(2)), 1.0);  // exploration shrinks near the optimum
@@ -59,9 +59,9 @@ TEST(APoisLearning, ReachesTheOptimalLinearGain) {
     const pois::IterationReport r = alg.update(batch);
     ASSERT_TRUE(alg.parameters().allFinite());
     if (std::getenv("POIS_TEST_VERBOSE"))
-      std::printf("%2d W %+.3f %+.3f std %.3f bound %.3f->%.3f iters %d evals %d rb %d\n", it, alg.parameters()(0),
-                  alg.parameters()(1), std::exp(alg.parameters()(2)), r.bound_start, r.bound, r.offline_iterations,
-                  r.evaluations, r.rollbacks);
+      std::printf("%2d W %+.3f %+.3f std %.3f bound %.3f->%.3f iters %d evals %d rb %d\n", it,
+                  alg.parameters()(0), alg.parameters()(1), std::exp(alg.parameters()(2)), r.bound_start,
+                  r.bound, r.offline_iterations, r.evaluations, r.rollbacks);
   }
   EXPECT_LT((alg.parameters().head(2) - gain.transpose()).norm(), 0.15) << alg.parameters().transpose();
 }

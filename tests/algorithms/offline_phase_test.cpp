@@ -7,8 +7,8 @@
 
 #include "algorithms/a_pois.hpp"
 #include "algorithms/p_pois.hpp"
-#include "kl_divergence.hpp"
 #include "fixed_step.hpp"
+#include "kl_divergence.hpp"
 #include "parabolic_line_search.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"
@@ -26,8 +26,9 @@ class NanBeyondRadius final : public pois::Divergence {
     inner_.evaluate(p, q, values);
     poison(p, q, values);
   }
-  void evaluate_with_gradient(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
-                              Eigen::Ref<Eigen::VectorXd> values, Eigen::Ref<Eigen::MatrixXd> grad) const override {
+  void evaluate_with_gradient(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                              const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::Ref<Eigen::VectorXd> values,
+                              Eigen::Ref<Eigen::MatrixXd> grad) const override {
     inner_.evaluate_with_gradient(p, q, values, grad);
     poison(p, q, values);
   }
@@ -36,7 +37,8 @@ class NanBeyondRadius final : public pois::Divergence {
   void poison(const Eigen::Ref<const Eigen::MatrixXd>& p, const Eigen::Ref<const Eigen::MatrixXd>& q,
               Eigen::Ref<Eigen::VectorXd> values) const {
     for (Eigen::Index t = 0; t < p.cols(); ++t)
-      if ((p.col(t) - q.col(t)).cwiseAbs().maxCoeff() > radius_) values(t) = std::numeric_limits<double>::quiet_NaN();
+      if ((p.col(t) - q.col(t)).cwiseAbs().maxCoeff() > radius_)
+        values(t) = std::numeric_limits<double>::quiet_NaN();
   }
   double radius_;
   pois::gaussian_plugin::RenyiDivergence inner_{2.0};
@@ -46,7 +48,8 @@ class NanBeyondRadius final : public pois::Divergence {
 class AscentOptimizer final : public pois::Optimizer {
  public:
   explicit AscentOptimizer(double step, bool sabotage = false) : step_(step), sabotage_(sabotage) {}
-  pois::PhaseResult optimize(pois::Surrogate& f, const Eigen::VectorXd& x0, const pois::PhaseLimits& limits) override {
+  pois::PhaseResult optimize(pois::Surrogate& f, const Eigen::VectorXd& x0,
+                             const pois::PhaseLimits& limits) override {
     pois::PhaseResult r;
     r.x = x0;
     pois::SurrogatePoint p;
@@ -74,9 +77,11 @@ struct PProblem {
   explicit PProblem(std::uint64_t seed) {
     pois::Rng rng(seed);
     batch = pois::testing::parameter_batch(
-        nu, rho0, 50, [](const Eigen::VectorXd& t) { return 5.0 - (t.array() - 1.0).square().sum(); }, 0.05, rng);
+        nu, rho0, 50, [](const Eigen::VectorXd& t) { return 5.0 - (t.array() - 1.0).square().sum(); }, 0.05,
+        rng);
   }
-  pois::AlgorithmComponents components(pois::Divergence& d, pois::StepRule* rule, pois::Optimizer* opt = nullptr) {
+  pois::AlgorithmComponents components(pois::Divergence& d, pois::StepRule* rule,
+                                       pois::Optimizer* opt = nullptr) {
     pois::AlgorithmComponents c;
     c.hyperpolicy = &nu;
     c.divergence = &d;

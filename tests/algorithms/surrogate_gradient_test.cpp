@@ -32,9 +32,10 @@ struct Case {
 
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
-  for (auto b : {pois::BoundKind::plain, pois::BoundKind::max_d2, pois::BoundKind::std_d2, pois::BoundKind::max_ess,
-                 pois::BoundKind::std_ess})
-    for (auto e : {pois::estimators::Estimator::importance_sampling, pois::estimators::Estimator::self_normalized})
+  for (auto b : {pois::BoundKind::plain, pois::BoundKind::max_d2, pois::BoundKind::std_d2,
+                 pois::BoundKind::max_ess, pois::BoundKind::std_ess})
+    for (auto e :
+         {pois::estimators::Estimator::importance_sampling, pois::estimators::Estimator::self_normalized})
       for (bool c : {false, true}) cases.push_back({b, e, c});
   return cases;
 }
@@ -65,8 +66,8 @@ void check_surrogate(pois::BoundSurrogate& f, const Eigen::VectorXd& x, const st
   const Eigen::VectorXd fd_value = central_difference(part(0), x, 1e-6);
   const Eigen::VectorXd fd_estimate = central_difference(part(1), x, 1e-6);
   const Eigen::VectorXd fd_divergence = central_difference(part(2), x, 1e-6);
-  EXPECT_LT(relative_error(at.gradient, fd_value), 1e-5) << what << "\nanalytic " << at.gradient.transpose()
-                                                         << "\nfd       " << fd_value.transpose();
+  EXPECT_LT(relative_error(at.gradient, fd_value), 1e-5)
+      << what << "\nanalytic " << at.gradient.transpose() << "\nfd       " << fd_value.transpose();
   EXPECT_LT(relative_error(at.estimate_gradient, fd_estimate), 1e-5) << what;
   EXPECT_LT(relative_error(at.divergence_gradient, fd_divergence), 1e-5) << what;
   EXPECT_GT(at.gradient.norm(), 1e-6) << what;  // not a vacuous comparison
@@ -117,7 +118,8 @@ TEST(APoisSurrogate, BehaviouralPointHasUnitDivergenceAndFullEss) {
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   Eigen::VectorXd theta(3);
   theta << 0.5, -0.5, 0.0;
-  const pois::Batch batch = pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(1, 2), 20, 4, rng);
+  const pois::Batch batch =
+      pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(1, 2), 20, 4, rng);
   pois::PoisSettings s = pois::a_pois_defaults();
   pois::APoisSurrogate f(policy, d2, s);
   f.prepare(theta, batch);
@@ -139,7 +141,8 @@ TEST(APoisSurrogate, NaturalDirectionSolvesTheEstimatedFisherSystem) {
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   Eigen::VectorXd theta(4);
   theta << 0.2, -0.3, 0.1, std::log(0.9);
-  const pois::Batch batch = pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(1, 2), 15, 3, rng);
+  const pois::Batch batch =
+      pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(1, 2), 15, 3, rng);
   pois::PoisSettings s = pois::a_pois_defaults();
   s.natural_gradient = true;
   s.cg_iterations = 20;  // exact for a 4-dimensional system
@@ -173,7 +176,8 @@ TEST(APoisSurrogate, NaturalDirectionSolvesTheEstimatedFisherSystem) {
   }
   const Eigen::VectorXd w = (log_w.array() - log_w.maxCoeff()).exp();
   const Eigen::VectorXd wt = w / w.sum();
-  const Eigen::MatrixXd fisher = scores * wt.asDiagonal() * scores.transpose() + s.fisher_damping * Eigen::MatrixXd::Identity(4, 4);
+  const Eigen::MatrixXd fisher =
+      scores * wt.asDiagonal() * scores.transpose() + s.fisher_damping * Eigen::MatrixXd::Identity(4, 4);
   const Eigen::VectorXd expected = fisher.ldlt().solve(at.gradient);
   EXPECT_LT(relative_error(n, expected), 1e-6) << n.transpose() << "\n" << expected.transpose();
   EXPECT_GT(relative_error(n, at.gradient), 1e-3);  // it is not the plain gradient

@@ -32,7 +32,8 @@ inline gaussian_plugin::LinearPolicy make_policy(std::size_t obs, std::size_t ac
 
 // P-POIS: theta_i ~ nu_rho, R_i = reward(theta_i) + noise * N(0, 1).
 inline Batch parameter_batch(const ParameterDistribution& nu, const Eigen::VectorXd& rho, int n,
-                             const std::function<double(const Eigen::VectorXd&)>& reward, double noise, Rng& rng) {
+                             const std::function<double(const Eigen::VectorXd&)>& reward, double noise,
+                             Rng& rng) {
   Batch b;
   const auto d = static_cast<Eigen::Index>(nu.dimension());
   b.parameters.resize(d, n);
@@ -49,12 +50,13 @@ inline Batch parameter_batch(const ParameterDistribution& nu, const Eigen::Vecto
 
 // A-POIS: episode i has length 1 + (i % horizon); states s_t ~ N(0, I) independently,
 // a_t ~ pi_theta(.|s_t), r_t = -|a_t - K s_t|^2, R_i = sum_t r_t.
-inline Batch action_batch(ActionPolicy& policy, const Eigen::VectorXd& theta, const Eigen::MatrixXd& gain, int n,
-                          int horizon, Rng& rng) {
+inline Batch action_batch(ActionPolicy& policy, const Eigen::VectorXd& theta, const Eigen::MatrixXd& gain,
+                          int n, int horizon, Rng& rng) {
   Batch b;
   const Eigen::Index s_dim = gain.cols(), a_dim = gain.rows();
   b.offsets.assign(1, 0);
-  for (int i = 0; i < n; ++i) b.offsets.push_back(b.offsets.back() + 1 + static_cast<std::size_t>(i % horizon));
+  for (int i = 0; i < n; ++i)
+    b.offsets.push_back(b.offsets.back() + 1 + static_cast<std::size_t>(i % horizon));
   const auto t = static_cast<Eigen::Index>(b.offsets.back());
   b.observations.resize(s_dim, t);
   for (Eigen::Index k = 0; k < b.observations.size(); ++k) b.observations.data()[k] = rng.normal();

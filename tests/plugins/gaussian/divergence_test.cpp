@@ -49,8 +49,8 @@ void check_gradient(const pois::Divergence& div, const Eigen::MatrixXd& p, const
       return v(0);
     };
     const Eigen::VectorXd fd = central_difference(f, p.col(c));
-    EXPECT_LT(relative_error(grad.col(c), fd), 1e-5) << "column " << c << "\nanalytic " << grad.col(c).transpose()
-                                                     << "\nfd " << fd.transpose();
+    EXPECT_LT(relative_error(grad.col(c), fd), 1e-5)
+        << "column " << c << "\nanalytic " << grad.col(c).transpose() << "\nfd " << fd.transpose();
   }
 }
 
@@ -88,7 +88,8 @@ TEST(RenyiDivergence, SecondOrderMatchesMonteCarloSecondMoment) {
   double x[2];
   for (int i = 0; i < m; ++i) {
     pois::gaussian::sample(q.data(), 2, rng, x);
-    const double w2 = std::exp(2.0 * (pois::gaussian::log_density(p.data(), x, 2) - pois::gaussian::log_density(q.data(), x, 2)));
+    const double w2 = std::exp(
+        2.0 * (pois::gaussian::log_density(p.data(), x, 2) - pois::gaussian::log_density(q.data(), x, 2)));
     sum += w2;
     sum_sq += w2 * w2;
   }

@@ -57,7 +57,8 @@ struct Quadratic {
   }
   FunctionSurrogate surrogate() const {
     return FunctionSurrogate(
-        static_cast<std::size_t>(c.size()), [this](const Eigen::VectorXd& x) { return -0.5 * (x - c).dot(a * (x - c)); },
+        static_cast<std::size_t>(c.size()),
+        [this](const Eigen::VectorXd& x) { return -0.5 * (x - c).dot(a * (x - c)); },
         [this](const Eigen::VectorXd& x) -> Eigen::VectorXd { return -a * (x - c); });
   }
 };
