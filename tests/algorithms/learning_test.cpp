@@ -14,7 +14,7 @@
 
 namespace {
 
-TEST(PPoisLearning, ReachesTheMaximiserOfAConcaveQuadratic) {
+void learn_quadratic(pois::BoundKind bound, pois::estimators::Estimator estimator) {
   auto nu = pois::testing::make_hyperpolicy(2);
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   pois::linesearch_plugin::ParabolicLineSearch ls(2.0, 1e-4, 30);
@@ -26,7 +26,10 @@ TEST(PPoisLearning, ReachesTheMaximiserOfAConcaveQuadratic) {
   c.divergence = &d2;
   c.step_rule = &ls;
   c.initial_parameters = nu.initial_parameters(Eigen::VectorXd::Zero(2));
-  pois::PPois alg(pois::p_pois_defaults(), c, 100);
+  pois::PoisSettings settings = pois::p_pois_defaults();
+  settings.bound = bound;
+  settings.estimator = estimator;
+  pois::PPois alg(settings, c, 100);
   pois::Rng rng(61);
   for (int it = 0; it < 40; ++it) {
     const pois::Batch batch = pois::testing::parameter_batch(nu, alg.parameters(), 100, reward, 0.1, rng);
@@ -41,7 +44,19 @@ TEST(PPoisLearning, ReachesTheMaximiserOfAConcaveQuadratic) {
   EXPECT_LT(std::exp(alg.parameters()(2)), 1.0);  // exploration shrinks near the optimum
 }
 
-TEST(APoisLearning, ReachesTheOptimalLinearGain) {
+TEST(PPoisLearning, ReachesTheMaximiserOfAConcaveQuadratic) {
+  learn_quadratic(pois::BoundKind::max_d2, pois::estimators::Estimator::self_normalized);
+}
+// (Plain IS is unbounded above here: collapsing sigma onto the best sample makes its weight
+// grow like sigma^-d, faster than any of the penalties, so the variants are paired with SN.)
+TEST(PPoisLearning, ReachesTheMaximiserWithEssBound) {
+  learn_quadratic(pois::BoundKind::max_ess, pois::estimators::Estimator::self_normalized);
+}
+TEST(PPoisLearning, ReachesTheMaximiserWithStdD2Bound) {
+  learn_quadratic(pois::BoundKind::std_d2, pois::estimators::Estimator::self_normalized);
+}
+
+void learn_linear_gain(bool natural_gradient, pois::BoundKind bound) {
   auto policy = pois::testing::make_policy(2, 1);
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   pois::linesearch_plugin::ParabolicLineSearch ls(2.0, 1e-4, 30);
@@ -53,7 +68,10 @@ TEST(APoisLearning, ReachesTheOptimalLinearGain) {
   c.divergence = &d2;
   c.step_rule = &ls;
   c.initial_parameters = policy.initial_parameters(rng);
-  pois::APois alg(pois::a_pois_defaults(), c, 100);
+  pois::PoisSettings settings = pois::a_pois_defaults();
+  settings.natural_gradient = natural_gradient;
+  settings.bound = bound;
+  pois::APois alg(settings, c, 100);
   for (int it = 0; it < 40; ++it) {
     const pois::Batch batch = pois::testing::action_batch(policy, alg.parameters(), gain, 100, 3, rng);
     const pois::IterationReport r = alg.update(batch);
@@ -64,6 +82,16 @@ TEST(APoisLearning, ReachesTheOptimalLinearGain) {
                   r.bound, r.offline_iterations, r.evaluations, r.rollbacks);
   }
   EXPECT_LT((alg.parameters().head(2) - gain.transpose()).norm(), 0.15) << alg.parameters().transpose();
+}
+
+TEST(APoisLearning, ReachesTheOptimalLinearGain) {
+  learn_linear_gain(false, pois::BoundKind::max_d2);
+}
+TEST(APoisLearning, ReachesTheOptimalLinearGainWithNaturalGradient) {
+  learn_linear_gain(true, pois::BoundKind::max_d2);
+}
+TEST(APoisLearning, ReachesTheOptimalLinearGainWithEssBound) {
+  learn_linear_gain(false, pois::BoundKind::std_ess);
 }
 
 }  // namespace
