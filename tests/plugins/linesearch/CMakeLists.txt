@@ -1,1 +1,4 @@
 pois_add_test(NAME linesearch_plugin_test SOURCES step_rule_test.cpp LINK pois_linesearch_components)
+
+pois_add_test(NAME linesearch_plugin_library_test SOURCES plugin_library_test.cpp LINK pois::sdk)
+add_dependencies(linesearch_plugin_library_test pois-plugin-linesearch)
