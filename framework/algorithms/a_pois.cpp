@@ -122,11 +122,12 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
   const double d2_scale = bound_.uses_d2() && d2_finite ? bound_.d2_derivative(d2) * d2 : 0.0;
 
   // Upstream per state: c_i d log pi / d dist_t + dL/dd2 d2hat share_i dD_t/d dist_t.
-  const auto fill_upstream = [&](const Eigen::VectorXd& c, double divergence_scale) {
+  // `c` null: no estimate part; divergence_scale 0: no divergence part.
+  const auto fill_upstream = [&](const Eigen::VectorXd* c, double divergence_scale) {
     upstream_.setZero();
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double ci = c.size() ? c(i) : 0.0;
-      const double di = divergence_scale * (divergence_scale != 0.0 ? divergence_share_(i) : 0.0);
+      const double ci = c ? (*c)(i) : 0.0;
+      const double di = divergence_scale != 0.0 ? divergence_scale * divergence_share_(i) : 0.0;
       for (std::size_t k = b.offsets[static_cast<std::size_t>(i)];
            k < b.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
         const auto t = static_cast<Eigen::Index>(k);
@@ -138,15 +139,15 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
     }
   };
   const Eigen::Index p = x.size();
-  fill_upstream(total_coefficients_, d2_scale);
+  fill_upstream(&total_coefficients_, d2_scale);
   out.gradient.setZero(p);
   policy_.backward(x, b.observations, upstream_, out.gradient);
   if (what == Derivatives::all) {
-    fill_upstream(coefficients_, 0.0);
+    fill_upstream(&coefficients_, 0.0);
     out.estimate_gradient.setZero(p);
     policy_.backward(x, b.observations, upstream_, out.estimate_gradient);
-    static const Eigen::VectorXd none;
-    fill_upstream(none, d2_finite ? d2 : std::numeric_limits<double>::quiet_NaN());
+    // An infinite d2hat has no gradient: NaN marks the point as failed.
+    fill_upstream(nullptr, d2_finite ? d2 : std::numeric_limits<double>::quiet_NaN());
     out.divergence_gradient.setZero(p);
     policy_.backward(x, b.observations, upstream_, out.divergence_gradient);
   }
