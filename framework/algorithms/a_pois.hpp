@@ -16,7 +16,8 @@ namespace pois {
 // trajectories collected with pi_theta:
 //   l_i = sum_t [log pi_theta'(a_t|s_t) - log pi_theta(a_t|s_t)]
 //   d2hat = (1/N) sum_i exp(sum_t D_2(pi_theta'(.|s_t) || pi_theta(.|s_t))), in log space.
-// Every evaluation makes one forward() over all T states of the batch and, with
+// (With a divergence of another order, used by the J and ESS bounds, the same product of
+// exp(D) is reported as the divergence.) Every evaluation makes one forward() over all T states of the batch and, with
 // gradients, one backward(); all buffers are sized in prepare() and reused.
 class APoisSurrogate final : public BoundSurrogate {
  public:

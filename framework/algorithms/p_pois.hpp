@@ -13,7 +13,9 @@ namespace pois {
 
 // L(rho') = J(rho') - lambda sqrt(d2(nu_rho' || nu_rho) / N) (or an ESS/plain variant) on a
 // batch of (theta_i, R_i) drawn from nu_rho. Log-weights l_i = log nu_rho'(theta_i) -
-// log nu_rho(theta_i); d2 = exp(D_2) exact. All buffers live across evaluations.
+// log nu_rho(theta_i); d2 = exp(D_2) exact. SurrogatePoint::divergence is exp(D) of the
+// divergence component (d2 for order 2; the d2 bounds refuse other orders). All buffers
+// live across evaluations.
 class PPoisSurrogate final : public BoundSurrogate {
  public:
   PPoisSurrogate(ParameterDistribution& hyperpolicy, Divergence& divergence, const PoisSettings& settings);
