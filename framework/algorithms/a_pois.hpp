@@ -16,7 +16,8 @@ namespace pois {
 // trajectories collected with pi_theta:
 //   l_i = sum_t [log pi_theta'(a_t|s_t) - log pi_theta(a_t|s_t)]
 //   d2hat = (1/N) sum_i exp(sum_t D_2(pi_theta'(.|s_t) || pi_theta(.|s_t))), in log space.
-// Every evaluation makes one forward() over all T states of the batch and, with
+// (With a divergence of another order, used by the J and ESS bounds, the same product of
+// exp(D) is reported as the divergence.) Every evaluation makes one forward() over all T states of the batch and, with
 // gradients, one backward(); all buffers are sized in prepare() and reused.
 class APoisSurrogate final : public BoundSurrogate {
  public:
@@ -47,12 +48,13 @@ class APoisSurrogate final : public BoundSurrogate {
   Eigen::Index action_dim_ = 0;
   int natural_fallbacks_ = 0;
 
-  Eigen::VectorXd values_;            // f_i
-  Eigen::MatrixXd behavioural_dist_;  // 2A x T, pi_theta at each visited state
-  Eigen::VectorXd log_behavioural_;   // T: log pi_theta(a_t|s_t)
+  Eigen::VectorXd values_;                                        // f_i
+  Eigen::MatrixXd behavioural_dist_;                              // 2A x T, pi_theta at each visited state
+  Eigen::VectorXd log_behavioural_;                               // T: log pi_theta(a_t|s_t)
   Eigen::MatrixXd target_dist_, divergence_gradient_, upstream_;  // 2A x T
-  Eigen::VectorXd step_divergence_;   // T
-  Eigen::VectorXd log_weights_, coefficients_, total_coefficients_, episode_divergence_, divergence_share_;  // N
+  Eigen::VectorXd step_divergence_;                               // T
+  Eigen::VectorXd log_weights_, coefficients_, total_coefficients_, episode_divergence_,
+      divergence_share_;  // N
   // Natural gradient: per-episode score vectors g_i (P x N), normalised weights, CG work.
   Eigen::MatrixXd scores_;
   Eigen::VectorXd normalized_, cg_r_, cg_p_, cg_q_, cg_tmp_;
