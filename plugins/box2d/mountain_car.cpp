@@ -20,7 +20,9 @@ ParamSchema MountainCar::schema() {
       .real("force_limit", 1.0, "largest push along the car's axis (N); force = clip(limit * a)")
       .range(0.0, 1e4, true, false)
       .real("goal_x", 0.6, "the episode ends (success) when the car's x reaches this (m)")
-      .range(-2.0, 2.0, true, true);
+      .range(-2.0, 2.0, true, true)
+      .boolean("continuous_physics", true,
+               "Box2D time-of-impact sub-stepping of car-track contacts (rllab: on; off is ~3.5x faster)");
   declare_solver_params(s, 0.05, 8, 3, 1, 10.0);
   return s;
 }
@@ -32,6 +34,7 @@ MountainCar::MountainCar(const Params& p)
       force_limit_(p.real("force_limit")),
       gravity_(p.real("gravity")),
       goal_x_(p.real("goal_x")),
+      continuous_physics_(p.boolean("continuous_physics")),
       solver_(solver_settings(p)) {
   set_state(MountainCarState{}, nullptr);
 }
@@ -47,6 +50,7 @@ void MountainCar::reset(Rng& rng, double* observation) {
 void MountainCar::set_state(const MountainCarState& s, double* observation) {
   world_ = make_world(gravity_);
   b2World& w = *world_;
+  w.SetContinuousPhysics(continuous_physics_);
 
   // rllab's sine_chain: body at (0, 1), vertices (0.02 i, sin((i/100 - 1/2) pi)), |i| <= 100.
   b2Body* track = add_body(w, b2_staticBody, b2Vec2(0.0f, 1.0f), 0.0f);

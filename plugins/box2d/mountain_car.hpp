@@ -42,6 +42,7 @@ class MountainCar {
  private:
   void observe(double* observation) const;
   double car_mass_, car_friction_, track_friction_, force_limit_, gravity_, goal_x_;
+  bool continuous_physics_;
   SolverSettings solver_;
   std::unique_ptr<b2World> world_;
   b2Body* car_ = nullptr;

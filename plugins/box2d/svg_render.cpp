@@ -24,6 +24,21 @@ class Canvas {
   std::ostringstream os_;
 };
 
+std::string xml_escaped(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '<')
+      out += "&lt;";
+    else if (ch == '>')
+      out += "&gt;";
+    else if (ch == '&')
+      out += "&amp;";
+    else
+      out += ch;
+  }
+  return out;
+}
+
 const char* dynamic_colours[] = {"#4c78a8", "#f58518", "#54a24b", "#e45756", "#72b7b2", "#b279a2"};
 
 }  // namespace
@@ -111,9 +126,33 @@ std::string render_svg(const b2World& world, const SvgView& v) {
     os << "<circle cx=\"" << c.px(a.x) << "\" cy=\"" << c.py(a.y) << "\" r=\"4\"/>\n";
   }
   os << "</g>\n";
+  os << "<g stroke=\"#c0392b\" stroke-width=\"1.5\" fill=\"none\" font-family=\"sans-serif\" "
+        "font-size=\"12\">\n";
+  for (const SvgMark& m : v.marks) {
+    if (m.kind == SvgMark::vertical_line) {
+      os << "<line x1=\"" << c.px(m.x) << "\" y1=\"0\" x2=\"" << c.px(m.x) << "\" y2=\"" << height
+         << "\" stroke-dasharray=\"6 4\"/>\n";
+      os << "<text x=\"" << c.px(m.x) + 3 << "\" y=\"38\" fill=\"#c0392b\" stroke=\"none\">"
+         << xml_escaped(m.label) << "</text>\n";
+    } else if (m.kind == SvgMark::horizontal_line) {
+      os << "<line x1=\"0\" y1=\"" << c.py(m.y) << "\" x2=\"" << width << "\" y2=\"" << c.py(m.y)
+         << "\" stroke-dasharray=\"6 4\"/>\n";
+      os << "<text x=\"" << width - 150 << "\" y=\"" << c.py(m.y) - 4
+         << "\" fill=\"#c0392b\" stroke=\"none\">" << xml_escaped(m.label) << "</text>\n";
+    } else {
+      const double x = c.px(m.x), y = c.py(m.y);
+      os << "<line x1=\"" << x - 6 << "\" y1=\"" << y - 6 << "\" x2=\"" << x + 6 << "\" y2=\"" << y + 6
+         << "\"/>\n";
+      os << "<line x1=\"" << x - 6 << "\" y1=\"" << y + 6 << "\" x2=\"" << x + 6 << "\" y2=\"" << y - 6
+         << "\"/>\n";
+      os << "<text x=\"" << x + 8 << "\" y=\"" << y - 8 << "\" fill=\"#c0392b\" stroke=\"none\">"
+         << xml_escaped(m.label) << "</text>\n";
+    }
+  }
+  os << "</g>\n";
   if (!v.title.empty())
-    os << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"15\" fill=\"#222\">" << v.title
-       << "</text>\n";
+    os << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"15\" fill=\"#222\">"
+       << xml_escaped(v.title) << "</text>\n";
   os << "</svg>\n";
   return os.str();
 }

@@ -5,13 +5,23 @@
 #include <box2d/box2d.h>
 
 #include <string>
+#include <vector>
 
 namespace pois::box2d {
+
+// A task feature that is not a body: a limit or goal line (x = value or y = value) or a
+// target point.
+struct SvgMark {
+  enum Kind { vertical_line, horizontal_line, point } kind = vertical_line;
+  double x = 0.0, y = 0.0;
+  std::string label;
+};
 
 struct SvgView {
   double x_min = -3.0, x_max = 3.0, y_min = -1.0, y_max = 3.0;  // world window, m
   double pixels_per_metre = 100.0;
   std::string title;
+  std::vector<SvgMark> marks;
 };
 
 // Bodies in creation order (static grey, dynamic coloured), revolute joints as rings,

@@ -31,7 +31,9 @@ void check_common(const pois::ParamSchema& s) {
     EXPECT_TRUE(spec.default_value.has_value()) << spec.name;
     EXPECT_EQ(spec.check(*spec.default_value), "") << spec.name;
     EXPECT_FALSE(spec.description.empty()) << spec.name;
-    EXPECT_TRUE(spec.min && spec.max) << spec.name << " has no range";
+    if (spec.type != pois::ParamType::boolean) {
+      EXPECT_TRUE(spec.min && spec.max) << spec.name << " has no range";
+    }
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   expect_refused(s, "dt", 0.0);
