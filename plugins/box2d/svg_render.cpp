@@ -11,7 +11,7 @@ namespace {
 class Canvas {
  public:
   explicit Canvas(const SvgView& v) : v_(v) {
-    os_.precision(5);
+    os_.precision(2);
     os_ << std::fixed;
   }
   double px(double x) const { return (x - v_.x_min) * v_.pixels_per_metre; }
