@@ -42,15 +42,18 @@ Transition CartPole::step(const double* action, Rng&, double* observation) {
     return {std::numeric_limits<double>::quiet_NaN(), true};
   }
   world_.advance(force);
-  observe(observation);
   const CartPoleState s = world_.state();
+  write_observation(s, observation);
   const bool done = std::abs(s.x) > x_limit_ || std::abs(s.theta) > angle_limit_;
   if (done) return {0.0, true};
   return {10.0 - (1.0 - std::cos(s.theta)) - 1e-5 * force * force, false};
 }
 
 void CartPole::observe(double* o) const {
-  const CartPoleState s = world_.state();
+  write_observation(world_.state(), o);
+}
+
+void CartPole::write_observation(const CartPoleState& s, double* o) {
   o[0] = s.x;
   o[1] = s.x_dot;
   o[2] = s.theta;

@@ -42,14 +42,17 @@ Transition InvertedPendulum::step(const double* action, Rng&, double* observatio
     return {std::numeric_limits<double>::quiet_NaN(), true};
   }
   world_.advance(force);
-  observe(observation);
   const CartPoleState s = world_.state();
+  write_observation(s, observation);
   if (std::abs(s.x) > x_limit_) return {termination_reward_, true};
   return {std::cos(s.theta), false};
 }
 
 void InvertedPendulum::observe(double* o) const {
-  const CartPoleState s = world_.state();
+  write_observation(world_.state(), o);
+}
+
+void InvertedPendulum::write_observation(const CartPoleState& s, double* o) {
   o[0] = s.x;
   o[1] = s.x_dot;
   o[2] = s.theta;

@@ -24,6 +24,7 @@ class InvertedPendulum {
 
  private:
   void observe(double* observation) const;
+  static void write_observation(const CartPoleState& s, double* observation);
   CartPoleWorld world_;
   double x_limit_, termination_reward_;
   Box observation_space_ = Box::unbounded(4), action_space_ = Box::symmetric(1, 1.0);
