@@ -36,6 +36,9 @@ MountainCar::MountainCar(const Params& p)
       goal_x_(p.real("goal_x")),
       continuous_physics_(p.boolean("continuous_physics")),
       solver_(solver_settings(p)) {
+  // The default state overlaps the track, so this creates a contact, and with it Box2D's
+  // process-wide contact registry (b2Contact::s_registers, filled on first use), here on
+  // the constructing thread rather than racily when lanes first step in parallel.
   set_state(MountainCarState{}, nullptr);
 }
 
