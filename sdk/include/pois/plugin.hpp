@@ -14,6 +14,8 @@
 // library's ABI tag.
 #pragma once
 
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>  // boost/dll/alias.hpp under BOOST_DLL_USE_STD_FS needs it first
 
@@ -46,6 +48,11 @@ using AbiTagFunction = const char*();
 inline constexpr const char* section = "pois";
 inline constexpr const char* alias_prefix = "pois_component_";
 inline constexpr const char* abi_alias = "pois_abi_tag";
+
+// The exported alias of a component: pois_component_<kind code>_<identifier>.
+inline std::string alias_name(Kind kind, std::string_view identifier) {
+  return std::string(alias_prefix) + std::to_string(static_cast<int>(kind)) + "_" + std::string(identifier);
+}
 
 template <class T>
 Component* create(const Params& params, const Context& context) {

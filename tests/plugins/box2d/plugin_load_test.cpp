@@ -15,7 +15,7 @@
 namespace {
 
 const pois::plugin::ComponentRecord* record(boost::dll::shared_library& lib, const std::string& name) {
-  const std::string alias = std::string(pois::plugin::alias_prefix) + name;
+  const std::string alias = pois::plugin::alias_name(pois::Kind::environment, name);
   if (!lib.has(alias)) return nullptr;
   return lib.get_alias<pois::plugin::RecordFunction>(alias)();
 }

@@ -17,8 +17,9 @@ boost::dll::shared_library load(const std::string& name) {
                                     boost::dll::load_mode::rtld_now);
 }
 
-const pois::plugin::ComponentRecord* record(const boost::dll::shared_library& lib, const std::string& ident) {
-  auto& fn = lib.get_alias<pois::plugin::RecordFunction>(pois::plugin::alias_prefix + ident);
+const pois::plugin::ComponentRecord* record(const boost::dll::shared_library& lib, pois::Kind kind,
+                                            const std::string& ident) {
+  auto& fn = lib.get_alias<pois::plugin::RecordFunction>(pois::plugin::alias_name(kind, ident));
   return fn();
 }
 
@@ -39,7 +40,7 @@ TEST(GaussianPluginLibrary, ExportsAndCreatesEveryComponent) {
                   {"renyi", pois::Kind::divergence},
                   {"kl", pois::Kind::divergence}};
   for (const auto& e : expected) {
-    const auto* r = record(lib, e.ident);
+    const auto* r = record(lib, e.kind, e.ident);
     ASSERT_NE(r, nullptr) << e.ident;
     EXPECT_EQ(r->kind, e.kind) << e.ident;
     const pois::ParamSchema schema = r->schema();
@@ -51,7 +52,7 @@ TEST(GaussianPluginLibrary, ExportsAndCreatesEveryComponent) {
     ASSERT_NE(c, nullptr) << e.ident;
   }
   std::unique_ptr<pois::Component> c(
-      record(lib, "renyi")->create(pois::Params::defaults(record(lib, "renyi")->schema()), ctx));
+      record(lib, pois::Kind::divergence, "renyi")->create(pois::Params::defaults(record(lib, pois::Kind::divergence, "renyi")->schema()), ctx));
   auto* d = dynamic_cast<pois::Divergence*>(c.get());
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->order(), 2.0);

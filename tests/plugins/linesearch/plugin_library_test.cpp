@@ -17,7 +17,7 @@ TEST(LinesearchPluginLibrary, ExportsAndCreatesEveryStepRule) {
                                        boost::dll::load_mode::rtld_now);
   for (const char* ident : {"parabolic", "fixed", "adam"}) {
     const auto* r =
-        lib.get_alias<pois::plugin::RecordFunction>(std::string(pois::plugin::alias_prefix) + ident)();
+        lib.get_alias<pois::plugin::RecordFunction>(pois::plugin::alias_name(pois::Kind::step_rule, ident))();
     ASSERT_NE(r, nullptr) << ident;
     EXPECT_EQ(r->kind, pois::Kind::step_rule);
     const pois::ParamSchema schema = r->schema();
