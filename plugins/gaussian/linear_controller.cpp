@@ -39,17 +39,27 @@ void LinearController::act(const Eigen::Ref<const Eigen::MatrixXd>& params,
                            const Eigen::Ref<const Eigen::MatrixXd>& observations,
                            Eigen::Ref<Eigen::MatrixXd> actions) {
   const Eigen::Index lanes = observations.cols(), na = act_dim_, ns = obs_dim_;
-  const bool clip = clip_ > 0.0;
-  for (Eigen::Index k = 0; k < lanes; ++k) {
-    const double* w = params.col(k).data();
-    const double* s = observations.col(k).data();
-    double* a = actions.col(k).data();
+  const Eigen::Index ps = params.outerStride(), os = observations.outerStride(), as = actions.outerStride();
+  const double* w = params.data();
+  const double* s = observations.data();
+  double* a = actions.data();
+  // The common scalar-action case without clipping is a dot product per lane; this is
+  // the innermost call of parameter-based sampling.
+  if (na == 1 && clip_ <= 0.0) {
+    for (Eigen::Index k = 0; k < lanes; ++k, w += ps, s += os, a += as) {
+      double acc = bias_ ? w[ns] : 0.0;
+      for (Eigen::Index j = 0; j < ns; ++j) acc += w[j] * s[j];
+      a[0] = acc;
+    }
+    return;
+  }
+  for (Eigen::Index k = 0; k < lanes; ++k, w += ps, s += os, a += as) {
     if (bias_)
       for (Eigen::Index i = 0; i < na; ++i) a[i] = w[na * ns + i];
     else
       for (Eigen::Index i = 0; i < na; ++i) a[i] = 0.0;
     for (Eigen::Index j = 0; j < ns; ++j) {
-      const double sj = clip ? std::clamp(s[j], -clip_, clip_) : s[j];
+      const double sj = clip_ > 0.0 ? std::clamp(s[j], -clip_, clip_) : s[j];
       const double* wj = w + na * j;
       for (Eigen::Index i = 0; i < na; ++i) a[i] += wj[i] * sj;
     }

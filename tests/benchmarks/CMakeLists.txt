@@ -8,3 +8,12 @@ if(POIS_BUILD_BENCHMARKS)
   add_executable(baseline_benchmark baseline_benchmark.cpp)
   target_link_libraries(baseline_benchmark PRIVATE benchmark::benchmark pois::sdk pois_warnings)
 endif()
+
+if(POIS_BUILD_BENCHMARKS)
+  # The framework's P-POIS through plugins against the hand-written one (docs/performance.md).
+  add_executable(ppois_overhead_benchmark ppois_overhead_benchmark.cpp)
+  target_link_libraries(ppois_overhead_benchmark PRIVATE benchmark::benchmark pois_framework pois_warnings)
+  target_compile_definitions(ppois_overhead_benchmark PRIVATE
+    POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
+  add_dependencies(ppois_overhead_benchmark pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch)
+endif()
