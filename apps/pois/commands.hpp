@@ -20,5 +20,7 @@ struct RunOptions {
 int run_command(const RunOptions& options);
 int validate_command(const std::string& manifest, const std::vector<std::string>& overrides);
 int plugins_command(bool verbose, const std::vector<std::string>& paths);
+// Markdown tables of every algorithm's and component's parameters (docs/components.md).
+int reference_command(const std::vector<std::string>& paths);
 
 }  // namespace pois::app

@@ -32,10 +32,11 @@ int main(int argc, char** argv) {
       ->take_all()
       ->allow_extra_args(false);
 
-  bool verbose = false;
+  bool verbose = false, markdown = false;
   std::vector<std::string> paths;
   auto* plugins_cmd = app.add_subcommand("plugins", "List the plugin libraries and their components");
   plugins_cmd->add_flag("--verbose,-v", verbose, "Load each library and print every component's parameters");
+  plugins_cmd->add_flag("--markdown", markdown, "Print the parameter reference as Markdown (docs/components.md)");
   plugins_cmd->add_option("--path", paths, "Also search this directory first (repeatable)");
 
   try {
@@ -53,6 +54,6 @@ int main(int argc, char** argv) {
 
   if (*run_cmd) return run_command(run);
   if (*validate_cmd) return validate_command(validate_manifest, validate_overrides);
-  if (*plugins_cmd) return plugins_command(verbose, paths);
+  if (*plugins_cmd) return markdown ? reference_command(paths) : plugins_command(verbose, paths);
   return exit_bad_input;
 }

@@ -52,10 +52,16 @@ Params read_params(const ManifestDocument& doc, const toml::table& table, const 
     const SourceLocation where = doc.location(node, kp);
     const ParamSpec* spec = schema.find(k);
     if (!spec) {
+      // Point at the key itself, not its value.
+      SourceLocation key_where = where;
+      if (key.source().begin.line > 0 && where.line > 0) {
+        key_where.line = key.source().begin.line;
+        key_where.column = key.source().begin.column;
+      }
       std::vector<std::string> known;
       for (const auto& s : schema.specs()) known.push_back(s.name);
       std::sort(known.begin(), known.end());
-      throw InputError(where, "unknown key \"" + k + "\" in [" + path + "] (" + owner +
+      throw InputError(key_where, "unknown key \"" + k + "\" in [" + path + "] (" + owner +
                                   " accepts: " + join_names(known) + ")");
     }
     ParamValue value;

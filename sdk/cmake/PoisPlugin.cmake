@@ -31,6 +31,8 @@ function(pois_add_plugin)
   if(TARGET pois_warnings)
     target_link_libraries(${target} PRIVATE pois_warnings)
   endif()
+  # Lets the tree depend on every plugin (e.g. the generated component reference).
+  set_property(GLOBAL APPEND PROPERTY POIS_PLUGIN_TARGETS ${target})
   if(NOT ARG_NO_INSTALL)
     install(TARGETS ${target} LIBRARY DESTINATION "${POIS_PLUGIN_INSTALL_DIR}")
   endif()
