@@ -30,6 +30,18 @@ find_package(Threads REQUIRED)
 add_library(pois_warnings INTERFACE)
 target_compile_options(pois_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${POIS_WERROR}>:-Werror>)
 
+# Adds every immediate subfolder of the current source folder that has a CMakeLists.txt,
+# so a new plugin or test folder needs no edit elsewhere.
+function(pois_add_subdirectories)
+  file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()
+
 add_subdirectory(sdk)
 include(sdk/cmake/PoisPlugin.cmake)
 set(POIS_ABI_SOURCE "${PROJECT_SOURCE_DIR}/sdk/src/abi_tag.cpp")
