@@ -1,0 +1,16 @@
+# Learning tests: the real manifests of apps/manifests driven through the framework API.
+set(POIS_LEARNING_PLUGINS pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch pois-plugin-nlopt)
+
+pois_add_test(NAME lqg_learning_test
+  SOURCES lqg_learning_test.cpp
+  LINK pois_framework pois_analytic_components)
+target_compile_definitions(lqg_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
+add_dependencies(lqg_learning_test ${POIS_LEARNING_PLUGINS})
+
+# Ten seeds of each cart-pole manifest: minutes of wall time, so not in the default suite.
+pois_add_test(NAME cartpole_learning_test
+  SOURCES cartpole_learning_test.cpp
+  LINK pois_framework
+  LABELS long)
+target_compile_definitions(cartpole_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
+add_dependencies(cartpole_learning_test ${POIS_LEARNING_PLUGINS})
