@@ -58,9 +58,19 @@ void LinearPolicy::forward(const Eigen::Ref<const Eigen::VectorXd>& theta,
                            const Eigen::Ref<const Eigen::MatrixXd>& observations,
                            Eigen::Ref<Eigen::MatrixXd> distribution) {
   clip_into_scratch(observations);
-  const Eigen::Map<const Eigen::MatrixXd> w(theta.data(), act_dim_, obs_dim_);
-  distribution.topRows(act_dim_).noalias() = w * clipped_.leftCols(observations.cols());
-  if (bias_) distribution.topRows(act_dim_).colwise() += theta.segment(act_dim_ * obs_dim_, act_dim_);
+  // Every column with the same operations in the same order: Eigen's product kernels
+  // round differently for different numbers of columns, and a state's action
+  // distribution must not depend on how many sampling lanes are evaluated together.
+  const double* w = theta.data();
+  const double* b = theta.data() + act_dim_ * obs_dim_;
+  for (Eigen::Index k = 0; k < observations.cols(); ++k) {
+    const double* s = clipped_.col(k).data();
+    for (Eigen::Index i = 0; i < act_dim_; ++i) {
+      double m = 0.0;
+      for (Eigen::Index j = 0; j < obs_dim_; ++j) m += w[i + act_dim_ * j] * s[j];
+      distribution(i, k) = bias_ ? m + b[i] : m;
+    }
+  }
   distribution.bottomRows(act_dim_).colwise() = theta.tail(act_dim_);
 }
 

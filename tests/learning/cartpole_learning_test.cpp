@@ -21,17 +21,24 @@ struct SeedResults {
     return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
   }
   int at_least(double threshold) const {
-    return static_cast<int>(std::count_if(last.begin(), last.end(), [&](double r) { return r >= threshold; }));
+    return static_cast<int>(
+        std::count_if(last.begin(), last.end(), [&](double r) { return r >= threshold; }));
   }
 };
+
+// Appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string at -O2.
+std::string setting(const char* key, int value) {
+  std::string s(key);
+  s.append("=").append(std::to_string(value));
+  return s;
+}
 
 SeedResults learn(const std::string& manifest, int iterations) {
   SeedResults results;
   for (int seed = 1; seed <= 10; ++seed) {
-    const pois::testing::ManifestRun run =
-        pois::testing::run_manifest(pois::testing::manifest_path(manifest),
-                                    {"run.threads=2", "run.seed=" + std::to_string(seed),
-                                     "run.iterations=" + std::to_string(iterations)});
+    const pois::testing::ManifestRun run = pois::testing::run_manifest(
+        pois::testing::manifest_path(manifest),
+        {"run.threads=2", setting("run.seed", seed), setting("run.iterations", iterations)});
     EXPECT_EQ(run.outcome.status, "complete") << run.outcome.error;
     EXPECT_EQ(run.records.size(), static_cast<std::size_t>(iterations));
     if (run.records.empty()) {
@@ -39,7 +46,8 @@ SeedResults learn(const std::string& manifest, int iterations) {
       continue;
     }
     std::string curve;
-    for (const auto& r : run.records) curve += " " + std::to_string(static_cast<int>(r.return_mean + 0.5));
+    for (const auto& r : run.records)
+      curve.append(" ").append(std::to_string(static_cast<int>(r.return_mean + 0.5)));
     std::printf("%s seed %2d: last %.2f  curve%s\n", manifest.c_str(), seed, run.records.back().return_mean,
                 curve.c_str());
     std::fflush(stdout);

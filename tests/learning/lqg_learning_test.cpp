@@ -40,15 +40,18 @@ GapClosed learn(const std::string& manifest) {
   GapClosed g;
   g.initial = lqg_expected_return(model, gain(run.initial_parameters, m, n), no_noise, horizon, gamma);
   g.learned = lqg_expected_return(model, gain(run.final_parameters, m, n), no_noise, horizon, gamma);
-  g.optimal = lqg_expected_return(model, pois::analytic::lqg_optimal_gain(model, gamma), no_noise, horizon, gamma);
-  std::printf("%s: J(initial) %.4f  J(learned) %.4f  J(K*) %.4f  gap closed %.4f\n", manifest.c_str(), g.initial,
-              g.learned, g.optimal, g.share());
-  std::printf("  learned gain %s\n", [&] {
-    std::string s;
-    const Eigen::MatrixXd k = gain(run.final_parameters, m, n);
-    for (Eigen::Index i = 0; i < k.size(); ++i) s += std::to_string(k(i)) + " ";
-    return s;
-  }().c_str());
+  g.optimal =
+      lqg_expected_return(model, pois::analytic::lqg_optimal_gain(model, gamma), no_noise, horizon, gamma);
+  std::printf("%s: J(initial) %.4f  J(learned) %.4f  J(K*) %.4f  gap closed %.4f\n", manifest.c_str(),
+              g.initial, g.learned, g.optimal, g.share());
+  std::printf("  learned gain %s\n",
+              [&] {
+                std::string s;
+                const Eigen::MatrixXd k = gain(run.final_parameters, m, n);
+                for (Eigen::Index i = 0; i < k.size(); ++i) s += std::to_string(k(i)) + " ";
+                return s;
+              }()
+                  .c_str());
   EXPECT_GT(g.optimal - g.initial, 1.0) << "the closed forms leave nothing to learn";
   return g;
 }

@@ -85,9 +85,11 @@ Episode act_rollout(const pois::Params& task_params, pois::gaussian_plugin::Line
 }
 
 // P-POIS: theta ~ nu_rho once, then a_t = u_theta(s_t).
-Episode controller_rollout(const pois::Params& task_params, pois::gaussian_plugin::LinearController& controller,
-                           const pois::gaussian_plugin::DiagonalGaussian& hyperpolicy, const Eigen::VectorXd& rho,
-                           std::uint64_t seed, std::uint64_t iteration, std::uint64_t episode, std::size_t horizon) {
+Episode controller_rollout(const pois::Params& task_params,
+                           pois::gaussian_plugin::LinearController& controller,
+                           const pois::gaussian_plugin::DiagonalGaussian& hyperpolicy,
+                           const Eigen::VectorXd& rho, std::uint64_t seed, std::uint64_t iteration,
+                           std::uint64_t episode, std::size_t horizon) {
   pois::analytic::CartPoleClassic task(task_params);
   Rng env = Rng::derive(seed, iteration, episode, Rng::environment);
   Rng par = Rng::derive(seed, iteration, episode, Rng::parameters);
@@ -120,9 +122,13 @@ void expect_episode(const pois::Batch& b, std::size_t i, const Episode& e, bool 
     const auto lo = static_cast<Eigen::Index>(b.offsets[i]), len = static_cast<Eigen::Index>(b.length(i));
     EXPECT_EQ(b.observations.middleCols(lo, len), e.observations);
     EXPECT_EQ(b.actions.middleCols(lo, len), e.actions);
-    for (Eigen::Index t = 0; t < len; ++t) EXPECT_EQ(b.rewards(lo + t), e.rewards[static_cast<std::size_t>(t)]);
+    for (Eigen::Index t = 0; t < len; ++t) {
+      EXPECT_EQ(b.rewards(lo + t), e.rewards[static_cast<std::size_t>(t)]);
+    }
   }
-  if (e.theta.size() > 0) EXPECT_EQ(b.parameters.col(static_cast<Eigen::Index>(i)), e.theta);
+  if (e.theta.size() > 0) {
+    EXPECT_EQ(b.parameters.col(static_cast<Eigen::Index>(i)), e.theta);
+  }
 }
 
 TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
@@ -141,7 +147,7 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
   s.horizon = 15;
   s.gamma = 0.9;
   s.threads = 3;
-  s.lanes = 4;
+  s.lanes = 16;  // wide enough for Eigen's blocked products, which round differently
   pois::Sampler sampler(
       s,
       [&](std::size_t lanes) {
@@ -151,7 +157,8 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
       },
       [&](std::size_t lanes) {
         return std::make_unique<pois::ActionPolicyActor>(
-            std::make_shared<pois::gaussian_plugin::LinearPolicy>(policy_params, ctx), ctx.action_space.dim(), lanes);
+            std::make_shared<pois::gaussian_plugin::LinearPolicy>(policy_params, ctx), ctx.action_space.dim(),
+            lanes);
       });
   pois::Batch batch;
   const std::uint64_t iteration = 3;
@@ -159,8 +166,8 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
   ASSERT_EQ(batch.episodes(), s.episodes);
   for (std::size_t i = 0; i < s.episodes; ++i)
     expect_episode(batch, i,
-                   act_rollout<pois::analytic::Lqg>(task_params, policy, theta, s.seed, iteration, i, s.horizon,
-                                                    s.gamma),
+                   act_rollout<pois::analytic::Lqg>(task_params, policy, theta, s.seed, iteration, i,
+                                                    s.horizon, s.gamma),
                    true);
   // A different iteration draws different episodes.
   pois::Batch other;
@@ -172,7 +179,8 @@ TEST(SamplerRollout, ControllerEpisodesMatchDirectRollouts) {
   const pois::Params task_params = pois::Params::defaults(pois::analytic::CartPoleClassic::schema());
   const pois::analytic::CartPoleClassic probe(task_params);
   const pois::Context ctx = spaces(probe.observation_space(), probe.action_space());
-  const pois::Params controller_params = pois::Params::defaults(pois::gaussian_plugin::LinearController::schema());
+  const pois::Params controller_params =
+      pois::Params::defaults(pois::gaussian_plugin::LinearController::schema());
   pois::gaussian_plugin::LinearController controller(controller_params, ctx);
   pois::Context hyper_ctx;
   hyper_ctx.parameter_dim = controller.parameter_count();
