@@ -7,10 +7,18 @@ pois_add_test(NAME lqg_learning_test
 target_compile_definitions(lqg_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
 add_dependencies(lqg_learning_test ${POIS_LEARNING_PLUGINS})
 
-# Ten seeds of each cart-pole manifest: minutes of wall time, so not in the default suite.
-pois_add_test(NAME cartpole_learning_test
-  SOURCES cartpole_learning_test.cpp
+# Ten seeds of P-POIS on the cart-pole (parabolic and NLopt), about a second or two.
+pois_add_test(NAME cartpole_ppois_learning_test
+  SOURCES cartpole_ppois_learning_test.cpp
+  LINK pois_framework)
+target_compile_definitions(cartpole_ppois_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
+add_dependencies(cartpole_ppois_learning_test ${POIS_LEARNING_PLUGINS})
+
+# Ten seeds of 50 A-POIS iterations: about two minutes on two busy cores, so not in the
+# default suite (ctest -L long runs it).
+pois_add_test(NAME cartpole_apois_learning_test
+  SOURCES cartpole_apois_learning_test.cpp
   LINK pois_framework
   LABELS long)
-target_compile_definitions(cartpole_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
-add_dependencies(cartpole_learning_test ${POIS_LEARNING_PLUGINS})
+target_compile_definitions(cartpole_apois_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
+add_dependencies(cartpole_apois_learning_test ${POIS_LEARNING_PLUGINS})

@@ -1,6 +1,7 @@
-// The classic cart-pole manifests learn to balance, seeds 1 to 10: P-POIS after 20
-// iterations, A-POIS after 50. The measure is the undiscounted mean return of the last
-// iteration's behavioural batch (progress.csv's return_mean), as in the paper's curves.
+// Ten seeds of a cart-pole manifest. The measure is the undiscounted mean return of the
+// last iteration's behavioural batch (progress.csv's return_mean), as in the paper's curves.
+#pragma once
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +11,7 @@
 
 #include "manifest_run.hpp"
 
-namespace {
+namespace pois::testing {
 
 struct SeedResults {
   std::vector<double> last;  // return_mean of the last iteration, per seed
@@ -27,13 +28,13 @@ struct SeedResults {
 };
 
 // Appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string at -O2.
-std::string setting(const char* key, int value) {
+inline std::string setting(const char* key, int value) {
   std::string s(key);
   s.append("=").append(std::to_string(value));
   return s;
 }
 
-SeedResults learn(const std::string& manifest, int iterations) {
+inline SeedResults learn_cartpole(const std::string& manifest, int iterations) {
   SeedResults results;
   for (int seed = 1; seed <= 10; ++seed) {
     const pois::testing::ManifestRun run = pois::testing::run_manifest(
@@ -58,16 +59,4 @@ SeedResults learn(const std::string& manifest, int iterations) {
   return results;
 }
 
-TEST(CartpoleLearning, PPoisBalancesWithinTwentyIterations) {
-  const SeedResults r = learn("cartpole-classic-ppois.toml", 20);
-  EXPECT_GE(r.median(), 495.0);
-  EXPECT_GE(r.at_least(450.0), 8);
-}
-
-TEST(CartpoleLearning, APoisBalancesWithinFiftyIterations) {
-  const SeedResults r = learn("cartpole-classic-apois.toml", 50);
-  EXPECT_GE(r.median(), 480.0);
-  EXPECT_GE(r.at_least(450.0), 8);
-}
-
-}  // namespace
+}  // namespace pois::testing
