@@ -14,11 +14,11 @@ pois_add_test(NAME cartpole_ppois_learning_test
 target_compile_definitions(cartpole_ppois_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
 add_dependencies(cartpole_ppois_learning_test ${POIS_LEARNING_PLUGINS})
 
-# Ten seeds of 50 A-POIS iterations: about two minutes on two busy cores, so not in the
-# default suite (ctest -L long runs it).
+# Ten seeds of 50 A-POIS iterations: about 40 s of CPU (77 s of wall time on two cores
+# shared with other builds); short enough for the default suite.
 pois_add_test(NAME cartpole_apois_learning_test
   SOURCES cartpole_apois_learning_test.cpp
   LINK pois_framework
-  LABELS long)
+  LABELS unit learning)
 target_compile_definitions(cartpole_apois_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
 add_dependencies(cartpole_apois_learning_test ${POIS_LEARNING_PLUGINS})
