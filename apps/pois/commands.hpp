@@ -1,7 +1,9 @@
 // The subcommands of `pois`. Each returns the process exit code: 0 success, 2 bad input,
-// 1 failure while running.
+// 1 failure while running, 128 + signal number when a signal stopped a run.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,8 +19,44 @@ struct RunOptions {
   bool quiet = false;
 };
 
+struct ResumeOptions {
+  std::string directory;
+  std::vector<std::string> overrides;  // run.iterations, run.threads, run.lanes, run.checkpoint_every
+  bool quiet = false;
+};
+
+struct EvalOptions {
+  std::string source;  // run directory or checkpoint file
+  std::int64_t episodes = 100;
+  std::optional<std::uint64_t> seed;  // default: the run's seed
+  std::string trace;                  // CSV of every step, or empty
+  bool stochastic = false;            // sample actions (action-based) or controller parameters
+};
+
+struct SweepOptions {
+  std::string manifest;
+  std::int64_t seeds = 0;
+  std::int64_t jobs = 0;  // 0: as many as cores
+  std::string out;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+struct PlotOptions {
+  std::vector<std::string> inputs;  // run or sweep directories
+  std::string out;                  // .svg
+  std::string x = "trajectories";   // trajectories, iterations, timesteps
+  std::vector<std::string> labels;  // legend entries (default: directory names)
+  std::string title;
+  bool png = true;  // also FILE.png when a converter exists
+};
+
 int run_command(const RunOptions& options);
+int resume_command(const ResumeOptions& options);
 int validate_command(const std::string& manifest, const std::vector<std::string>& overrides);
 int plugins_command(bool verbose, const std::vector<std::string>& paths);
+int eval_command(const EvalOptions& options);
+int sweep_command(const SweepOptions& options);
+int plot_command(const PlotOptions& options);
 
 }  // namespace pois::app

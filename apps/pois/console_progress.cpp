@@ -1,8 +1,33 @@
 #include "console_progress.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace pois::app {
+
+namespace {
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%02ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+std::string rate_text(double steps_per_s) {
+  char buf[32];
+  if (steps_per_s >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.2f Msteps/s", steps_per_s / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f ksteps/s", steps_per_s / 1e3);
+  return buf;
+}
+
+}  // namespace
 
 void ConsoleProgress::on_start(const Experiment& experiment) {
   const auto& run = experiment.manifest().run;
@@ -11,15 +36,49 @@ void ConsoleProgress::on_start(const Experiment& experiment) {
                static_cast<long long>(run.episodes), static_cast<long long>(run.horizon), experiment.threads(),
                experiment.threads() == 1 ? "" : "s");
   std::fflush(out_);
+  session_start_ = Clock::now();
 }
 
 void ConsoleProgress::on_iteration(const IterationRecord& r) {
+  if (!first_seen_) {
+    first_seen_ = true;
+    session_first_ = r.iteration - 1;
+  }
+  const double session_s = std::chrono::duration<double>(Clock::now() - session_start_).count();
+  const std::size_t done = r.iteration - session_first_;
+  const double eta = session_s / static_cast<double>(done) * static_cast<double>(r.iterations - r.iteration);
+  // Steps of this batch over its sampling time: the environment's throughput.
+  const double rate = r.sample_s > 0 ? static_cast<double>(r.batch_timesteps) / r.sample_s : 0.0;
   const int width = static_cast<int>(std::to_string(r.iterations).size());
-  const double rate = r.sample_s > 0 ? (static_cast<double>(r.timesteps) / r.wall_s) : 0.0;
-  std::fprintf(out_, "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10.4g  ess %6.1f  %5.2f Msteps/s  %7.2f s\n",
-               width, r.iteration, r.iterations, r.return_mean, r.return_std, r.return_min, r.return_max,
-               r.report.bound, r.report.ess, rate / 1e6, r.wall_s);
+  if (live_) {
+    std::fprintf(out_, "\r\033[Kiter %*zu/%zu  return %.2f  bound %.4g  ess %.1f  %s  elapsed %s  eta %s", width,
+                 r.iteration, r.iterations, r.return_mean, r.report.bound, r.report.ess, rate_text(rate).c_str(),
+                 clock_text(r.wall_s).c_str(), clock_text(eta).c_str());
+    line_open_ = true;
+  } else {
+    std::fprintf(out_,
+                 "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10.4g  ess %6.1f  %s  %7.2f s  eta %s\n",
+                 width, r.iteration, r.iterations, r.return_mean, r.return_std, r.return_min, r.return_max,
+                 r.report.bound, r.report.ess, rate_text(rate).c_str(), r.wall_s, clock_text(eta).c_str());
+  }
   std::fflush(out_);
+}
+
+void ConsoleProgress::on_event(const RunEvent& e) {
+  // Checkpoints are routine; the rest is worth a line.
+  if (e.kind == "checkpoint" || e.kind == "complete") return;
+  if (line_open_) std::fputc('\n', out_);
+  line_open_ = false;
+  std::fprintf(out_, "  [%s] iteration %zu: %s\n", e.kind.c_str(), e.iteration, e.message.c_str());
+  std::fflush(out_);
+}
+
+void ConsoleProgress::finish() {
+  if (line_open_) {
+    std::fputc('\n', out_);
+    std::fflush(out_);
+  }
+  line_open_ = false;
 }
 
 }  // namespace pois::app

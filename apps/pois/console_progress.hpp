@@ -1,6 +1,9 @@
-// Progress of a run on the console: one line per iteration and a final summary.
+// Progress of a run on the console. On a terminal: one status line rewritten in place
+// (iteration i/n, mean return, bound, ESS, environment steps per second, elapsed, ETA),
+// with events printed above it. Otherwise: one plain line per iteration, and events.
 #pragma once
 
+#include <chrono>
 #include <cstdio>
 
 #include "run/run_loop.hpp"
@@ -9,12 +12,23 @@ namespace pois::app {
 
 class ConsoleProgress final : public RunObserver {
  public:
-  explicit ConsoleProgress(std::FILE* out) : out_(out) {}
+  // `live`: rewrite one line in place (stdout is a terminal).
+  ConsoleProgress(std::FILE* out, bool live) : out_(out), live_(live) {}
+  ~ConsoleProgress() override { finish(); }
   void on_start(const Experiment& experiment) override;
   void on_iteration(const IterationRecord& record) override;
+  void on_event(const RunEvent& event) override;
+  // Ends the live line so later output starts on a fresh one.
+  void finish();
 
  private:
+  using Clock = std::chrono::steady_clock;
   std::FILE* out_;
+  bool live_;
+  bool line_open_ = false;
+  Clock::time_point session_start_{};
+  std::size_t session_first_ = 0;  // iterations done before this session (resume)
+  bool first_seen_ = false;
 };
 
 }  // namespace pois::app

@@ -22,7 +22,47 @@ int main(int argc, char** argv) {
       ->take_all()
       ->allow_extra_args(false);
   run_cmd->add_flag("--force", run.force, "Write into a run directory that already holds a run");
-  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress lines");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display");
+
+  ResumeOptions resume;
+  auto* resume_cmd = app.add_subcommand("resume", "Continue a run from its last checkpoint");
+  resume_cmd->add_option("directory", resume.directory, "Run directory")->required();
+  resume_cmd->add_option("--set", resume.overrides,
+                         "Change run.iterations (or run.threads, run.lanes, run.checkpoint_every): key=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  resume_cmd->add_flag("--quiet,-q", resume.quiet, "No progress display");
+
+  EvalOptions eval;
+  auto* eval_cmd = app.add_subcommand("eval", "Evaluate a run's learned policy: mean return with a 95% interval");
+  eval_cmd->add_option("source", eval.source, "Run directory (its last checkpoint) or checkpoint file")->required();
+  eval_cmd->add_option("--episodes,-n", eval.episodes, "Episodes to roll out (default 100)");
+  eval_cmd->add_option("--seed", eval.seed, "Evaluation seed (default: the run's seed)");
+  eval_cmd->add_option("--trace", eval.trace, "Write every step to this CSV file");
+  eval_cmd->add_flag("--stochastic", eval.stochastic,
+                     "Sample actions (action-based) or controller parameters (parameter-based) instead of the mean");
+
+  SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "Run a manifest over several seeds and aggregate the learning curves");
+  sweep_cmd->add_option("manifest", sweep.manifest, "Manifest file (.toml)")->required();
+  sweep_cmd->add_option("--seeds,-k", sweep.seeds, "Number of seeds: run.seed, run.seed + 1, ...")->required();
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "Seeds run at once (default: one per core)");
+  sweep_cmd->add_option("--out,-o", sweep.out, "Sweep directory (seed-<s>/ per seed, aggregate.csv)")->required();
+  sweep_cmd->add_option("--set", sweep.overrides, "Override a manifest value for every seed: key.path=value")
+      ->take_all()
+      ->allow_extra_args(false);
+
+  PlotOptions plot;
+  bool no_png = false;
+  auto* plot_cmd = app.add_subcommand("plot", "Draw learning curves of runs and sweeps as SVG (and PNG)");
+  plot_cmd->add_option("inputs", plot.inputs, "Run or sweep directories, one series each")->required();
+  plot_cmd->add_option("-o,--out", plot.out, "Figure file (.svg)")->required();
+  plot_cmd->add_option("--x", plot.x, "x axis: trajectories (default), iterations or timesteps");
+  plot_cmd->add_option("--label", plot.labels, "Legend entry per input, in order (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+  plot_cmd->add_option("--title", plot.title, "Figure title");
+  plot_cmd->add_flag("--no-png", no_png, "Do not convert the figure to PNG");
 
   std::string validate_manifest;
   std::vector<std::string> validate_overrides;
@@ -52,6 +92,13 @@ int main(int argc, char** argv) {
   }
 
   if (*run_cmd) return run_command(run);
+  if (*resume_cmd) return resume_command(resume);
+  if (*eval_cmd) return eval_command(eval);
+  if (*sweep_cmd) return sweep_command(sweep);
+  if (*plot_cmd) {
+    plot.png = !no_png;
+    return plot_command(plot);
+  }
   if (*validate_cmd) return validate_command(validate_manifest, validate_overrides);
   if (*plugins_cmd) return plugins_command(verbose, paths);
   return exit_bad_input;

@@ -4,30 +4,22 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "console_progress.hpp"
 #include "core/errors.hpp"
 #include "default_manifest.hpp"
+#include "loading.hpp"
 #include "manifest/document.hpp"
-#include "manifest/resolve.hpp"
-#include "run/experiment.hpp"
 #include "run/run_loop.hpp"
+#include "stop_signals.hpp"
 
 namespace pois::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Loaded {
-  std::unique_ptr<Registry> registry;  // outlives everything made from its libraries
-  ResolvedManifest manifest;
-  std::unique_ptr<Experiment> experiment;
-  std::string name;  // manifest stem
-};
-
-std::unique_ptr<Loaded> load(const std::string& manifest, const std::vector<std::string>& overrides) {
+std::unique_ptr<Loaded> load_experiment(const std::string& manifest, const std::vector<std::string>& overrides) {
   auto l = std::make_unique<Loaded>();
   ManifestDocument doc = manifest.empty()
                              ? ManifestDocument::parse_string(default_manifest_text,
@@ -41,6 +33,17 @@ std::unique_ptr<Loaded> load(const std::string& manifest, const std::vector<std:
   l->experiment = std::make_unique<Experiment>(l->manifest);
   return l;
 }
+
+fs::path require_run_directory(const std::string& directory) {
+  std::error_code ec;
+  const fs::path d(directory);
+  if (!fs::is_directory(d, ec)) throw InputError({directory, 0, 0}, "not a directory");
+  if (!fs::exists(d / "manifest.toml", ec) || !fs::exists(d / "progress.csv", ec))
+    throw InputError({directory, 0, 0}, "not a run directory (no manifest.toml and progress.csv)");
+  return d;
+}
+
+namespace {
 
 std::string timestamp() {
   const std::time_t now = std::time(nullptr);
@@ -58,13 +61,50 @@ fs::path default_directory(const std::string& name) {
   return p;
 }
 
+// Runs (or resumes) with signals wired to the stop flag; prints the outcome.
+int execute(Loaded& loaded, const fs::path& directory, bool quiet, const Checkpoint* resume) {
+  // The copy in the run directory names the directory it was written to.
+  loaded.experiment->set_output_directory(directory.string());
+  ConsoleProgress progress(stdout, ::isatty(::fileno(stdout)) != 0);
+  RunControl control;
+  control.stop = &install_stop_signals();
+  control.resume = resume;
+  try {
+    RunOutcome o = run_experiment(*loaded.experiment, directory, quiet ? nullptr : &progress, control);
+    progress.finish();
+    if (o.status == "interrupted") {
+      std::printf("interrupted by signal %d after iteration %zu of %lld; checkpoint %s\n"
+                  "continue with: pois resume %s\n",
+                  stop_signal(), o.iterations, static_cast<long long>(loaded.manifest.run.iterations),
+                  o.checkpoint.string().c_str(), directory.string().c_str());
+      std::fflush(stdout);
+      return 128 + stop_signal();
+    }
+    std::printf("%s: %zu iterations, %zu episodes, %zu steps in %.2f s; last mean return %.2f\nrun directory: %s\n",
+                o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, o.last_return_mean,
+                directory.string().c_str());
+    return o.status == "complete" ? exit_success : exit_failure;
+  } catch (const InputError& e) {
+    progress.finish();
+    std::fflush(stdout);
+    std::cerr << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    progress.finish();
+    std::fflush(stdout);
+    std::cerr << "pois: run failed: " << e.what() << "\n"
+              << "run directory (incomplete, see summary.json and events.jsonl): " << directory.string() << "\n";
+    return exit_failure;
+  }
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
   std::unique_ptr<Loaded> loaded;
   fs::path directory;
   try {
-    loaded = load(options.manifest, options.overrides);
+    loaded = load_experiment(options.manifest, options.overrides);
     if (!options.out.empty())
       directory = options.out;
     else if (!loaded->manifest.run.output.empty())
@@ -78,6 +118,8 @@ int run_command(const RunOptions& options) {
     if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
       throw InputError({options.out.empty() ? "run.output" : "--out", 0, 0},
                        directory.string() + " exists and is not a directory");
+    // A forced rerun must not leave the old run's checkpoints to be resumed.
+    fs::remove_all(directory / "checkpoints", ec);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return exit_bad_input;
@@ -85,27 +127,45 @@ int run_command(const RunOptions& options) {
     std::cerr << "pois: " << e.what() << "\n";
     return exit_failure;
   }
-  // The copy in the run directory names the directory it was written to.
-  loaded->experiment->set_output_directory(directory.string());
+  return execute(*loaded, directory, options.quiet, nullptr);
+}
 
-  ConsoleProgress progress(stdout);
+int resume_command(const ResumeOptions& options) {
+  static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every"};
+  std::unique_ptr<Loaded> loaded;
+  Checkpoint checkpoint;
+  fs::path directory;
   try {
-    RunOutcome o = run_experiment(*loaded->experiment, directory, options.quiet ? nullptr : &progress);
-    std::printf("%s: %zu iterations, %zu episodes, %zu steps in %.2f s; last mean return %.2f\nrun directory: %s\n",
-                o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, o.last_return_mean,
-                directory.string().c_str());
-    return o.status == "complete" ? exit_success : exit_failure;
+    for (const auto& o : options.overrides) {
+      const std::string key = o.substr(0, o.find('='));
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || key == a;
+      if (!ok)
+        throw InputError({"--set " + o, 0, 0},
+                         "resume changes only run.iterations, run.threads, run.lanes and run.checkpoint_every; "
+                         "start a new run to change anything else");
+    }
+    directory = require_run_directory(options.directory);
+    const fs::path latest = latest_checkpoint(directory);
+    if (latest.empty())
+      throw InputError({options.directory, 0, 0}, "the run has no checkpoint (checkpoints/iteration-*.ckpt)");
+    checkpoint = read_checkpoint(latest);
+    loaded = load_experiment((directory / "manifest.toml").string(), options.overrides);
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return exit_bad_input;
   } catch (const std::exception& e) {
-    std::fflush(stdout);
-    std::cerr << "pois: run failed: " << e.what() << "\n"
-              << "run directory (incomplete, see summary.json): " << directory.string() << "\n";
+    std::cerr << "pois: " << e.what() << "\n";
     return exit_failure;
   }
+  if (!options.quiet)
+    std::printf("resuming %s after iteration %zu\n", directory.string().c_str(), checkpoint.iteration);
+  return execute(*loaded, directory, options.quiet, &checkpoint);
 }
 
 int validate_command(const std::string& manifest, const std::vector<std::string>& overrides) {
   try {
-    auto loaded = load(manifest, overrides);
+    auto loaded = load_experiment(manifest, overrides);
     std::printf("%s: valid (%s)\n", manifest.c_str(), loaded->experiment->description().c_str());
     return exit_success;
   } catch (const InputError& e) {

@@ -202,6 +202,8 @@ const ParamSchema& run_schema() {
       .integer("threads", 0, "sampling threads; 0 uses every core").at_least(0)
       .integer("lanes", 16, "environment copies stepped together per thread (speed only; results do not depend on it)")
       .range(1, 4096)
+      .integer("checkpoint_every", 10, "write a checkpoint every this many iterations (0: only at the end or on interruption)")
+      .at_least(0)
       .string("output", "", "run directory; --out overrides it; empty: runs/<manifest name>-<date-time>");
   return schema;
 }
@@ -253,6 +255,7 @@ ResolvedManifest resolve_manifest(const ManifestDocument& doc, std::unique_ptr<R
   m.run.gamma = rp.real("gamma");
   m.run.threads = rp.integer("threads");
   m.run.lanes = rp.integer("lanes");
+  m.run.checkpoint_every = rp.integer("checkpoint_every");
   m.run.output = rp.string("output");
 
   // [plugins] paths = [...], searched before the standard directories.
@@ -352,6 +355,7 @@ std::string to_toml(const ResolvedManifest& m) {
      << "gamma = " << toml_real(m.run.gamma) << "\n"
      << "threads = " << m.run.threads << "\n"
      << "lanes = " << m.run.lanes << "\n"
+     << "checkpoint_every = " << m.run.checkpoint_every << "\n"
      << "output = " << toml_string(m.run.output) << "\n";
   if (!m.plugin_paths.empty()) {
     os << "\n[plugins]\npaths = [";

@@ -26,6 +26,7 @@ struct RunSettings {
   double gamma = 1.0;
   std::int64_t threads = 0;  // 0: all cores
   std::int64_t lanes = 16;
+  std::int64_t checkpoint_every = 10;  // iterations between checkpoints; 0: only final/interrupted
   std::string output;  // run directory ("" : chosen by the app)
 };
 

@@ -138,6 +138,18 @@ Experiment::~Experiment() {
   algorithm_.reset();
 }
 
+ActionPolicy* Experiment::action_policy() {
+  return algorithm_->behaviour() == Behaviour::action_based ? static_cast<ActionPolicy*>(policy_.get()) : nullptr;
+}
+
+Controller* Experiment::controller() {
+  return algorithm_->behaviour() == Behaviour::parameter_based ? static_cast<Controller*>(policy_.get()) : nullptr;
+}
+
+ParameterDistribution* Experiment::hyperpolicy() {
+  return static_cast<ParameterDistribution*>(hyperpolicy_.get());
+}
+
 std::string Experiment::description() const {
   const auto* env = manifest_.find("environment");
   const auto* policy = manifest_.find("policy");

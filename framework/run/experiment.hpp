@@ -27,6 +27,11 @@ class Experiment {
   Sampler& sampler() { return *sampler_; }
   Batch& batch() { return batch_; }
   std::size_t threads() const { return sampler_->settings().threads; }
+  // Single-lane instances for evaluation (`pois eval`); the sampler has its own.
+  Environment& environment() { return *probe_environment_; }
+  ActionPolicy* action_policy();              // action-based runs, else nullptr
+  Controller* controller();                   // parameter-based runs, else nullptr
+  ParameterDistribution* hyperpolicy();       // parameter-based runs, else nullptr
   // "a-pois on analytic/cartpole-classic with gaussian/linear-policy"
   std::string description() const;
 

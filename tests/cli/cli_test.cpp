@@ -1,6 +1,8 @@
 // The `pois` executable as a user meets it: exit codes, messages, run directories.
 #include <gtest/gtest.h>
+#include <pty.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -96,6 +98,8 @@ TEST_F(Cli, VersionAndHelpExitZero) {
   EXPECT_NE(h.out.find("run"), std::string::npos);
   EXPECT_NE(h.out.find("validate"), std::string::npos);
   EXPECT_NE(h.out.find("plugins"), std::string::npos);
+  for (const char* command : {"resume", "eval", "sweep", "plot"})
+    EXPECT_NE(h.out.find(command), std::string::npos) << command;
 }
 
 TEST_F(Cli, BadFlagsAreBadInput) {
@@ -209,4 +213,50 @@ TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {
 
   auto bad = run({"plugins", "--path", (dir_ / "nowhere").string()});
   EXPECT_EQ(bad.code, 2);
+}
+
+TEST_F(Cli, PlainLinesWhenNotATerminalAndQuietSilencesThem) {
+  auto m = write("walk.toml", walk_manifest());
+  auto r = run({"run", m.string(), "--out", (dir_ / "plain").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos);
+  EXPECT_NE(r.out.find("iter 1/4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("iter 4/4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("eta"), std::string::npos) << r.out;
+  auto q = run({"run", m.string(), "--out", (dir_ / "quiet").string(), "--quiet"});
+  ASSERT_EQ(q.code, 0) << q.err;
+  EXPECT_EQ(q.out.find("iter "), std::string::npos) << q.out;
+  EXPECT_NE(q.out.find("complete: 4 iterations"), std::string::npos) << q.out;
+}
+
+TEST_F(Cli, LiveLineOnATerminal) {
+  auto m = write("walk.toml", walk_manifest());
+  const std::string out = (dir_ / "live").string();
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl(pois.c_str(), pois.c_str(), "run", m.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::string text;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(master, buf, sizeof buf);
+    if (n <= 0) break;  // EIO once the child has exited
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(master);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  // Each iteration rewrites the same line: carriage return and erase, no newline between.
+  EXPECT_NE(text.find("\r\033[Kiter 1/4"), std::string::npos) << text;
+  const auto fourth = text.find("\r\033[Kiter 4/4");
+  ASSERT_NE(fourth, std::string::npos) << text;
+  const auto first = text.find("\r\033[Kiter 1/4");
+  EXPECT_EQ(text.substr(first, fourth - first).find('\n'), std::string::npos) << text;
+  for (const char* field : {"return", "bound", "ess", "steps/s", "elapsed", "eta"})
+    EXPECT_NE(text.find(field, fourth), std::string::npos) << field;
 }

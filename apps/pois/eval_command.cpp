@@ -1,0 +1,162 @@
+// `pois eval`: roll the learned policy out with one environment instance on this thread.
+// Parameter-based runs act with the hyperpolicy's mean controller (or, with
+// --stochastic, a controller sampled per episode); action-based runs with the mean action
+// (or sampled actions). Episode e draws from Rng::derive(seed, evaluation_iteration, e,
+// stream), an iteration index no training batch uses.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+
+#include "checkpoint/checkpoint.hpp"
+#include "commands.hpp"
+#include "core/errors.hpp"
+#include "loading.hpp"
+#include "run/run_loop.hpp"
+#include "statistics.hpp"
+
+namespace pois::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::uint64_t evaluation_iteration = std::numeric_limits<std::uint64_t>::max();
+
+struct Source {
+  fs::path run_directory;
+  fs::path checkpoint;
+};
+
+Source locate(const std::string& source) {
+  std::error_code ec;
+  Source s;
+  if (fs::is_directory(source, ec)) {
+    s.run_directory = require_run_directory(source);
+    s.checkpoint = latest_checkpoint(s.run_directory);
+    if (s.checkpoint.empty())
+      throw InputError({source, 0, 0}, "the run has no checkpoint (checkpoints/iteration-*.ckpt)");
+    return s;
+  }
+  if (!fs::is_regular_file(source, ec))
+    throw InputError({source, 0, 0}, "neither a run directory nor a checkpoint file");
+  s.checkpoint = source;
+  fs::path dir = fs::absolute(source).parent_path();
+  if (dir.filename() == "checkpoints") dir = dir.parent_path();
+  s.run_directory = require_run_directory(dir.string());
+  return s;
+}
+
+}  // namespace
+
+int eval_command(const EvalOptions& options) {
+  std::unique_ptr<Loaded> loaded;
+  Checkpoint checkpoint;
+  std::ofstream trace;
+  try {
+    if (options.episodes < 1) throw InputError({"--episodes", 0, 0}, "must be at least 1");
+    const Source source = locate(options.source);
+    checkpoint = read_checkpoint(source.checkpoint);
+    loaded = load_experiment((source.run_directory / "manifest.toml").string(), {"run.threads=1", "run.lanes=1"});
+    if (checkpoint.manifest_fingerprint != manifest_fingerprint(loaded->manifest) ||
+        checkpoint.parameters.size() != loaded->experiment->algorithm().parameters().size())
+      throw InputError({source.checkpoint.string(), 0, 0},
+                       "the checkpoint does not belong to the experiment of " +
+                           (source.run_directory / "manifest.toml").string());
+    if (!options.trace.empty()) {
+      trace.open(options.trace, std::ios::binary | std::ios::trunc);
+      if (!trace) throw InputError({"--trace", 0, 0}, "cannot write " + options.trace);
+    }
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "pois: " << e.what() << "\n";
+    return exit_failure;
+  }
+
+  try {
+    Experiment& e = *loaded->experiment;
+    const RunSettings& run = loaded->manifest.run;
+    const std::uint64_t seed = options.seed ? *options.seed : run.seed;
+    Environment& env = e.environment();
+    const auto no = static_cast<Eigen::Index>(env.observation_space().dim());
+    const auto na = static_cast<Eigen::Index>(env.action_space().dim());
+    const Eigen::VectorXd& x = checkpoint.parameters;
+    Controller* controller = e.controller();
+    ParameterDistribution* hyper = e.hyperpolicy();
+    ActionPolicy* policy = e.action_policy();
+
+    Eigen::MatrixXd observation(no, 1), action(na, 1), distribution(2 * na, 1);
+    Eigen::MatrixXd theta(controller ? static_cast<Eigen::Index>(hyper->dimension()) : 0, 1);
+    if (controller && !options.stochastic) hyper->mean(x, theta.col(0));
+    if (trace) {
+      trace << "episode,t";
+      for (Eigen::Index i = 0; i < no; ++i) trace << ",observation_" << i;
+      for (Eigen::Index i = 0; i < na; ++i) trace << ",action_" << i;
+      trace << ",reward,terminal\n";
+    }
+    std::vector<double> returns, discounted;
+    std::size_t terminated = 0, steps = 0;
+    for (std::int64_t episode = 0; episode < options.episodes; ++episode) {
+      const auto ep = static_cast<std::uint64_t>(episode);
+      Rng env_rng = Rng::derive(seed, evaluation_iteration, ep, Rng::environment);
+      Rng eval_rng = Rng::derive(seed, evaluation_iteration, ep, Rng::evaluation);
+      if (controller && options.stochastic) hyper->sample(x, eval_rng, theta.col(0));
+      env.reset(0, env_rng, observation.data());
+      double ret = 0, disc = 0, discount = 1;
+      bool terminal = false;
+      for (std::int64_t t = 0; t < run.horizon && !terminal; ++t) {
+        if (controller) {
+          controller->act(theta, observation, action);
+        } else {
+          policy->forward(x, observation, distribution);
+          action = distribution.topRows(na);
+          if (options.stochastic)
+            for (Eigen::Index i = 0; i < na; ++i) action(i, 0) += std::exp(distribution(na + i, 0)) * eval_rng.normal();
+        }
+        if (trace) {
+          trace << episode << "," << t;
+          for (Eigen::Index i = 0; i < no; ++i) trace << "," << format_real(observation(i, 0));
+          for (Eigen::Index i = 0; i < na; ++i) trace << "," << format_real(action(i, 0));
+        }
+        const std::uint8_t active = 1;
+        double reward = 0;
+        std::uint8_t done = 0;
+        env.step(action.data(), &active, &env_rng, observation.data(), &reward, &done);
+        terminal = done != 0;
+        if (trace) trace << "," << format_real(reward) << "," << (terminal ? 1 : 0) << "\n";
+        ret += reward;
+        disc += discount * reward;
+        discount *= run.gamma;
+        ++steps;
+      }
+      terminated += terminal ? 1 : 0;
+      returns.push_back(ret);
+      discounted.push_back(disc);
+    }
+    if (trace) {
+      trace.flush();
+      if (!trace) throw std::runtime_error("cannot write " + options.trace);
+    }
+    const MeanInterval m = mean_interval(returns);
+    const MeanInterval d = mean_interval(discounted);
+    std::printf("%s after %zu iterations (%s), %s policy, seed %llu\n", e.description().c_str(),
+                checkpoint.measured_iterations, options.source.c_str(),
+                options.stochastic ? "stochastic" : "deterministic", static_cast<unsigned long long>(seed));
+    std::printf("episodes %zu, steps %zu, ended by the task %zu\n", m.n, steps, terminated);
+    std::printf("mean return %.6g, 95%% CI [%.6g, %.6g] (Student t, %zu episodes)\n", m.mean, m.mean - m.half_width,
+                m.mean + m.half_width, m.n);
+    if (run.gamma != 1.0) std::printf("mean discounted return %.6g +- %.6g\n", d.mean, d.half_width);
+    if (!options.trace.empty()) std::printf("trace: %s\n", options.trace.c_str());
+    return exit_success;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::cerr << "pois: evaluation failed: " << e.what() << "\n";
+    return exit_failure;
+  }
+}
+
+}  // namespace pois::app

@@ -1,0 +1,14 @@
+// SIGINT and SIGTERM ask a run to stop at the end of its iteration. The handler only
+// stores into lock-free atomics (async-signal-safe) and restores the default action, so
+// a second Ctrl-C ends the process at once (checkpoints are written atomically).
+#pragma once
+
+#include <atomic>
+
+namespace pois::app {
+
+const std::atomic<bool>& install_stop_signals();
+// The signal that set the flag (0: none).
+int stop_signal();
+
+}  // namespace pois::app

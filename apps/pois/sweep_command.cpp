@@ -1,0 +1,234 @@
+// `pois sweep`: one `pois run` child process per seed, J at a time, each in
+// OUT/seed-<s>/ with its console output in OUT/seed-<s>/pois.log, then OUT/aggregate.csv.
+// Processes keep seeds apart (a crash loses one seed) and get signals like any run: on
+// Ctrl-C each child checkpoints; the same sweep command later resumes them and keeps the
+// complete ones.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "checkpoint/checkpoint.hpp"
+#include "commands.hpp"
+#include "core/errors.hpp"
+#include "csv_table.hpp"
+#include "loading.hpp"
+#include "statistics.hpp"
+#include "stop_signals.hpp"
+
+extern char** environ;
+
+namespace pois::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+bool is_complete(const fs::path& run) {
+  std::ifstream in(run / "summary.json");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str().find("\"status\": \"complete\"") != std::string::npos;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool append) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC),
+                                   0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+}  // namespace
+
+// Per iteration: the mean over seeds of the seeds' mean returns and its 95% Student-t
+// interval (K - 1 degrees of freedom).
+void write_aggregate(const fs::path& out, const std::vector<fs::path>& runs) {
+  std::vector<CsvTable> tables;
+  std::size_t rows = std::numeric_limits<std::size_t>::max();
+  for (const auto& r : runs) {
+    tables.push_back(CsvTable::read(r / "progress.csv"));
+    rows = std::min(rows, tables.back().rows.size());
+  }
+  std::ostringstream os;
+  os << "iteration,seeds,episodes,timesteps,return_mean,return_sd,return_ci_low,return_ci_high\n";
+  for (std::size_t i = 0; i < rows; ++i) {
+    std::vector<double> returns;
+    double episodes = 0, timesteps = 0;
+    for (std::size_t k = 0; k < tables.size(); ++k) {
+      const std::string origin = (runs[k] / "progress.csv").string();
+      const auto& row = tables[k].rows[i];
+      returns.push_back(row[tables[k].column("return_mean", origin)]);
+      episodes += row[tables[k].column("episodes", origin)];
+      timesteps += row[tables[k].column("timesteps", origin)];
+    }
+    const MeanInterval m = mean_interval(returns);
+    const double k = static_cast<double>(tables.size());
+    os << i + 1 << "," << tables.size() << "," << csv_number(episodes / k) << "," << csv_number(timesteps / k) << ","
+       << csv_number(m.mean) << "," << csv_number(m.sd) << "," << csv_number(m.mean - m.half_width) << ","
+       << csv_number(m.mean + m.half_width) << "\n";
+  }
+  std::ofstream file(out / "aggregate.csv", std::ios::binary | std::ios::trunc);
+  file << os.str();
+  if (!file.flush()) throw std::runtime_error("cannot write " + (out / "aggregate.csv").string());
+}
+
+int sweep_command(const SweepOptions& o) {
+  std::unique_ptr<Loaded> loaded;
+  const fs::path out(o.out);
+  try {
+    if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
+    if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
+    std::vector<std::string> check = o.overrides;
+    check.push_back("run.threads=1");
+    loaded = load_experiment(o.manifest, check);  // refuses a bad manifest before anything starts
+    std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+      throw InputError({"--out", 0, 0}, o.out + " exists and is not a directory");
+    fs::create_directories(out, ec);
+    if (ec) throw InputError({"--out", 0, 0}, "cannot create " + o.out + ": " + ec.message());
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "pois: " << e.what() << "\n";
+    return exit_failure;
+  }
+
+  const auto seeds = static_cast<std::size_t>(o.seeds);
+  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t jobs = std::min(seeds, o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores);
+  bool user_threads = false;
+  for (const auto& s : o.overrides) user_threads = user_threads || s.rfind("run.threads=", 0) == 0;
+  // Jobs x threads stays within the cores (at least one thread each).
+  const std::size_t threads = std::max<std::size_t>(1, cores / jobs);
+  const std::uint64_t base_seed = loaded->manifest.run.seed;
+  const std::string iterations = std::to_string(loaded->manifest.run.iterations);
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  std::printf("sweep %s: %zu seeds from %llu, %zu at a time, %s threads each -> %s\n", o.manifest.c_str(), seeds,
+              static_cast<unsigned long long>(base_seed), jobs,
+              user_threads ? "run.threads" : std::to_string(threads).c_str(), out.string().c_str());
+  std::fflush(stdout);
+  loaded.reset();
+
+  const std::atomic<bool>& stop = install_stop_signals();
+  std::deque<std::uint64_t> queue;
+  for (std::size_t k = 0; k < seeds; ++k) queue.push_back(base_seed + k);
+  std::map<pid_t, std::uint64_t> running;
+  std::vector<fs::path> runs;
+  std::size_t failed = 0, interrupted = 0;
+  bool forwarded = false;
+  auto seed_dir = [&](std::uint64_t s) { return out / ("seed-" + std::to_string(s)); };
+  for (std::size_t k = 0; k < seeds; ++k) runs.push_back(seed_dir(base_seed + k));
+
+  try {
+    while (!queue.empty() || !running.empty()) {
+      while (!stop.load() && running.size() < jobs && !queue.empty()) {
+        const std::uint64_t s = queue.front();
+        queue.pop_front();
+        const fs::path dir = seed_dir(s);
+        fs::create_directories(dir);
+        std::vector<std::string> args{self};
+        bool append = false;
+        if (fs::exists(dir / "progress.csv") && is_complete(dir) &&
+            CsvTable::read(dir / "progress.csv").rows.size() == static_cast<std::size_t>(std::stoll(iterations))) {
+          std::printf("seed %llu: already complete, kept\n", static_cast<unsigned long long>(s));
+          continue;
+        }
+        if (fs::exists(dir / "progress.csv") && !latest_checkpoint(dir).empty()) {
+          args.insert(args.end(), {"resume", dir.string(), "--quiet", "--set", "run.iterations=" + iterations});
+          append = true;
+        } else {
+          args.insert(args.end(), {"run", o.manifest, "--out", dir.string(), "--quiet", "--force"});
+          for (const auto& set : o.overrides) args.insert(args.end(), {"--set", set});
+          args.insert(args.end(), {"--set", "run.seed=" + std::to_string(s)});
+        }
+        if (!user_threads) args.insert(args.end(), {"--set", "run.threads=" + std::to_string(threads)});
+        running[spawn(args, dir / "pois.log", append)] = s;
+        std::printf("seed %llu: %s\n", static_cast<unsigned long long>(s), append ? "resumed" : "started");
+        std::fflush(stdout);
+      }
+      if (running.empty()) break;
+      if (stop.load() && !forwarded) {
+        // Children in our terminal's process group have the signal already; others need it.
+        for (const auto& [pid, s] : running) ::kill(pid, SIGTERM);
+        forwarded = true;
+      }
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid <= 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        continue;
+      }
+      const auto found = running.find(pid);
+      if (found == running.end()) continue;
+      const std::uint64_t s = found->second;
+      running.erase(found);
+      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      if (code == 0) {
+        std::printf("seed %llu: complete\n", static_cast<unsigned long long>(s));
+      } else if (code > 128) {
+        ++interrupted;
+        std::printf("seed %llu: interrupted (checkpoint kept)\n", static_cast<unsigned long long>(s));
+      } else {
+        ++failed;
+        std::printf("seed %llu: failed with exit code %d, see %s\n", static_cast<unsigned long long>(s), code,
+                    (seed_dir(s) / "pois.log").string().c_str());
+      }
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& e) {
+    for (const auto& [pid, s] : running) ::kill(pid, SIGTERM);
+    for (const auto& [pid, s] : running) ::waitpid(pid, nullptr, 0);
+    std::cerr << "pois: sweep failed: " << e.what() << "\n";
+    return exit_failure;
+  }
+  if (stop.load() || interrupted) {
+    std::printf("sweep interrupted; run the same pois sweep command again to continue it\n");
+    return 128 + (stop_signal() ? stop_signal() : SIGINT);
+  }
+  if (failed) {
+    std::fprintf(stderr, "pois: %zu of %zu seeds failed; aggregate.csv not written\n", failed, seeds);
+    return exit_failure;
+  }
+  try {
+    write_aggregate(out, runs);
+  } catch (const std::exception& e) {
+    std::cerr << "pois: " << e.what() << "\n";
+    return exit_failure;
+  }
+  std::printf("aggregate: %s (mean and 95%% Student-t interval over %zu seeds)\n",
+              (out / "aggregate.csv").string().c_str(), seeds);
+  return exit_success;
+}
+
+}  // namespace pois::app

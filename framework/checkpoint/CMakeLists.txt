@@ -1,0 +1,1 @@
+target_sources(pois_framework PRIVATE checkpoint.cpp atomic_file.cpp)

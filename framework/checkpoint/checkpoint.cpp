@@ -1,0 +1,200 @@
+#include "checkpoint/checkpoint.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "checkpoint/atomic_file.hpp"
+#include "core/errors.hpp"
+
+namespace pois {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* magic = "pois-checkpoint";
+
+std::string hex64(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+class Reader {
+ public:
+  Reader(const std::string& body, std::string origin) : in_(body), origin_(std::move(origin)) {}
+
+  [[noreturn]] void refuse(const std::string& why) const {
+    throw InputError({origin_, 0, 0}, "not a usable checkpoint: " + why);
+  }
+  // The value of the next line, which must be "key value".
+  std::string value(const std::string& key) {
+    std::string line;
+    while (std::getline(in_, line))
+      if (!line.empty() && line[0] != '#') {
+        const auto space = line.find(' ');
+        if (line.substr(0, space) != key) refuse("expected \"" + key + "\", found \"" + line + "\"");
+        return space == std::string::npos ? "" : line.substr(space + 1);
+      }
+    refuse("missing \"" + key + "\"");
+  }
+  std::uint64_t unsigned_value(const std::string& key, int base = 10) {
+    const std::string v = value(key);
+    std::uint64_t x = 0;
+    const auto r = std::from_chars(v.data(), v.data() + v.size(), x, base);
+    if (r.ec != std::errc() || r.ptr != v.data() + v.size()) refuse("bad value of " + key + ": \"" + v + "\"");
+    return x;
+  }
+  double real(const std::string& v, const std::string& what) {
+    double x = 0;
+    const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
+    if (r.ec != std::errc() || r.ptr != v.data() + v.size()) refuse("bad number for " + what + ": \"" + v + "\"");
+    return x;
+  }
+  std::string line(const std::string& what) {
+    std::string l;
+    if (!std::getline(in_, l)) refuse("missing " + what);
+    return l;
+  }
+  bool at_end() {
+    std::string rest;
+    while (std::getline(in_, rest))
+      if (!rest.empty()) return false;
+    return true;
+  }
+
+ private:
+  std::istringstream in_;
+  std::string origin_;
+};
+
+}  // namespace
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string format_checkpoint(const Checkpoint& c) {
+  std::ostringstream os;
+  os << magic << ' ' << Checkpoint::format_version << "\n"
+     << "# pois run checkpoint; see docs/workflow.md. Do not edit: the end line checks every byte.\n"
+     << "algorithm " << c.algorithm << "\n"
+     << "behaviour " << c.behaviour << "\n"
+     << "manifest_fingerprint " << hex64(c.manifest_fingerprint) << "\n"
+     << "iteration " << c.iteration << "\n"
+     << "measured_iterations " << c.measured_iterations << "\n"
+     << "episodes " << c.episodes << "\n"
+     << "timesteps " << c.timesteps << "\n"
+     << "wall_s " << shortest(c.wall_s) << "\n"
+     << "rng_seed " << c.rng_seed << "\n"
+     << "rng_next_iteration " << c.iteration << "\n"
+     << "optimizer_state none\n"
+     << "parameters " << c.parameters.size() << "\n";
+  for (Eigen::Index i = 0; i < c.parameters.size(); ++i) os << shortest(c.parameters[i]) << "\n";
+  const std::string body = os.str();
+  return body + "end " + std::to_string(body.size()) + " " + hex64(fnv1a64(body)) + "\n";
+}
+
+Checkpoint parse_checkpoint(const std::string& text, const std::string& origin) {
+  Reader whole(text, origin);
+  if (text.rfind(std::string(magic) + " ", 0) != 0) whole.refuse("it does not start with \"pois-checkpoint\"");
+  {
+    // The version decides how to read the rest, so it is checked before the end line.
+    const auto eol = text.find('\n');
+    const std::string version = text.substr(std::string(magic).size() + 1, eol - std::string(magic).size() - 1);
+    if (version != std::to_string(Checkpoint::format_version))
+      whole.refuse("format version " + version + " is not supported (this pois reads version " +
+                   std::to_string(Checkpoint::format_version) + ")");
+  }
+  // The end line: "end <bytes> <checksum>" right after exactly <bytes> bytes.
+  const auto end_at = text.rfind("\nend ");
+  if (end_at == std::string::npos || text.empty() || text.back() != '\n')
+    whole.refuse("it is truncated (no end line)");
+  const std::string body = text.substr(0, end_at + 1);
+  std::istringstream end_line(text.substr(end_at + 5));
+  std::size_t bytes = 0;
+  std::string checksum;
+  if (!(end_line >> bytes >> checksum) || bytes != body.size())
+    whole.refuse("its length does not match the end line (truncated or edited)");
+  if (checksum != hex64(fnv1a64(body))) whole.refuse("its checksum does not match (corrupted or edited)");
+
+  Reader r(body, origin);
+  r.value(magic);
+  Checkpoint c;
+  c.algorithm = r.value("algorithm");
+  c.behaviour = r.value("behaviour");
+  if (c.behaviour != "parameter-based" && c.behaviour != "action-based") r.refuse("unknown behaviour " + c.behaviour);
+  c.manifest_fingerprint = r.unsigned_value("manifest_fingerprint", 16);
+  c.iteration = r.unsigned_value("iteration");
+  c.measured_iterations = r.unsigned_value("measured_iterations");
+  c.episodes = r.unsigned_value("episodes");
+  c.timesteps = r.unsigned_value("timesteps");
+  c.wall_s = r.real(r.value("wall_s"), "wall_s");
+  c.rng_seed = r.unsigned_value("rng_seed");
+  if (r.unsigned_value("rng_next_iteration") != c.iteration) r.refuse("rng_next_iteration differs from iteration");
+  if (r.value("optimizer_state") != "none") r.refuse("unknown optimizer state");
+  const std::uint64_t n = r.unsigned_value("parameters");
+  if (n > (1u << 24)) r.refuse("implausible parameter count");
+  c.parameters.resize(static_cast<Eigen::Index>(n));
+  for (Eigen::Index i = 0; i < c.parameters.size(); ++i)
+    c.parameters[i] = r.real(r.line("parameter " + std::to_string(i)), "parameter " + std::to_string(i));
+  if (!r.at_end()) r.refuse("unexpected lines after the parameters");
+  if (c.measured_iterations < c.iteration || c.measured_iterations > c.iteration + 1)
+    r.refuse("measured_iterations must be iteration or iteration + 1");
+  return c;
+}
+
+void write_checkpoint(const fs::path& path, const Checkpoint& c) {
+  std::error_code ec;
+  fs::create_directories(path.parent_path(), ec);
+  write_file_atomically(path, format_checkpoint(c));
+}
+
+Checkpoint read_checkpoint(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path.string(), 0, 0}, "cannot read the checkpoint");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_checkpoint(s.str(), path.string());
+}
+
+fs::path checkpoint_path(const fs::path& run_directory, std::size_t iteration) {
+  char name[48];
+  std::snprintf(name, sizeof name, "iteration-%06zu.ckpt", iteration);
+  return run_directory / "checkpoints" / name;
+}
+
+fs::path latest_checkpoint(const fs::path& run_directory) {
+  std::error_code ec;
+  fs::path best;
+  std::size_t best_iteration = 0;
+  for (const auto& entry : fs::directory_iterator(run_directory / "checkpoints", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("iteration-", 0) != 0 || entry.path().extension() != ".ckpt") continue;
+    std::size_t k = 0;
+    const char* first = name.data() + 10;
+    const auto r = std::from_chars(first, name.data() + name.size() - 5, k);
+    if (r.ec != std::errc()) continue;
+    if (best.empty() || k >= best_iteration) {
+      best = entry.path();
+      best_iteration = k;
+    }
+  }
+  return best;
+}
+
+}  // namespace pois

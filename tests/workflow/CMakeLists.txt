@@ -1,0 +1,7 @@
+# The experiment workflow: checkpoints, resume, signals, eval, sweep, plot.
+pois_add_test(NAME workflow_tests SOURCES checkpoint_test.cpp workflow_test.cpp LINK pois_framework)
+target_compile_definitions(workflow_tests PRIVATE
+  POIS_EXECUTABLE="$<TARGET_FILE:pois>"
+  POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests"
+  POIS_WORKFLOW_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(workflow_tests pois pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch)

@@ -1,0 +1,396 @@
+// The experiment workflow as a user drives it through `pois`: resume equivalence,
+// interruption by signal, eval reproducibility, sweep aggregation, plots, bad input.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "checkpoint/checkpoint.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string pois = POIS_EXECUTABLE;
+const std::string ppois_manifest = std::string(POIS_MANIFEST_DIR) + "/cartpole-classic-ppois.toml";
+const std::string apois_manifest = std::string(POIS_WORKFLOW_DIR) + "/cartpole-classic-apois.toml";
+// Small and fast: the analytic cart-pole, few short episodes, one thread.
+const std::vector<std::string> small = {"--set", "run.episodes=12", "--set", "run.horizon=60",
+                                        "--set", "run.threads=1",   "--set", "run.checkpoint_every=2"};
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> v;
+  std::string c;
+  std::istringstream in(line);
+  while (std::getline(in, c, ',')) v.push_back(c);
+  if (!line.empty() && line.back() == ',') v.push_back("");
+  return v;
+}
+
+// progress.csv without the timing columns, which differ between any two runs.
+std::string progress_without_timing(const fs::path& run) {
+  const auto rows = lines(slurp(run / "progress.csv"));
+  if (rows.empty()) return "";
+  const auto header = cells(rows[0]);
+  std::string out;
+  for (const auto& r : rows) {
+    const auto c = cells(r);
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (header[i] != "wall_s" && header[i] != "sample_s" && header[i] != "optimize_s") out += c[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+class Workflow : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pois-workflow-test-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(std::vector<std::string> args, const std::vector<std::string>& extra = {}) {
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.begin(), pois);
+    const pid_t pid = spawn(args, dir_ / "stdout", dir_ / "stderr");
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir_ / "stdout");
+    r.err = slurp(dir_ / "stderr");
+    return r;
+  }
+  // A complete small P-POIS run of `iterations` iterations in dir_/name.
+  fs::path small_run(const std::string& name, int iterations, const std::string& manifest = ppois_manifest) {
+    const fs::path d = dir_ / name;
+    Result r = run({"run", manifest, "--out", d.string(), "--quiet", "--set",
+                    "run.iterations=" + std::to_string(iterations)},
+                   small);
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    return d;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Workflow, RunDirectoryHoldsEventsAndCheckpoints) {
+  const fs::path d = small_run("run", 5);
+  const auto events = lines(slurp(d / "events.jsonl"));
+  ASSERT_FALSE(events.empty());
+  for (const auto& e : events) {
+    EXPECT_EQ(e.front(), '{') << e;
+    EXPECT_EQ(e.back(), '}') << e;
+    EXPECT_NE(e.find("\"kind\": "), std::string::npos) << e;
+  }
+  EXPECT_NE(events.back().find("\"kind\": \"complete\""), std::string::npos) << events.back();
+  // Every 2 iterations, and the final one (its last batch measured, not updated).
+  EXPECT_TRUE(fs::exists(pois::checkpoint_path(d, 2)));
+  EXPECT_TRUE(fs::exists(pois::checkpoint_path(d, 4)));
+  const pois::Checkpoint last = pois::read_checkpoint(pois::latest_checkpoint(d));
+  EXPECT_EQ(last.measured_iterations, 5u);
+  EXPECT_EQ(last.iteration, 4u);
+  EXPECT_EQ(last.rng_seed, 1u);
+  EXPECT_EQ(last.episodes, 4u * 12u);
+  const auto header = cells(lines(slurp(d / "progress.csv"))[0]);
+  const std::vector<std::string> first = {"iteration", "episodes",   "timesteps",  "return_mean",
+                                          "return_std", "return_min", "return_max", "wall_s"};
+  ASSERT_GE(header.size(), first.size());
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(header[i], first[i]);
+}
+
+TEST_F(Workflow, ResumedRunEqualsUninterruptedRun) {
+  const fs::path whole = small_run("whole", 7);
+  // Stopped at 3 (a complete run: its final checkpoint) and continued to 7.
+  const fs::path part = small_run("part", 3);
+  Result r = run({"resume", part.string(), "--quiet", "--set", "run.iterations=7"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(progress_without_timing(part), progress_without_timing(whole));
+  EXPECT_EQ(lines(slurp(part / "progress.csv")).size(), 8u);
+  EXPECT_NE(slurp(part / "events.jsonl").find("\"kind\": \"resumed\""), std::string::npos);
+  // The resumed manifest records the new length; a second resume has nothing to do.
+  EXPECT_NE(slurp(part / "manifest.toml").find("iterations = 7"), std::string::npos);
+  r = run({"resume", part.string(), "--quiet"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("already has 7 iterations"), std::string::npos) << r.err;
+}
+
+TEST_F(Workflow, ActionBasedResumeEqualsUninterruptedRun) {
+  const fs::path whole = small_run("whole", 5, apois_manifest);
+  const fs::path part = small_run("part", 2, apois_manifest);
+  Result r = run({"resume", part.string(), "--quiet", "--set", "run.iterations=5"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(progress_without_timing(part), progress_without_timing(whole));
+}
+
+TEST_F(Workflow, InterruptCheckpointsAndResumes) {
+  const fs::path d = dir_ / "interrupted";
+  std::vector<std::string> args = {pois, "run", ppois_manifest, "--out", d.string(), "--set",
+                                   "run.iterations=100000", "--set", "run.episodes=20", "--set",
+                                   "run.horizon=200", "--set", "run.threads=1", "--set", "run.checkpoint_every=0"};
+  const pid_t pid = spawn(args, dir_ / "child.out", dir_ / "child.err");
+  // Wait for two rows, then Ctrl-C.
+  for (int i = 0; i < 600 && lines(slurp(d / "progress.csv")).size() < 3; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_GE(lines(slurp(d / "progress.csv")).size(), 3u) << "the run did not start";
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  const std::string out = slurp(dir_ / "child.out");
+  EXPECT_NE(out.find("continue with: pois resume " + d.string()), std::string::npos) << out;
+  EXPECT_NE(slurp(d / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+  EXPECT_NE(slurp(d / "events.jsonl").find("\"kind\": \"interrupted\""), std::string::npos);
+
+  const std::size_t k = lines(slurp(d / "progress.csv")).size() - 1;
+  const fs::path latest = pois::latest_checkpoint(d);
+  ASSERT_FALSE(latest.empty());
+  const pois::Checkpoint c = pois::read_checkpoint(latest);
+  EXPECT_EQ(c.iteration, k);
+  EXPECT_EQ(c.measured_iterations, k);
+
+  const std::string n = std::to_string(k + 3);
+  Result r = run({"resume", d.string(), "--quiet", "--set", "run.iterations=" + n});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  r = run({"run", ppois_manifest, "--out", (dir_ / "whole").string(), "--quiet", "--set", "run.iterations=" + n,
+           "--set", "run.episodes=20", "--set", "run.horizon=200", "--set", "run.threads=1"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(progress_without_timing(d), progress_without_timing(dir_ / "whole"));
+}
+
+TEST_F(Workflow, ResumeRefusesBadInput) {
+  Result r = run({"resume", dir_.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not a run directory"), std::string::npos) << r.err;
+
+  const fs::path d = small_run("run", 3);
+  r = run({"resume", d.string(), "--set", "algorithm.delta=0.9"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("resume changes only run.iterations"), std::string::npos) << r.err;
+
+  // A corrupted last checkpoint is refused, never loaded.
+  const fs::path latest = pois::latest_checkpoint(d);
+  std::string text = slurp(latest);
+  text[text.find("parameters")] = 'P';
+  std::ofstream(latest, std::ios::binary) << text;
+  r = run({"resume", d.string(), "--set", "run.iterations=5"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("checksum does not match"), std::string::npos) << r.err;
+  EXPECT_EQ(lines(slurp(d / "progress.csv")).size(), 4u) << "the run must not have been touched";
+
+  // A checkpoint of another experiment is refused.
+  const fs::path other = small_run("other", 3);
+  std::string manifest = slurp(other / "manifest.toml");
+  manifest.replace(manifest.find("delta = 0.4"), 11, "delta = 0.5");
+  std::ofstream(other / "manifest.toml", std::ios::binary) << manifest;
+  r = run({"resume", other.string(), "--set", "run.iterations=5"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("different experiment"), std::string::npos) << r.err;
+}
+
+TEST_F(Workflow, EvalIsReproducibleWithASeedAndTraces) {
+  const fs::path d = small_run("run", 3);
+  Result a = run({"eval", d.string(), "--episodes", "6", "--seed", "7"});
+  ASSERT_EQ(a.code, 0) << a.out << a.err;
+  EXPECT_NE(a.out.find("95% CI"), std::string::npos) << a.out;
+  Result b = run({"eval", pois::latest_checkpoint(d).string(), "--episodes", "6", "--seed", "7"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  auto mean_line = [](const std::string& out) { return out.substr(out.find("mean return")); };
+  EXPECT_EQ(mean_line(a.out), mean_line(b.out));
+  Result c = run({"eval", d.string(), "--episodes", "6", "--seed", "8"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(mean_line(a.out), mean_line(c.out));
+
+  const fs::path trace = dir_ / "trace.csv";
+  Result t = run({"eval", d.string(), "--episodes", "2", "--seed", "7", "--trace", trace.string()});
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto rows = lines(slurp(trace));
+  ASSERT_GE(rows.size(), 3u);
+  EXPECT_EQ(rows[0], "episode,t,observation_0,observation_1,observation_2,observation_3,action_0,reward,terminal");
+  const std::string steps = t.out.substr(t.out.find("steps ") + 6);
+  EXPECT_EQ(rows.size() - 1, std::stoul(steps));
+  double sum = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto c8 = cells(rows[i]);
+    ASSERT_EQ(c8.size(), 9u) << rows[i];
+    sum += std::stod(c8[7]);
+  }
+  // The printed mean return is the trace's total reward over its 2 episodes.
+  const std::string m = t.out.substr(t.out.find("mean return ") + 12);
+  EXPECT_NEAR(std::stod(m), sum / 2, 1e-4 * std::fabs(sum));
+
+  Result stochastic = run({"eval", d.string(), "--episodes", "6", "--seed", "7", "--stochastic"});
+  ASSERT_EQ(stochastic.code, 0);
+  EXPECT_NE(mean_line(stochastic.out), mean_line(a.out));
+
+  Result bad = run({"eval", d.string(), "--trace", (dir_ / "no-such-dir" / "trace.csv").string()});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("cannot write"), std::string::npos) << bad.err;
+  bad = run({"eval", d.string(), "--episodes", "0"});
+  EXPECT_EQ(bad.code, 2);
+  bad = run({"eval", dir_.string()});
+  EXPECT_EQ(bad.code, 2);
+}
+
+TEST_F(Workflow, ActionBasedEvalUsesTheMeanActionOrSamples) {
+  const fs::path d = small_run("run", 2, apois_manifest);
+  Result a = run({"eval", d.string(), "--episodes", "4", "--seed", "3"});
+  Result b = run({"eval", d.string(), "--episodes", "4", "--seed", "3", "--stochastic"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_NE(a.out.find("deterministic"), std::string::npos);
+  EXPECT_NE(b.out.find("stochastic"), std::string::npos);
+}
+
+TEST_F(Workflow, SweepAggregatesSeedsWithStudentT) {
+  const fs::path out = dir_ / "sweep";
+  Result r = run({"sweep", ppois_manifest, "--seeds", "3", "--jobs", "2", "--out", out.string(), "--set",
+                  "run.iterations=3", "--set", "run.episodes=12", "--set", "run.horizon=60"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto agg = lines(slurp(out / "aggregate.csv"));
+  ASSERT_EQ(agg.size(), 4u);
+  EXPECT_EQ(agg[0], "iteration,seeds,episodes,timesteps,return_mean,return_sd,return_ci_low,return_ci_high");
+  std::vector<std::vector<double>> returns(3);
+  for (int s = 1; s <= 3; ++s) {
+    const auto rows = lines(slurp(out / ("seed-" + std::to_string(s)) / "progress.csv"));
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_NE(slurp(out / ("seed-" + std::to_string(s)) / "manifest.toml").find("seed = " + std::to_string(s)),
+              std::string::npos);
+    for (std::size_t i = 1; i < rows.size(); ++i) returns[i - 1].push_back(std::stod(cells(rows[i])[3]));
+  }
+  const double t975_2 = 4.302652729911275;  // Student t, 2 degrees of freedom
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& v = returns[i];
+    const double mean = (v[0] + v[1] + v[2]) / 3;
+    const double sd = std::sqrt(((v[0] - mean) * (v[0] - mean) + (v[1] - mean) * (v[1] - mean) +
+                                 (v[2] - mean) * (v[2] - mean)) / 2);
+    const auto c = cells(agg[i + 1]);
+    EXPECT_EQ(std::stoi(c[0]), static_cast<int>(i + 1));
+    EXPECT_EQ(c[1], "3");
+    EXPECT_EQ(std::stod(c[2]), 12.0 * static_cast<double>(i + 1));
+    EXPECT_NEAR(std::stod(c[4]), mean, 1e-8 * std::fabs(mean));
+    EXPECT_NEAR(std::stod(c[5]), sd, 1e-8 * sd);
+    EXPECT_NEAR(std::stod(c[6]), mean - t975_2 * sd / std::sqrt(3.0), 1e-7 * std::fabs(mean));
+    EXPECT_NEAR(std::stod(c[7]), mean + t975_2 * sd / std::sqrt(3.0), 1e-7 * std::fabs(mean));
+  }
+  // Running it again keeps the complete seeds.
+  r = run({"sweep", ppois_manifest, "--seeds", "3", "--out", out.string(), "--set", "run.iterations=3", "--set",
+           "run.episodes=12", "--set", "run.horizon=60"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("seed 2: already complete"), std::string::npos) << r.out;
+
+  r = run({"sweep", ppois_manifest, "--seeds", "0", "--out", out.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--seeds: must be at least 1"), std::string::npos) << r.err;
+}
+
+// Well-formed XML: every tag closed in order, attributes quoted; returns the root's name.
+std::string check_xml(const std::string& text, std::map<std::string, int>& classes) {
+  std::vector<std::string> stack;
+  std::string root;
+  std::size_t i = 0;
+  while ((i = text.find('<', i)) != std::string::npos) {
+    const std::size_t j = text.find('>', i);
+    if (j == std::string::npos) return "unterminated tag";
+    const std::string tag = text.substr(i + 1, j - i - 1);
+    i = j + 1;
+    if (tag.rfind("?xml", 0) == 0) continue;
+    if (tag.front() == '/') {
+      if (stack.empty() || stack.back() != tag.substr(1)) return "mismatched </" + tag.substr(1) + ">";
+      stack.pop_back();
+      continue;
+    }
+    const std::string name = tag.substr(0, tag.find_first_of(" /"));
+    std::size_t quotes = 0;
+    for (char c : tag) quotes += c == '"';
+    if (quotes % 2) return "unbalanced quotes in <" + name + ">";
+    const auto cls = tag.find("class=\"");
+    if (cls != std::string::npos) ++classes[tag.substr(cls + 7, tag.find('"', cls + 7) - cls - 7)];
+    if (root.empty()) root = name;
+    if (tag.back() != '/') stack.push_back(name);
+  }
+  if (!stack.empty()) return "unclosed <" + stack.back() + ">";
+  return root;
+}
+
+TEST_F(Workflow, PlotDrawsOneSeriesPerInput) {
+  const fs::path a = small_run("p-pois", 3);
+  const fs::path b = small_run("a-pois", 3, apois_manifest);
+  const fs::path svg = dir_ / "figure.svg";
+  Result r = run({"plot", a.string(), b.string(), "-o", svg.string(), "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::map<std::string, int> classes;
+  EXPECT_EQ(check_xml(slurp(svg), classes), "svg");
+  EXPECT_EQ(classes["series"], 2);
+  EXPECT_EQ(classes["mean"], 2);
+  EXPECT_EQ(classes["band"], 2);
+  EXPECT_NE(slurp(svg).find(">trajectories</text>"), std::string::npos);
+  EXPECT_NE(slurp(svg).find(">a-pois</text>"), std::string::npos);
+
+  r = run({"plot", a.string(), "-o", svg.string(), "--x", "iterations", "--no-png", "--label", "mine"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  classes.clear();
+  EXPECT_EQ(check_xml(slurp(svg), classes), "svg");
+  EXPECT_EQ(classes["series"], 1);
+  EXPECT_NE(slurp(svg).find(">mine</text>"), std::string::npos);
+
+  r = run({"plot", dir_.string(), "-o", svg.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("neither a run directory"), std::string::npos) << r.err;
+  r = run({"plot", a.string(), "-o", (dir_ / "figure.pdf").string()});
+  EXPECT_EQ(r.code, 2);
+}
+
+}  // namespace
