@@ -65,8 +65,9 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
 }
 
 void ConsoleProgress::on_event(const RunEvent& e) {
-  // Checkpoints are routine; the rest is worth a line.
-  if (e.kind == "checkpoint" || e.kind == "complete") return;
+  // Only what changes the run's course gets a line; the rest (checkpoints, rollbacks,
+  // optimizer notes) is in events.jsonl.
+  if (e.kind != "resumed" && e.kind != "interrupted" && e.kind != "failed") return;
   if (line_open_) std::fputc('\n', out_);
   line_open_ = false;
   std::fprintf(out_, "  [%s] iteration %zu: %s\n", e.kind.c_str(), e.iteration, e.message.c_str());

@@ -116,7 +116,7 @@ class EventLog {
     if (!out_) throw std::runtime_error("cannot write " + path.string());
   }
   void add(std::size_t iteration, double wall_s, const std::string& kind, const std::string& message) {
-    out_ << "{\"iteration\": " << iteration << ", \"wall_s\": " << json_number(wall_s)
+    out_ << "{\"iteration\": " << iteration << ", \"wall_s\": " << (std::isfinite(wall_s) ? format_real(wall_s) : "null")
          << ", \"kind\": " << json_string(kind) << ", \"message\": " << json_string(message) << "}\n"
          << std::flush;
     if (!out_) throw std::runtime_error("cannot write " + path_.string());
@@ -173,7 +173,7 @@ RunOutcome run_experiment(Experiment& experiment, const fs::path& directory, Run
       throw InputError({where, 0, 0}, "the checkpoint has " + std::to_string(resume->parameters.size()) +
                                           " parameters; the experiment has " +
                                           std::to_string(experiment.algorithm().parameters().size()));
-    if (resume->iteration >= n_iterations)
+    if (resume->measured_iterations >= n_iterations)
       throw InputError({"run.iterations", 0, 0}, "the run already has " + std::to_string(resume->measured_iterations) +
                                                      " iterations; resume with --set run.iterations=N, N > " +
                                                      std::to_string(resume->measured_iterations));
