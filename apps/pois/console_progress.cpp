@@ -18,6 +18,14 @@ std::string clock_text(double s) {
   return buf;
 }
 
+// "-" where an iteration has no value (the last batch is measured, not optimised).
+std::string value_text(double v, const char* format) {
+  if (std::isnan(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
 std::string rate_text(double steps_per_s) {
   char buf[32];
   if (steps_per_s >= 1e6)
@@ -33,8 +41,8 @@ void ConsoleProgress::on_start(const Experiment& experiment) {
   const auto& run = experiment.manifest().run;
   std::fprintf(out_, "%s: %lld iterations x %lld episodes, horizon %lld, %zu thread%s\n",
                experiment.description().c_str(), static_cast<long long>(run.iterations),
-               static_cast<long long>(run.episodes), static_cast<long long>(run.horizon), experiment.threads(),
-               experiment.threads() == 1 ? "" : "s");
+               static_cast<long long>(run.episodes), static_cast<long long>(run.horizon),
+               experiment.threads(), experiment.threads() == 1 ? "" : "s");
   std::fflush(out_);
   session_start_ = Clock::now();
 }
@@ -51,15 +59,17 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
   const double rate = r.sample_s > 0 ? static_cast<double>(r.batch_timesteps) / r.sample_s : 0.0;
   const int width = static_cast<int>(std::to_string(r.iterations).size());
   if (live_) {
-    std::fprintf(out_, "\r\033[Kiter %*zu/%zu  return %.2f  bound %.4g  ess %.1f  %s  elapsed %s  eta %s", width,
-                 r.iteration, r.iterations, r.return_mean, r.report.bound, r.report.ess, rate_text(rate).c_str(),
+    std::fprintf(out_, "\r\033[Kiter %*zu/%zu  return %.2f  bound %s  ess %s  %s  elapsed %s  eta %s", width,
+                 r.iteration, r.iterations, r.return_mean, value_text(r.report.bound, "%.4g").c_str(),
+                 value_text(r.report.ess, "%.1f").c_str(), rate_text(rate).c_str(),
                  clock_text(r.wall_s).c_str(), clock_text(eta).c_str());
     line_open_ = true;
   } else {
-    std::fprintf(out_,
-                 "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10.4g  ess %6.1f  %s  %7.2f s  eta %s\n",
-                 width, r.iteration, r.iterations, r.return_mean, r.return_std, r.return_min, r.return_max,
-                 r.report.bound, r.report.ess, rate_text(rate).c_str(), r.wall_s, clock_text(eta).c_str());
+    std::fprintf(
+        out_,
+        "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10.4g  ess %6.1f  %s  %7.2f s  eta %s\n",
+        width, r.iteration, r.iterations, r.return_mean, r.return_std, r.return_min, r.return_max,
+        r.report.bound, r.report.ess, rate_text(rate).c_str(), r.wall_s, clock_text(eta).c_str());
   }
   std::fflush(out_);
 }

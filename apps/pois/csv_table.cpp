@@ -30,7 +30,8 @@ double number(const std::string& cell, const std::filesystem::path& path, std::s
   double v = 0;
   const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
   if (r.ec != std::errc() || r.ptr != cell.data() + cell.size())
-    throw pois::InputError({path.string(), static_cast<std::uint32_t>(line), 0}, "not a number: \"" + cell + "\"");
+    throw pois::InputError({path.string(), static_cast<std::uint32_t>(line), 0},
+                           "not a number: \"" + cell + "\"");
   return v;
 }
 

@@ -59,7 +59,8 @@ int eval_command(const EvalOptions& options) {
     if (options.episodes < 1) throw InputError({"--episodes", 0, 0}, "must be at least 1");
     const Source source = locate(options.source);
     checkpoint = read_checkpoint(source.checkpoint);
-    loaded = load_experiment((source.run_directory / "manifest.toml").string(), {"run.threads=1", "run.lanes=1"});
+    loaded =
+        load_experiment((source.run_directory / "manifest.toml").string(), {"run.threads=1", "run.lanes=1"});
     if (checkpoint.manifest_fingerprint != manifest_fingerprint(loaded->manifest) ||
         checkpoint.parameters.size() != loaded->experiment->algorithm().parameters().size())
       throw InputError({source.checkpoint.string(), 0, 0},
@@ -115,7 +116,8 @@ int eval_command(const EvalOptions& options) {
           policy->forward(x, observation, distribution);
           action = distribution.topRows(na);
           if (options.stochastic)
-            for (Eigen::Index i = 0; i < na; ++i) action(i, 0) += std::exp(distribution(na + i, 0)) * eval_rng.normal();
+            for (Eigen::Index i = 0; i < na; ++i)
+              action(i, 0) += std::exp(distribution(na + i, 0)) * eval_rng.normal();
         }
         if (trace) {
           trace << episode << "," << t;
@@ -147,8 +149,8 @@ int eval_command(const EvalOptions& options) {
                 checkpoint.measured_iterations, options.source.c_str(),
                 options.stochastic ? "stochastic" : "deterministic", static_cast<unsigned long long>(seed));
     std::printf("episodes %zu, steps %zu, ended by the task %zu\n", m.n, steps, terminated);
-    std::printf("mean return %.6g, 95%% CI [%.6g, %.6g] (Student t, %zu episodes)\n", m.mean, m.mean - m.half_width,
-                m.mean + m.half_width, m.n);
+    std::printf("mean return %.6g, 95%% CI [%.6g, %.6g] (Student t, %zu episodes)\n", m.mean,
+                m.mean - m.half_width, m.mean + m.half_width, m.n);
     if (run.gamma != 1.0) std::printf("mean discounted return %.6g +- %.6g\n", d.mean, d.half_width);
     if (!options.trace.empty()) std::printf("trace: %s\n", options.trace.c_str());
     return exit_success;

@@ -21,7 +21,8 @@ struct Loaded {
 };
 
 // Throws InputError for bad manifests or overrides. `manifest` empty: the default experiment.
-std::unique_ptr<Loaded> load_experiment(const std::string& manifest, const std::vector<std::string>& overrides);
+std::unique_ptr<Loaded> load_experiment(const std::string& manifest,
+                                        const std::vector<std::string>& overrides);
 
 // Throws InputError unless `directory` holds a run (manifest.toml and progress.csv).
 std::filesystem::path require_run_directory(const std::string& directory);

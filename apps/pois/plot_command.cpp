@@ -37,10 +37,13 @@ struct Series {
 
 Series read_series(const std::string& input, const std::string& x_axis) {
   const fs::path dir(input);
-  const char* x_column = x_axis == "iterations" ? "iteration" : x_axis == "timesteps" ? "timesteps" : "episodes";
+  const char* x_column = x_axis == "iterations"  ? "iteration"
+                         : x_axis == "timesteps" ? "timesteps"
+                                                 : "episodes";
   Series s;
   s.label = fs::path(input).lexically_normal().filename().string();
-  if (s.label.empty() || s.label == ".") s.label = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  if (s.label.empty() || s.label == ".")
+    s.label = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   std::error_code ec;
   if (fs::exists(dir / "aggregate.csv", ec)) {
     const fs::path p = dir / "aggregate.csv";
@@ -66,7 +69,8 @@ Series read_series(const std::string& input, const std::string& x_axis) {
       s.high.push_back(s.y[i] + half);
     }
   } else {
-    throw InputError({input, 0, 0}, "neither a run directory (progress.csv) nor a sweep directory (aggregate.csv)");
+    throw InputError({input, 0, 0},
+                     "neither a run directory (progress.csv) nor a sweep directory (aggregate.csv)");
   }
   if (s.y.empty()) throw InputError({input, 0, 0}, "has no iterations to plot");
   return s;
@@ -95,11 +99,16 @@ std::string tick_text(double v, double step) {
 std::string escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '&') o += "&amp;";
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
+    if (c == '&')
+      o += "&amp;";
+    else if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
   }
   return o;
 }
@@ -139,31 +148,35 @@ std::string svg(const std::vector<Series>& series, const std::string& x_axis, co
   o.precision(2);
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n"
+    << "\" viewBox=\"0 0 " << width << " " << height
+    << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!title.empty())
-    o << "<text x=\"" << left + pw / 2 << "\" y=\"30\" text-anchor=\"middle\" font-size=\"18\">" << escape(title)
-      << "</text>\n";
+    o << "<text x=\"" << left + pw / 2 << "\" y=\"30\" text-anchor=\"middle\" font-size=\"18\">"
+      << escape(title) << "</text>\n";
   // Grid and ticks.
   o << "<g class=\"axes\" font-size=\"13\" fill=\"#333\">\n";
   for (double v = ymin; v <= ymax + ystep * 1e-6; v += ystep) {
     o << "<line x1=\"" << left << "\" x2=\"" << left + pw << "\" y1=\"" << py(v) << "\" y2=\"" << py(v)
       << "\" stroke=\"#e3e3e3\"/>\n"
-      << "<text x=\"" << left - 8 << "\" y=\"" << py(v) + 4.5 << "\" text-anchor=\"end\">" << tick_text(v, ystep)
-      << "</text>\n";
+      << "<text x=\"" << left - 8 << "\" y=\"" << py(v) + 4.5 << "\" text-anchor=\"end\">"
+      << tick_text(v, ystep) << "</text>\n";
   }
   for (double v = xmin; v <= xmax + xstep * 1e-6; v += xstep) {
     o << "<line x1=\"" << px(v) << "\" x2=\"" << px(v) << "\" y1=\"" << top << "\" y2=\"" << top + ph
       << "\" stroke=\"#e3e3e3\"/>\n"
-      << "<text x=\"" << px(v) << "\" y=\"" << top + ph + 20 << "\" text-anchor=\"middle\">" << tick_text(v, xstep)
-      << "</text>\n";
+      << "<text x=\"" << px(v) << "\" y=\"" << top + ph + 20 << "\" text-anchor=\"middle\">"
+      << tick_text(v, xstep) << "</text>\n";
   }
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
     << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  const char* x_label = x_axis == "iterations" ? "iterations" : x_axis == "timesteps" ? "environment steps" : "trajectories";
-  o << "<text x=\"" << left + pw / 2 << "\" y=\"" << height - 18 << "\" text-anchor=\"middle\" font-size=\"15\">"
-    << x_label << "</text>\n"
-    << "<text transform=\"translate(24 " << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">"
+  const char* x_label = x_axis == "iterations"  ? "iterations"
+                        : x_axis == "timesteps" ? "environment steps"
+                                                : "trajectories";
+  o << "<text x=\"" << left + pw / 2 << "\" y=\"" << height - 18
+    << "\" text-anchor=\"middle\" font-size=\"15\">" << x_label << "</text>\n"
+    << "<text transform=\"translate(24 " << top + ph / 2
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">"
     << "average return</text>\n</g>\n";
 
   // Bands, then lines on top.
@@ -177,7 +190,8 @@ std::string svg(const std::vector<Series>& series, const std::string& x_axis, co
       std::size_t j = i;
       while (j < s.y.size() && std::isfinite(s.low[j]) && std::isfinite(s.high[j])) ++j;
       if (j > i) {
-        o << "<polygon class=\"band\" fill=\"" << colour << "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
+        o << "<polygon class=\"band\" fill=\"" << colour
+          << "\" fill-opacity=\"0.18\" stroke=\"none\" points=\"";
         for (std::size_t m = i; m < j; ++m) o << px(s.x[m]) << "," << py(s.high[m]) << " ";
         for (std::size_t m = j; m-- > i;) o << px(s.x[m]) << "," << py(s.low[m]) << " ";
         o << "\"/>\n";
@@ -192,11 +206,13 @@ std::string svg(const std::vector<Series>& series, const std::string& x_axis, co
   }
 
   // Legend in the corner the curves cross least.
-  const double row = 22, lw = 24 + 8.0 * static_cast<double>([&] {
-                                 std::size_t n = 0;
-                                 for (const auto& s : series) n = std::max(n, s.label.size());
-                                 return n;
-                               }()) + 36,
+  const double row = 22,
+               lw = 24 + 8.0 * static_cast<double>([&] {
+                           std::size_t n = 0;
+                           for (const auto& s : series) n = std::max(n, s.label.size());
+                           return n;
+                         }()) +
+                    36,
                lh = row * static_cast<double>(series.size()) + 12;
   double best_x = left + pw - lw - 10, best_y = top + ph - lh - 10;
   std::size_t best = std::numeric_limits<std::size_t>::max();
@@ -206,16 +222,17 @@ std::string svg(const std::vector<Series>& series, const std::string& x_axis, co
       for (const auto& s : series)
         for (std::size_t m = 0; m < s.y.size(); ++m)
           for (double v : {s.y[m], s.low[m], s.high[m]})
-            if (std::isfinite(v) && px(s.x[m]) >= cx && px(s.x[m]) <= cx + lw && py(v) >= cy && py(v) <= cy + lh)
+            if (std::isfinite(v) && px(s.x[m]) >= cx && px(s.x[m]) <= cx + lw && py(v) >= cy &&
+                py(v) <= cy + lh)
               ++hits;
       if (hits < best) best = hits, best_x = cx, best_y = cy;
     }
-  o << "<g class=\"legend\" font-size=\"14\">\n<rect x=\"" << best_x << "\" y=\"" << best_y << "\" width=\"" << lw
-    << "\" height=\"" << lh << "\" fill=\"white\" fill-opacity=\"0.9\" stroke=\"#bbb\"/>\n";
+  o << "<g class=\"legend\" font-size=\"14\">\n<rect x=\"" << best_x << "\" y=\"" << best_y << "\" width=\""
+    << lw << "\" height=\"" << lh << "\" fill=\"white\" fill-opacity=\"0.9\" stroke=\"#bbb\"/>\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     const double y = best_y + 6 + row * (static_cast<double>(k) + 0.5);
-    o << "<rect x=\"" << best_x + 10 << "\" y=\"" << y - 7 << "\" width=\"26\" height=\"14\" fill=\"" << palette[k % 10]
-      << "\" fill-opacity=\"0.18\"/>\n"
+    o << "<rect x=\"" << best_x + 10 << "\" y=\"" << y - 7 << "\" width=\"26\" height=\"14\" fill=\""
+      << palette[k % 10] << "\" fill-opacity=\"0.18\"/>\n"
       << "<line x1=\"" << best_x + 10 << "\" x2=\"" << best_x + 36 << "\" y1=\"" << y << "\" y2=\"" << y
       << "\" stroke=\"" << palette[k % 10] << "\" stroke-width=\"2.2\"/>\n"
       << "<text x=\"" << best_x + 44 << "\" y=\"" << y + 5 << "\">" << escape(series[k].label) << "</text>\n";
@@ -252,10 +269,12 @@ bool is_png(const fs::path& p) {
 std::string convert_to_png(const fs::path& svg_path, const fs::path& png_path) {
   std::error_code ec;
   fs::remove(png_path, ec);
-  if (run_quietly({"rsvg-convert", "-b", "white", "-o", png_path.string(), svg_path.string()}) && is_png(png_path))
+  if (run_quietly({"rsvg-convert", "-b", "white", "-o", png_path.string(), svg_path.string()}) &&
+      is_png(png_path))
     return "rsvg-convert";
   fs::remove(png_path, ec);
-  if (run_quietly({"convert", "-background", "white", "-density", "96", svg_path.string(), png_path.string()}) &&
+  if (run_quietly(
+          {"convert", "-background", "white", "-density", "96", svg_path.string(), png_path.string()}) &&
       is_png(png_path))
     return "ImageMagick";
   fs::remove(png_path, ec);
@@ -270,12 +289,27 @@ int plot_command(const PlotOptions& o) {
     if (o.x != "trajectories" && o.x != "iterations" && o.x != "timesteps")
       throw InputError({"--x", 0, 0}, "must be trajectories, iterations or timesteps");
     if (!o.labels.empty() && o.labels.size() != o.inputs.size())
-      throw InputError({"--label", 0, 0}, "give one label per input (" + std::to_string(o.inputs.size()) + ")");
+      throw InputError({"--label", 0, 0},
+                       "give one label per input (" + std::to_string(o.inputs.size()) + ")");
     const fs::path out(o.out);
-    if (out.extension() != ".svg") throw InputError({"-o", 0, 0}, o.out + ": the figure is written as SVG; name it .svg");
+    if (out.extension() != ".svg")
+      throw InputError({"-o", 0, 0}, o.out + ": the figure is written as SVG; name it .svg");
     for (std::size_t i = 0; i < o.inputs.size(); ++i) {
       series.push_back(read_series(o.inputs[i], o.x));
       if (!o.labels.empty()) series.back().label = o.labels[i];
+    }
+    // Same-named directories (sweeps/a/seed-1, sweeps/b/seed-1) are told apart by their parent.
+    if (o.labels.empty()) {
+      std::vector<bool> shared(series.size(), false);
+      for (std::size_t i = 0; i < series.size(); ++i)
+        for (std::size_t j = 0; j < series.size(); ++j)
+          shared[i] = shared[i] || (i != j && series[i].label == series[j].label);
+      for (std::size_t i = 0; i < series.size(); ++i)
+        if (shared[i]) {
+          const fs::path p = fs::absolute(o.inputs[i]).lexically_normal();
+          const fs::path dir = p.filename().empty() ? p.parent_path() : p;
+          series[i].label = dir.parent_path().filename().string() + "/" + series[i].label;
+        }
     }
     std::ofstream file(out, std::ios::binary | std::ios::trunc);
     if (!file) throw InputError({"-o", 0, 0}, "cannot write " + o.out);

@@ -28,7 +28,8 @@ MeanInterval mean_interval(const std::vector<double>& x) {
   double ss = 0;
   for (double v : x) ss += (v - m.mean) * (v - m.mean);
   m.sd = std::sqrt(ss / static_cast<double>(m.n - 1));
-  m.half_width = student_t_quantile(0.975, static_cast<double>(m.n - 1)) * m.sd / std::sqrt(static_cast<double>(m.n));
+  m.half_width =
+      student_t_quantile(0.975, static_cast<double>(m.n - 1)) * m.sd / std::sqrt(static_cast<double>(m.n));
   return m;
 }
 

@@ -29,6 +29,8 @@ const std::atomic<bool>& install_stop_signals() {
   return stop_requested;
 }
 
-int stop_signal() { return stop_signo.load(); }
+int stop_signal() {
+  return stop_signo.load();
+}
 
 }  // namespace pois::app

@@ -9,15 +9,15 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
-#include <limits>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -45,11 +45,17 @@ std::string csv_number(double v) {
   return buf;
 }
 
-bool is_complete(const fs::path& run) {
+// A seed directory whose run finished with `iterations` rows (a sweep run again keeps it).
+bool is_complete(const fs::path& run, std::size_t iterations) {
   std::ifstream in(run / "summary.json");
   std::stringstream s;
   s << in.rdbuf();
-  return s.str().find("\"status\": \"complete\"") != std::string::npos;
+  if (s.str().find("\"status\": \"complete\"") == std::string::npos) return false;
+  try {
+    return CsvTable::read(run / "progress.csv").rows.size() == iterations;
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool append) {
@@ -58,8 +64,8 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool appe
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC),
-                                   0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
+                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
@@ -93,9 +99,9 @@ void write_aggregate(const fs::path& out, const std::vector<fs::path>& runs) {
     }
     const MeanInterval m = mean_interval(returns);
     const double k = static_cast<double>(tables.size());
-    os << i + 1 << "," << tables.size() << "," << csv_number(episodes / k) << "," << csv_number(timesteps / k) << ","
-       << csv_number(m.mean) << "," << csv_number(m.sd) << "," << csv_number(m.mean - m.half_width) << ","
-       << csv_number(m.mean + m.half_width) << "\n";
+    os << i + 1 << "," << tables.size() << "," << csv_number(episodes / k) << "," << csv_number(timesteps / k)
+       << "," << csv_number(m.mean) << "," << csv_number(m.sd) << "," << csv_number(m.mean - m.half_width)
+       << "," << csv_number(m.mean + m.half_width) << "\n";
   }
   std::ofstream file(out / "aggregate.csv", std::ios::binary | std::ios::trunc);
   file << os.str();
@@ -134,8 +140,8 @@ int sweep_command(const SweepOptions& o) {
   const std::uint64_t base_seed = loaded->manifest.run.seed;
   const std::string iterations = std::to_string(loaded->manifest.run.iterations);
   const std::string self = fs::read_symlink("/proc/self/exe").string();
-  std::printf("sweep %s: %zu seeds from %llu, %zu at a time, %s threads each -> %s\n", o.manifest.c_str(), seeds,
-              static_cast<unsigned long long>(base_seed), jobs,
+  std::printf("sweep %s: %zu seeds from %llu, %zu at a time, %s threads each -> %s\n", o.manifest.c_str(),
+              seeds, static_cast<unsigned long long>(base_seed), jobs,
               user_threads ? "run.threads" : std::to_string(threads).c_str(), out.string().c_str());
   std::fflush(stdout);
   loaded.reset();
@@ -159,13 +165,13 @@ int sweep_command(const SweepOptions& o) {
         fs::create_directories(dir);
         std::vector<std::string> args{self};
         bool append = false;
-        if (fs::exists(dir / "progress.csv") && is_complete(dir) &&
-            CsvTable::read(dir / "progress.csv").rows.size() == static_cast<std::size_t>(std::stoll(iterations))) {
+        if (is_complete(dir, static_cast<std::size_t>(std::stoll(iterations)))) {
           std::printf("seed %llu: already complete, kept\n", static_cast<unsigned long long>(s));
           continue;
         }
         if (fs::exists(dir / "progress.csv") && !latest_checkpoint(dir).empty()) {
-          args.insert(args.end(), {"resume", dir.string(), "--quiet", "--set", "run.iterations=" + iterations});
+          args.insert(args.end(),
+                      {"resume", dir.string(), "--quiet", "--set", "run.iterations=" + iterations});
           append = true;
         } else {
           args.insert(args.end(), {"run", o.manifest, "--out", dir.string(), "--quiet", "--force"});

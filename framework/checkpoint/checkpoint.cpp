@@ -51,13 +51,15 @@ class Reader {
     const std::string v = value(key);
     std::uint64_t x = 0;
     const auto r = std::from_chars(v.data(), v.data() + v.size(), x, base);
-    if (r.ec != std::errc() || r.ptr != v.data() + v.size()) refuse("bad value of " + key + ": \"" + v + "\"");
+    if (r.ec != std::errc() || r.ptr != v.data() + v.size())
+      refuse("bad value of " + key + ": \"" + v + "\"");
     return x;
   }
   double real(const std::string& v, const std::string& what) {
     double x = 0;
     const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (r.ec != std::errc() || r.ptr != v.data() + v.size()) refuse("bad number for " + what + ": \"" + v + "\"");
+    if (r.ec != std::errc() || r.ptr != v.data() + v.size())
+      refuse("bad number for " + what + ": \"" + v + "\"");
     return x;
   }
   std::string line(const std::string& what) {
@@ -111,11 +113,13 @@ std::string format_checkpoint(const Checkpoint& c) {
 
 Checkpoint parse_checkpoint(const std::string& text, const std::string& origin) {
   Reader whole(text, origin);
-  if (text.rfind(std::string(magic) + " ", 0) != 0) whole.refuse("it does not start with \"pois-checkpoint\"");
+  if (text.rfind(std::string(magic) + " ", 0) != 0)
+    whole.refuse("it does not start with \"pois-checkpoint\"");
   {
     // The version decides how to read the rest, so it is checked before the end line.
     const auto eol = text.find('\n');
-    const std::string version = text.substr(std::string(magic).size() + 1, eol - std::string(magic).size() - 1);
+    const std::string version =
+        text.substr(std::string(magic).size() + 1, eol - std::string(magic).size() - 1);
     if (version != std::to_string(Checkpoint::format_version))
       whole.refuse("format version " + version + " is not supported (this pois reads version " +
                    std::to_string(Checkpoint::format_version) + ")");
@@ -137,7 +141,8 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& origin) 
   Checkpoint c;
   c.algorithm = r.value("algorithm");
   c.behaviour = r.value("behaviour");
-  if (c.behaviour != "parameter-based" && c.behaviour != "action-based") r.refuse("unknown behaviour " + c.behaviour);
+  if (c.behaviour != "parameter-based" && c.behaviour != "action-based")
+    r.refuse("unknown behaviour " + c.behaviour);
   c.manifest_fingerprint = r.unsigned_value("manifest_fingerprint", 16);
   c.iteration = r.unsigned_value("iteration");
   c.measured_iterations = r.unsigned_value("measured_iterations");
@@ -145,7 +150,8 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& origin) 
   c.timesteps = r.unsigned_value("timesteps");
   c.wall_s = r.real(r.value("wall_s"), "wall_s");
   c.rng_seed = r.unsigned_value("rng_seed");
-  if (r.unsigned_value("rng_next_iteration") != c.iteration) r.refuse("rng_next_iteration differs from iteration");
+  if (r.unsigned_value("rng_next_iteration") != c.iteration)
+    r.refuse("rng_next_iteration differs from iteration");
   if (r.value("optimizer_state") != "none") r.refuse("unknown optimizer state");
   const std::uint64_t n = r.unsigned_value("parameters");
   if (n > (1u << 24)) r.refuse("implausible parameter count");

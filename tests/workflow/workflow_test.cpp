@@ -144,7 +144,7 @@ TEST_F(Workflow, RunDirectoryHoldsEventsAndCheckpoints) {
   EXPECT_EQ(last.rng_seed, 1u);
   EXPECT_EQ(last.episodes, 4u * 12u);
   const auto header = cells(lines(slurp(d / "progress.csv"))[0]);
-  const std::vector<std::string> first = {"iteration", "episodes",   "timesteps",  "return_mean",
+  const std::vector<std::string> first = {"iteration",  "episodes",   "timesteps",  "return_mean",
                                           "return_std", "return_min", "return_max", "wall_s"};
   ASSERT_GE(header.size(), first.size());
   for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(header[i], first[i]);
@@ -176,9 +176,21 @@ TEST_F(Workflow, ActionBasedResumeEqualsUninterruptedRun) {
 
 TEST_F(Workflow, InterruptCheckpointsAndResumes) {
   const fs::path d = dir_ / "interrupted";
-  std::vector<std::string> args = {pois, "run", ppois_manifest, "--out", d.string(), "--set",
-                                   "run.iterations=100000", "--set", "run.episodes=20", "--set",
-                                   "run.horizon=200", "--set", "run.threads=1", "--set", "run.checkpoint_every=0"};
+  std::vector<std::string> args = {pois,
+                                   "run",
+                                   ppois_manifest,
+                                   "--out",
+                                   d.string(),
+                                   "--set",
+                                   "run.iterations=100000",
+                                   "--set",
+                                   "run.episodes=20",
+                                   "--set",
+                                   "run.horizon=200",
+                                   "--set",
+                                   "run.threads=1",
+                                   "--set",
+                                   "run.checkpoint_every=0"};
   const pid_t pid = spawn(args, dir_ / "child.out", dir_ / "child.err");
   // Wait for two rows, then Ctrl-C.
   for (int i = 0; i < 600 && lines(slurp(d / "progress.csv")).size() < 3; ++i)
@@ -204,8 +216,9 @@ TEST_F(Workflow, InterruptCheckpointsAndResumes) {
   const std::string n = std::to_string(k + 3);
   Result r = run({"resume", d.string(), "--quiet", "--set", "run.iterations=" + n});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  r = run({"run", ppois_manifest, "--out", (dir_ / "whole").string(), "--quiet", "--set", "run.iterations=" + n,
-           "--set", "run.episodes=20", "--set", "run.horizon=200", "--set", "run.threads=1"});
+  r = run({"run", ppois_manifest, "--out", (dir_ / "whole").string(), "--quiet", "--set",
+           "run.iterations=" + n, "--set", "run.episodes=20", "--set", "run.horizon=200", "--set",
+           "run.threads=1"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_EQ(progress_without_timing(d), progress_without_timing(dir_ / "whole"));
 }
@@ -258,7 +271,8 @@ TEST_F(Workflow, EvalIsReproducibleWithASeedAndTraces) {
   ASSERT_EQ(t.code, 0) << t.err;
   const auto rows = lines(slurp(trace));
   ASSERT_GE(rows.size(), 3u);
-  EXPECT_EQ(rows[0], "episode,t,observation_0,observation_1,observation_2,observation_3,action_0,reward,terminal");
+  EXPECT_EQ(rows[0],
+            "episode,t,observation_0,observation_1,observation_2,observation_3,action_0,reward,terminal");
   const std::string steps = t.out.substr(t.out.find("steps ") + 6);
   EXPECT_EQ(rows.size() - 1, std::stoul(steps));
   double sum = 0;
@@ -306,16 +320,17 @@ TEST_F(Workflow, SweepAggregatesSeedsWithStudentT) {
   for (int s = 1; s <= 3; ++s) {
     const auto rows = lines(slurp(out / ("seed-" + std::to_string(s)) / "progress.csv"));
     ASSERT_EQ(rows.size(), 4u);
-    EXPECT_NE(slurp(out / ("seed-" + std::to_string(s)) / "manifest.toml").find("seed = " + std::to_string(s)),
-              std::string::npos);
+    EXPECT_NE(
+        slurp(out / ("seed-" + std::to_string(s)) / "manifest.toml").find("seed = " + std::to_string(s)),
+        std::string::npos);
     for (std::size_t i = 1; i < rows.size(); ++i) returns[i - 1].push_back(std::stod(cells(rows[i])[3]));
   }
   const double t975_2 = 4.302652729911275;  // Student t, 2 degrees of freedom
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& v = returns[i];
     const double mean = (v[0] + v[1] + v[2]) / 3;
-    const double sd = std::sqrt(((v[0] - mean) * (v[0] - mean) + (v[1] - mean) * (v[1] - mean) +
-                                 (v[2] - mean) * (v[2] - mean)) / 2);
+    const double sd = std::sqrt(
+        ((v[0] - mean) * (v[0] - mean) + (v[1] - mean) * (v[1] - mean) + (v[2] - mean) * (v[2] - mean)) / 2);
     const auto c = cells(agg[i + 1]);
     EXPECT_EQ(std::stoi(c[0]), static_cast<int>(i + 1));
     EXPECT_EQ(c[1], "3");
@@ -325,9 +340,15 @@ TEST_F(Workflow, SweepAggregatesSeedsWithStudentT) {
     EXPECT_NEAR(std::stod(c[6]), mean - t975_2 * sd / std::sqrt(3.0), 1e-7 * std::fabs(mean));
     EXPECT_NEAR(std::stod(c[7]), mean + t975_2 * sd / std::sqrt(3.0), 1e-7 * std::fabs(mean));
   }
+  // The sweep plots as one series with its seed count.
+  const fs::path svg = dir_ / "sweep.svg";
+  r = run({"plot", out.string(), "-o", svg.string(), "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(svg).find(">sweep (3 seeds)</text>"), std::string::npos);
+
   // Running it again keeps the complete seeds.
-  r = run({"sweep", ppois_manifest, "--seeds", "3", "--out", out.string(), "--set", "run.iterations=3", "--set",
-           "run.episodes=12", "--set", "run.horizon=60"});
+  r = run({"sweep", ppois_manifest, "--seeds", "3", "--out", out.string(), "--set", "run.iterations=3",
+           "--set", "run.episodes=12", "--set", "run.horizon=60"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("seed 2: already complete"), std::string::npos) << r.out;
 
