@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -355,6 +356,51 @@ TEST_F(Workflow, SweepAggregatesSeedsWithStudentT) {
   r = run({"sweep", ppois_manifest, "--seeds", "0", "--out", out.string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--seeds: must be at least 1"), std::string::npos) << r.err;
+}
+
+TEST_F(Workflow, InterruptedSweepContinuesToTheSameAggregate) {
+  const fs::path out = dir_ / "sweep";
+  const std::vector<std::string> shape = {"--set",           "run.episodes=20", "--set",
+                                          "run.horizon=200", "--set",           "run.checkpoint_every=0"};
+  std::vector<std::string> args = {
+      pois,         "sweep", ppois_manifest,         "--seeds", "2", "--jobs", "2", "--out",
+      out.string(), "--set", "run.iterations=100000"};
+  args.insert(args.end(), shape.begin(), shape.end());
+  const pid_t pid = spawn(args, dir_ / "sweep.out", dir_ / "sweep.err");
+  auto rows = [&](int seed) {
+    return lines(slurp(out / ("seed-" + std::to_string(seed)) / "progress.csv")).size();
+  };
+  for (int i = 0; i < 600 && (rows(1) < 3 || rows(2) < 3); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_GE(rows(1), 3u);
+  ASSERT_GE(rows(2), 3u);
+  // Only the sweep process gets the signal; it passes the stop on to its children.
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT) << slurp(dir_ / "sweep.out");
+  EXPECT_NE(slurp(dir_ / "sweep.out").find("sweep interrupted"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "aggregate.csv"));
+  std::size_t most = 0;
+  for (int s = 1; s <= 2; ++s) {
+    const fs::path seed = out / ("seed-" + std::to_string(s));
+    EXPECT_NE(slurp(seed / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+    ASSERT_FALSE(pois::latest_checkpoint(seed).empty());
+    most = std::max(most, rows(s) - 1);
+  }
+
+  const std::string n = "run.iterations=" + std::to_string(most + 2);
+  Result r = run({"sweep", ppois_manifest, "--seeds", "2", "--out", out.string(), "--set", n}, shape);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("seed 1: resumed"), std::string::npos) << r.out;
+  const fs::path fresh = dir_ / "fresh";
+  r = run({"sweep", ppois_manifest, "--seeds", "2", "--out", fresh.string(), "--set", n}, shape);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(slurp(out / "aggregate.csv"), slurp(fresh / "aggregate.csv"));
+  for (int s = 1; s <= 2; ++s)
+    EXPECT_EQ(progress_without_timing(out / ("seed-" + std::to_string(s))),
+              progress_without_timing(fresh / ("seed-" + std::to_string(s))));
 }
 
 // Well-formed XML: every tag closed in order, attributes quoted; returns the root's name.
