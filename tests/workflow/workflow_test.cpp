@@ -224,6 +224,37 @@ TEST_F(Workflow, InterruptCheckpointsAndResumes) {
   EXPECT_EQ(progress_without_timing(d), progress_without_timing(dir_ / "whole"));
 }
 
+TEST_F(Workflow, KilledRunResumesFromItsLastWholeCheckpoint) {
+  const fs::path d = dir_ / "killed";
+  const std::vector<std::string> shape = {"--set",           "run.episodes=20", "--set",
+                                          "run.horizon=200", "--set",           "run.threads=1"};
+  std::vector<std::string> args = {pois,
+                                   "run",
+                                   ppois_manifest,
+                                   "--out",
+                                   d.string(),
+                                   "--set",
+                                   "run.iterations=100000",
+                                   "--set",
+                                   "run.checkpoint_every=1"};
+  args.insert(args.end(), shape.begin(), shape.end());
+  const pid_t pid = spawn(args, dir_ / "child.out", dir_ / "child.err");
+  for (int i = 0; i < 600 && lines(slurp(d / "progress.csv")).size() < 5; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(pid, SIGKILL);  // no chance to save anything: whatever is on disk must do
+  ::waitpid(pid, nullptr, 0);
+  const pois::Checkpoint c = pois::read_checkpoint(pois::latest_checkpoint(d));
+  ASSERT_GE(c.iteration, 3u);
+  const std::string n = "run.iterations=" + std::to_string(c.iteration + 3);
+  Result r = run({"resume", d.string(), "--quiet", "--set", n});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::vector<std::string> whole = {"run",     ppois_manifest, "--out", (dir_ / "whole").string(),
+                                    "--quiet", "--set",        n};
+  r = run(whole, shape);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(progress_without_timing(d), progress_without_timing(dir_ / "whole"));
+}
+
 TEST_F(Workflow, ResumeRefusesBadInput) {
   Result r = run({"resume", dir_.string()});
   EXPECT_EQ(r.code, 2);
@@ -243,6 +274,17 @@ TEST_F(Workflow, ResumeRefusesBadInput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("checksum does not match"), std::string::npos) << r.err;
   EXPECT_EQ(lines(slurp(d / "progress.csv")).size(), 4u) << "the run must not have been touched";
+
+  // So is one of another format version, by name.
+  std::string future = slurp(latest);
+  future.replace(0, std::string("pois-checkpoint 1").size(), "pois-checkpoint 2");
+  std::ofstream(latest, std::ios::binary) << future;
+  r = run({"resume", d.string(), "--set", "run.iterations=5"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("format version 2 is not supported"), std::string::npos) << r.err;
+  r = run({"eval", latest.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("format version 2 is not supported"), std::string::npos) << r.err;
 
   // A checkpoint of another experiment is refused.
   const fs::path other = small_run("other", 3);
