@@ -74,16 +74,6 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
   std::fflush(out_);
 }
 
-void ConsoleProgress::on_event(const RunEvent& e) {
-  // Only what changes the run's course gets a line; the rest (checkpoints, rollbacks,
-  // optimizer notes) is in events.jsonl.
-  if (e.kind != "resumed" && e.kind != "interrupted" && e.kind != "failed") return;
-  if (line_open_) std::fputc('\n', out_);
-  line_open_ = false;
-  std::fprintf(out_, "  [%s] iteration %zu: %s\n", e.kind.c_str(), e.iteration, e.message.c_str());
-  std::fflush(out_);
-}
-
 void ConsoleProgress::finish() {
   if (line_open_) {
     std::fputc('\n', out_);

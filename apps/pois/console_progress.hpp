@@ -1,6 +1,7 @@
 // Progress of a run on the console. On a terminal: one status line rewritten in place
-// (iteration i/n, mean return, bound, ESS, environment steps per second, elapsed, ETA),
-// with events printed above it. Otherwise: one plain line per iteration, and events.
+// (iteration i/n, mean return, bound, ESS, environment steps per second, elapsed, ETA).
+// Otherwise: one plain line per iteration. Events go to events.jsonl only: the app
+// prints the outcome (complete, interrupted, failed) itself.
 #pragma once
 
 #include <chrono>
@@ -17,7 +18,6 @@ class ConsoleProgress final : public RunObserver {
   ~ConsoleProgress() override { finish(); }
   void on_start(const Experiment& experiment) override;
   void on_iteration(const IterationRecord& record) override;
-  void on_event(const RunEvent& event) override;
   // Ends the live line so later output starts on a fresh one.
   void finish();
 
