@@ -19,6 +19,6 @@ add_dependencies(cartpole_ppois_learning_test ${POIS_LEARNING_PLUGINS})
 pois_add_test(NAME cartpole_apois_learning_test
   SOURCES cartpole_apois_learning_test.cpp
   LINK pois_framework
-  LABELS unit learning)
+  LABELS learning)
 target_compile_definitions(cartpole_apois_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
 add_dependencies(cartpole_apois_learning_test ${POIS_LEARNING_PLUGINS})
