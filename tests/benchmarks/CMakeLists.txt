@@ -14,6 +14,7 @@ if(POIS_BUILD_BENCHMARKS)
   add_executable(ppois_overhead_benchmark ppois_overhead_benchmark.cpp)
   target_link_libraries(ppois_overhead_benchmark PRIVATE benchmark::benchmark pois_framework pois_warnings)
   target_compile_definitions(ppois_overhead_benchmark PRIVATE
-    POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
+    POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests"
+    POIS_PLUGIN_BUILD_DIR="${POIS_PLUGIN_BUILD_DIR}")
   add_dependencies(ppois_overhead_benchmark pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch)
 endif()
