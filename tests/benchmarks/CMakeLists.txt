@@ -8,3 +8,16 @@ if(POIS_BUILD_BENCHMARKS)
   add_executable(baseline_benchmark baseline_benchmark.cpp)
   target_link_libraries(baseline_benchmark PRIVATE benchmark::benchmark pois::sdk pois_warnings)
 endif()
+
+# Box2D tasks end to end: a plugin step against raw Box2D, and sampling thread scaling
+# (docs/performance.md, "Box2D tasks").
+if(POIS_BUILD_BENCHMARKS)
+  find_package(box2d REQUIRED)
+  add_executable(box2d_plugin_step_benchmark box2d_plugin_step_benchmark.cpp)
+  target_link_libraries(box2d_plugin_step_benchmark PRIVATE benchmark::benchmark pois_framework box2d::box2d pois_warnings)
+  add_dependencies(box2d_plugin_step_benchmark pois-plugin-box2d)
+  add_executable(box2d_sampling_benchmark box2d_sampling_benchmark.cpp)
+  target_link_libraries(box2d_sampling_benchmark PRIVATE benchmark::benchmark pois_framework pois_warnings)
+  target_compile_definitions(box2d_sampling_benchmark PRIVATE POIS_PAPER_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests/paper")
+  add_dependencies(box2d_sampling_benchmark pois-plugin-box2d pois-plugin-gaussian pois-plugin-linesearch)
+endif()
