@@ -22,10 +22,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class LastIteration : public pois::RunObserver {
+// Keeps the first and the last iteration's batch mean return.
+class ReturnRecorder : public pois::RunObserver {
  public:
-  void on_iteration(const pois::IterationRecord& r) override { last = r; }
-  pois::IterationRecord last;
+  void on_iteration(const pois::IterationRecord& r) override {
+    if (r.iteration == 1) first = r.return_mean;
+    last_iteration = r.iteration;
+    last = r.return_mean;
+  }
+  double first = 0, last = 0;
+  std::size_t last_iteration = 0;
 };
 
 struct SeedResult {
@@ -33,15 +39,6 @@ struct SeedResult {
   std::size_t iteration = 0;
   double return_mean = 0;
   double first_return_mean = 0;
-};
-
-class FirstIteration : public LastIteration {
- public:
-  void on_iteration(const pois::IterationRecord& r) override {
-    if (r.iteration == 1) first = r.return_mean;
-    LastIteration::on_iteration(r);
-  }
-  double first = 0;
 };
 
 SeedResult run_seed(const fs::path& manifest, std::uint64_t seed, const fs::path& out) {
@@ -52,10 +49,10 @@ SeedResult run_seed(const fs::path& manifest, std::uint64_t seed, const fs::path
   pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
   experiment.set_output_directory(out.string());
-  FirstIteration observer;
-  const pois::RunOutcome outcome = pois::run_experiment(experiment, out, &observer);
+  ReturnRecorder recorder;
+  const pois::RunOutcome outcome = pois::run_experiment(experiment, out, &recorder);
   EXPECT_EQ(outcome.status, "complete") << outcome.error;
-  return {seed, observer.last.iteration, observer.last.return_mean, observer.first};
+  return {seed, recorder.last_iteration, recorder.last, recorder.first};
 }
 
 TEST(Box2dLearning, PPoisCartPoleReachesThePaperReturnWithin50Iterations) {
