@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -75,59 +76,54 @@ void BM_CartPolePluginStep(benchmark::State& state) {
 }
 BENCHMARK(BM_CartPolePluginStep)->Arg(1)->Arg(16);
 
-// rllab's cart-pole world (as the plugin builds it), stepped directly.
-void BM_CartPoleRawBox2dStep(benchmark::State& state) {
-  Start s;
-  {
-    PluginEnvironment p = load_cartpole(1);
-    std::vector<double> obs(4);
-    s = reset_start(*p.environment, obs);
+// rllab's cart-pole world built by hand as the plugin builds it, in state `s`.
+struct RawCartPole {
+  explicit RawCartPole(const Start& s) : world(b2Vec2(0.0f, -10.0f)) {
+    // 4/sqrt(12) x 3/sqrt(12) m (area 1), rounded to float as the plugin rounds them.
+    const double cart_w = 1.1547005383792515, cart_h = 0.8660254037844386;
+    const float cw = static_cast<float>(cart_w), ch = static_cast<float>(cart_h);
+    world.SetAllowSleeping(false);
+    b2BodyDef def;
+    def.position.Set(0.0f, -0.1f);
+    b2Body* track = world.CreateBody(&def);
+    b2PolygonShape box;
+    box.SetAsBox(100.0f, 0.1f);
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.friction = 0.000002f;
+    fd.filter.groupIndex = -1;
+    track->CreateFixture(&fd);
+    def.type = b2_dynamicBody;
+    def.position.Set(static_cast<float>(s.x), 0.5f * ch);
+    cart = world.CreateBody(&def);
+    box.SetAsBox(0.5f * cw, 0.5f * ch);
+    fd.density = static_cast<float>(1.0 / (cart_w * cart_h));
+    fd.friction = 0.0005f;
+    fd.filter.groupIndex = 0;
+    cart->CreateFixture(&fd);
+    def.position.Set(static_cast<float>(s.x), ch);
+    def.angle = static_cast<float>(s.theta);
+    pole = world.CreateBody(&def);
+    box.SetAsBox(0.05f, 0.5f, b2Vec2(0.0f, 0.5f), 0.0f);
+    fd.density = static_cast<float>(0.1 / (0.1 * 1.0));  // pole mass 0.1 kg over its 0.1 x 1.0 m area
+    fd.friction = 0.000002f;
+    fd.filter.groupIndex = -1;
+    pole->CreateFixture(&fd);
+    b2PrismaticJointDef pj;
+    pj.Initialize(track, cart, cart->GetPosition(), b2Vec2(1.0f, 0.0f));
+    world.CreateJoint(&pj);
+    b2RevoluteJointDef rj;
+    rj.Initialize(cart, pole, pole->GetPosition());
+    world.CreateJoint(&rj);
+    const b2Vec2 v_cart(static_cast<float>(s.x_dot), 0.0f);
+    const float w = static_cast<float>(s.theta_dot);
+    cart->SetLinearVelocity(v_cart);
+    pole->SetLinearVelocity(v_cart + b2Cross(w, pole->GetWorldCenter() - pole->GetPosition()));
+    pole->SetAngularVelocity(w);
+    world.Step(0.0f, 8, 3);
   }
-  const float cw = 4.0f / std::sqrt(12.0f), ch = 3.0f / std::sqrt(12.0f);
-  b2World world(b2Vec2(0.0f, -10.0f));
-  world.SetAllowSleeping(false);
-  b2BodyDef def;
-  def.position.Set(0.0f, -0.1f);
-  b2Body* track = world.CreateBody(&def);
-  b2PolygonShape box;
-  box.SetAsBox(100.0f, 0.1f);
-  b2FixtureDef fd;
-  fd.shape = &box;
-  fd.friction = 0.000002f;
-  fd.filter.groupIndex = -1;
-  track->CreateFixture(&fd);
-  def.type = b2_dynamicBody;
-  def.position.Set(static_cast<float>(s.x), 0.5f * ch);
-  b2Body* cart = world.CreateBody(&def);
-  box.SetAsBox(0.5f * cw, 0.5f * ch);
-  fd.density = 1.0f / (cw * ch);
-  fd.friction = 0.0005f;
-  fd.filter.groupIndex = 0;
-  cart->CreateFixture(&fd);
-  def.position.Set(static_cast<float>(s.x), ch);
-  def.angle = static_cast<float>(s.theta);
-  b2Body* pole = world.CreateBody(&def);
-  box.SetAsBox(0.05f, 0.5f, b2Vec2(0.0f, 0.5f), 0.0f);
-  fd.density = 1.0f / 0.1f;
-  fd.friction = 0.000002f;
-  fd.filter.groupIndex = -1;
-  pole->CreateFixture(&fd);
-  b2PrismaticJointDef pj;
-  pj.Initialize(track, cart, cart->GetPosition(), b2Vec2(1.0f, 0.0f));
-  world.CreateJoint(&pj);
-  b2RevoluteJointDef rj;
-  rj.Initialize(cart, pole, pole->GetPosition());
-  world.CreateJoint(&rj);
-  const b2Vec2 v_cart(static_cast<float>(s.x_dot), 0.0f);
-  const float w = static_cast<float>(s.theta_dot);
-  cart->SetLinearVelocity(v_cart);
-  pole->SetLinearVelocity(v_cart + b2Cross(w, pole->GetWorldCenter() - pole->GetPosition()));
-  pole->SetAngularVelocity(w);
-  world.Step(0.0f, 8, 3);
-
-  double obs[4], reward = 0.0;
-  const double action = 0.0;
-  for (auto _ : state) {
+  // One environment step: force, world step, observation, reward.
+  double step(double action, double* obs) {
     const double force = std::fmin(std::fmax(10.0 * action, -10.0), 10.0);
     cart->ApplyForce(b2Vec2(static_cast<float>(force), 0.0f), cart->GetWorldCenter(), true);
     world.Step(0.05f, 8, 3);
@@ -135,7 +131,48 @@ void BM_CartPoleRawBox2dStep(benchmark::State& state) {
     obs[1] = cart->GetLinearVelocity().x;
     obs[2] = std::remainder(static_cast<double>(pole->GetAngle()), 2.0 * M_PI);
     obs[3] = pole->GetAngularVelocity();
-    reward = 10.0 - (1.0 - std::cos(obs[2])) - 1e-5 * force * force;
+    return 10.0 - (1.0 - std::cos(obs[2])) - 1e-5 * force * force;
+  }
+  b2World world;
+  b2Body* cart = nullptr;
+  b2Body* pole = nullptr;
+};
+
+// The raw world is the plugin's: 200 steps from the same start give the same positions
+// and velocities (the pole has fallen by then).
+bool same_world_as_plugin() {
+  PluginEnvironment p = load_cartpole(1);
+  std::vector<double> obs(4), raw_obs(4);
+  RawCartPole raw(reset_start(*p.environment, obs));
+  pois::Rng rng(2);
+  const double action = 0.0;
+  const std::uint8_t active = 1;
+  std::uint8_t terminal = 0;
+  double reward = 0.0;
+  for (int t = 0; t < 200; ++t) {
+    p.environment->step(&action, &active, &rng, obs.data(), &reward, &terminal);
+    raw.step(action, raw_obs.data());
+    if (obs != raw_obs) return false;
+  }
+  return true;
+}
+
+void BM_CartPoleRawBox2dStep(benchmark::State& state) {
+  if (!same_world_as_plugin()) {
+    state.SkipWithError("the raw world does not reproduce the plugin's trajectory");
+    return;
+  }
+  std::vector<double> start_obs(4);
+  Start s;
+  {
+    PluginEnvironment p = load_cartpole(1);
+    s = reset_start(*p.environment, start_obs);
+  }
+  RawCartPole raw(s);
+  double obs[4], reward = 0.0;
+  const double action = 0.0;
+  for (auto _ : state) {
+    reward = raw.step(action, obs);
     benchmark::DoNotOptimize(obs);
     benchmark::DoNotOptimize(reward);
   }
@@ -145,4 +182,12 @@ BENCHMARK(BM_CartPoleRawBox2dStep);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Outside ctest nothing sets POIS_PLUGIN_PATH: point it at the build's plugins unless set.
+int main(int argc, char** argv) {
+  ::setenv("POIS_PLUGIN_PATH", POIS_PLUGIN_BUILD_DIR, 0);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
