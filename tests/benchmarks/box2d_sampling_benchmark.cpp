@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,13 @@
 #include "run/experiment.hpp"
 
 namespace {
+
+// CPU time of the whole process (every thread), in seconds.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 struct Run {
   std::unique_ptr<pois::Registry> registry;  // outlives everything made from its libraries
@@ -56,11 +64,16 @@ void collect(benchmark::State& state, bool trained) {
   pois::Experiment& e = *r->experiment;
   const Eigen::VectorXd x = trained ? trained_point(15) : e.algorithm().parameters();
   std::uint64_t iteration = 1, steps = 0;
+  const double cpu_start = process_cpu_seconds();
   for (auto _ : state) {
     e.sampler().collect(trained ? 16 : iteration, x, e.batch());
     steps += e.batch().timesteps();
     ++iteration;
   }
+  // Process CPU per step: on a loaded machine the wall-clock rate cannot show scaling, but
+  // equal CPU per step with 1 and 2 threads means the second thread adds no work.
+  state.counters["process_cpu_ns_per_step"] =
+      1e9 * (process_cpu_seconds() - cpu_start) / static_cast<double>(steps);
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["steps_per_batch"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
 }
