@@ -5,4 +5,5 @@ target_sources(pois_framework PRIVATE
   offline_phase.cpp
   p_pois.cpp
   a_pois.cpp
+  n_pois.cpp
   catalogue.cpp)

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -58,6 +59,11 @@ struct AlgorithmComponents {
   StepRule* step_rule = nullptr;  // exactly one of step_rule, optimizer
   Optimizer* optimizer = nullptr;
   Eigen::VectorXd initial_parameters;  // theta0 (action-based) or rho0 (parameter-based)
+  // Parameter-based: the controller the hyperpolicy is over (grouped methods read its
+  // parameter groups), and a factory of new instances of the manifest's hyperpolicy over
+  // `parameter_dim` parameters (one per group of N-POIS). Either may be empty where unused.
+  Controller* controller = nullptr;
+  std::function<std::shared_ptr<ParameterDistribution>(std::size_t parameter_dim)> make_hyperpolicy;
 };
 
 // A slot of the manifest an algorithm fills with a component.

@@ -3,6 +3,7 @@
 
 #include "algorithms/a_pois.hpp"
 #include "algorithms/algorithm.hpp"
+#include "algorithms/n_pois.hpp"
 #include "algorithms/p_pois.hpp"
 #include "algorithms/pois_settings.hpp"
 
@@ -12,6 +13,10 @@ namespace {
 std::unique_ptr<Algorithm> make_p_pois(const Params& settings, const AlgorithmComponents& components,
                                        std::size_t episodes) {
   return std::make_unique<PPois>(settings, components, episodes);
+}
+std::unique_ptr<Algorithm> make_n_pois(const Params& settings, const AlgorithmComponents& components,
+                                       std::size_t episodes) {
+  return std::make_unique<NPois>(settings, components, episodes);
 }
 std::unique_ptr<Algorithm> make_a_pois(const Params& settings, const AlgorithmComponents& components,
                                        std::size_t episodes) {
@@ -45,6 +50,35 @@ std::vector<AlgorithmInfo> build_catalogue() {
          "offline step rule or optimizer"},
     };
     p.create = &make_p_pois;
+    all.push_back(std::move(p));
+  }
+  {
+    AlgorithmInfo p;
+    p.name = "n-pois";
+    p.summary = "Neuron-based POIS: P-POIS with one hyperpolicy block, bound and line search per parameter group";
+    p.behaviour = Behaviour::parameter_based;
+    p.schema = pois_schema(n_pois_defaults(), false);
+    p.schema.choice("grouping", "neuron", {"neuron", "layer", "all"},
+                    "parameter groups learned apart: each neuron's weights and bias, each layer, or one group");
+    p.slots = {
+        {"policy", {Kind::controller}, "", "", "deterministic controller a = u_theta(s) declaring parameter groups"},
+        {"hyperpolicy",
+         {Kind::parameter_distribution},
+         "gaussian",
+         "diagonal-gaussian",
+         "distribution nu_rho over the controller's parameters, factorising over the groups"},
+        {"divergence",
+         {Kind::divergence},
+         "gaussian",
+         "renyi",
+         "exact divergence of the hyperpolicy's family"},
+        {"step",
+         {Kind::step_rule, Kind::optimizer},
+         "linesearch",
+         "parabolic",
+         "offline step rule or optimizer (one phase per group)"},
+    };
+    p.create = &make_n_pois;
     all.push_back(std::move(p));
   }
   {

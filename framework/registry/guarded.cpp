@@ -92,6 +92,12 @@ class GuardedController final : public Controller, public Origin {
            Eigen::Ref<Eigen::MatrixXd> actions) override {
     forward_call(origin, [&] { c_.act(params, obs, actions); });
   }
+  std::vector<std::string> groupings() const override {
+    return forward_call(origin, [&] { return c_.groupings(); });
+  }
+  std::vector<std::size_t> parameter_groups(std::string_view grouping) const override {
+    return forward_call(origin, [&] { return c_.parameter_groups(grouping); });
+  }
 
  private:
   std::shared_ptr<Component> keep_;
@@ -136,6 +142,9 @@ class GuardedDistribution final : public ParameterDistribution, public Origin {
   }
   void distribution_backward(const V& rho, const V& upstream, Eigen::Ref<Eigen::VectorXd> gradient) const override {
     forward_call(origin, [&] { d_.distribution_backward(rho, upstream, gradient); });
+  }
+  std::vector<std::size_t> marginal_parameters(const std::vector<std::size_t>& block) const override {
+    return forward_call(origin, [&] { return d_.marginal_parameters(block); });
   }
 
  private:

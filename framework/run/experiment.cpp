@@ -90,6 +90,12 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
                                                 " parameters; the controller has " +
                                                 std::to_string(controller_parameters));
     parts.initial_parameters = hyper->initial_parameters(theta0);
+    parts.controller = controller;
+    parts.make_hyperpolicy = [this, hyper_choice](std::size_t dim) {
+      Context c;
+      c.parameter_dim = dim;
+      return as<ParameterDistribution>(create(*hyper_choice, c));
+    };
     family = std::string(hyper->family());
   }
   if (divergence->family() != family)

@@ -2,6 +2,9 @@
 add_library(pois_gaussian_components STATIC
   linear_policy.cpp
   linear_controller.cpp
+  mlp.cpp
+  mlp_policy.cpp
+  mlp_controller.cpp
   diagonal_gaussian.cpp
   renyi_divergence.cpp
   kl_divergence.cpp)

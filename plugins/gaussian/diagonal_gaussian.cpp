@@ -113,3 +113,19 @@ void DiagonalGaussian::distribution_backward(const Eigen::Ref<const Eigen::Vecto
 }
 
 }  // namespace pois::gaussian_plugin
+
+namespace pois::gaussian_plugin {
+
+std::vector<std::size_t> DiagonalGaussian::marginal_parameters(const std::vector<std::size_t>& block) const {
+  std::vector<std::size_t> indices;
+  indices.reserve(2 * block.size());
+  for (std::size_t j : block) {
+    if (j >= static_cast<std::size_t>(dim_))
+      throw std::invalid_argument("diagonal-gaussian: marginal block index out of range");
+    indices.push_back(j);
+  }
+  for (std::size_t j : block) indices.push_back(static_cast<std::size_t>(dim_) + j);
+  return indices;
+}
+
+}  // namespace pois::gaussian_plugin

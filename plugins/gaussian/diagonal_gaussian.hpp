@@ -39,6 +39,9 @@ class DiagonalGaussian final : public ParameterDistribution {
   void distribution_backward(const Eigen::Ref<const Eigen::VectorXd>& rho,
                              const Eigen::Ref<const Eigen::VectorXd>& upstream,
                              Eigen::Ref<Eigen::VectorXd> gradient) const override;
+  // The marginal over a block is the diagonal Gaussian of the block's means and log stds:
+  // [block; dim + block].
+  std::vector<std::size_t> marginal_parameters(const std::vector<std::size_t>& block) const override;
 
  private:
   Eigen::Index dim_;

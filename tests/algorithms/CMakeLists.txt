@@ -7,3 +7,11 @@ pois_add_test(NAME algorithms_learning_test
 pois_add_test(NAME algorithms_allocation_test
   SOURCES allocation_test.cpp
   LINK pois_framework pois_gaussian_components pois_linesearch_components)
+pois_add_test(NAME n_pois_test
+  SOURCES n_pois_test.cpp
+  LINK pois_framework pois_gaussian_components pois_linesearch_components)
+pois_add_test(NAME deep_learning_test
+  SOURCES deep_learning_test.cpp
+  LINK pois_framework
+  LABELS long)
+add_dependencies(deep_learning_test pois-plugin-gaussian pois-plugin-box2d pois-plugin-linesearch)

@@ -8,3 +8,11 @@ if(POIS_BUILD_BENCHMARKS)
   add_executable(baseline_benchmark baseline_benchmark.cpp)
   target_link_libraries(baseline_benchmark PRIVATE benchmark::benchmark pois::sdk pois_warnings)
 endif()
+
+# Deep policies (docs/performance.md, "Deep policies").
+if(POIS_BUILD_BENCHMARKS)
+  add_executable(deep_benchmark deep_benchmark.cpp)
+  target_link_libraries(deep_benchmark PRIVATE benchmark::benchmark pois_framework pois_gaussian_components
+    pois_warnings)
+  add_dependencies(deep_benchmark pois-plugin-gaussian pois-plugin-box2d pois-plugin-linesearch)
+endif()

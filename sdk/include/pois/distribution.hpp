@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <string_view>
+#include <vector>
 
 #include "pois/component.hpp"
 #include "pois/rng.hpp"
@@ -44,6 +45,14 @@ class POIS_INTERFACE ParameterDistribution : public Component {
   virtual void distribution_backward(const Eigen::Ref<const Eigen::VectorXd>& rho,
                                      const Eigen::Ref<const Eigen::VectorXd>& upstream,
                                      Eigen::Ref<Eigen::VectorXd> gradient) const = 0;
+
+  // Grouped methods (N-POIS). When nu_rho factorises into independent marginals over
+  // blocks of theta: the indices into rho of the marginal over the theta coordinates
+  // `block` (increasing, distinct), in the rho layout of the same distribution created
+  // with parameter_dim = block.size() (same parameters). Empty: no such factorisation.
+  virtual std::vector<std::size_t> marginal_parameters(const std::vector<std::size_t>& /*block*/) const {
+    return {};
+  }
 };
 
 }  // namespace pois

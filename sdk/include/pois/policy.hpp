@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "pois/component.hpp"
 #include "pois/rng.hpp"
@@ -43,6 +45,16 @@ class POIS_INTERFACE Controller : public Component {
   virtual void act(const Eigen::Ref<const Eigen::MatrixXd>& params,
                    const Eigen::Ref<const Eigen::MatrixXd>& observations,
                    Eigen::Ref<Eigen::MatrixXd> actions) = 0;
+
+  // Groupings of the parameters for grouped methods (N-POIS learns each group with its
+  // own hyperpolicy block, weights and bound), e.g. "neuron", "layer"; "all" is one group.
+  virtual std::vector<std::string> groupings() const { return {"all"}; }
+  // group(j) in [0, G) for each parameter j (every group non-empty), for a name listed by
+  // groupings(); empty for any other name.
+  virtual std::vector<std::size_t> parameter_groups(std::string_view grouping) const {
+    if (grouping != "all") return {};
+    return std::vector<std::size_t>(parameter_count(), 0);
+  }
 };
 
 }  // namespace pois

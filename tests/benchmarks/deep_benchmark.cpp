@@ -1,0 +1,211 @@
+// Deep policies: the batched network against plain Eigen matrix-matrix code of the same
+// layer sizes, and one deep A-POIS iteration (N = 100, H = 500) split into sampling and
+// the offline phase. Run from the build directory (plugins are found through
+// POIS_PLUGIN_PATH or the build's plugin directory):
+//   POIS_PLUGIN_PATH=build/plugins build/tests/benchmarks/deep_benchmark
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <pois/component.hpp>
+#include <pois/rng.hpp>
+#include <string>
+#include <vector>
+
+#include "manifest/document.hpp"
+#include "manifest/resolve.hpp"
+#include "mlp_policy.hpp"
+#include "registry/registry.hpp"
+#include "run/experiment.hpp"
+
+namespace {
+
+using pois::gaussian_plugin::MlpPolicy;
+
+constexpr int obs_dim = 4;
+const std::vector<int> layer_sizes = {obs_dim, 100, 50, 25, 1};
+
+pois::Context spaces() {
+  pois::Context c;
+  c.observation_space = pois::Box::unbounded(obs_dim);
+  c.action_space = pois::Box::symmetric(1, 1.0);
+  return c;
+}
+
+// The same network written directly with Eigen matrix-matrix products: Z = W A + b,
+// tanh on hidden layers; backward dW = delta A^T, db = sum delta, delta' = W^T delta * g'.
+struct PlainEigenMlp {
+  std::vector<Eigen::MatrixXd> w;
+  std::vector<Eigen::VectorXd> b;
+  std::vector<Eigen::MatrixXd> a;  // a[0] = input, a[l+1] = layer l's output
+  std::vector<Eigen::MatrixXd> gw;
+  std::vector<Eigen::VectorXd> gb;
+  Eigen::MatrixXd delta, next;
+
+  PlainEigenMlp(Eigen::Index t) {
+    pois::Rng rng(1);
+    for (std::size_t l = 0; l + 1 < layer_sizes.size(); ++l) {
+      Eigen::MatrixXd m(layer_sizes[l + 1], layer_sizes[l]);
+      for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = rng.uniform(-0.3, 0.3);
+      w.push_back(m);
+      b.push_back(Eigen::VectorXd::Zero(layer_sizes[l + 1]));
+      gw.push_back(Eigen::MatrixXd::Zero(m.rows(), m.cols()));
+      gb.push_back(Eigen::VectorXd::Zero(m.rows()));
+    }
+    for (int s : layer_sizes) a.push_back(Eigen::MatrixXd(s, t));
+  }
+  void forward(const Eigen::MatrixXd& x) {
+    a[0] = x.cwiseMax(-5.0).cwiseMin(5.0);
+    for (std::size_t l = 0; l < w.size(); ++l) {
+      a[l + 1].noalias() = w[l] * a[l];
+      a[l + 1].colwise() += b[l];
+      if (l + 1 < w.size()) a[l + 1] = a[l + 1].array().tanh();
+    }
+  }
+  void backward(const Eigen::MatrixXd& upstream) {
+    delta = upstream;
+    for (std::size_t l = w.size(); l-- > 0;) {
+      gw[l].noalias() += delta * a[l].transpose();
+      gb[l] += delta.rowwise().sum();
+      if (l == 0) break;
+      next.noalias() = w[l].transpose() * delta;
+      delta = next.array() * (1.0 - a[l].array().square());
+    }
+  }
+};
+
+void BM_PlainEigenForward(benchmark::State& state) {
+  const Eigen::Index t = state.range(0);
+  PlainEigenMlp net(t);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(obs_dim, t);
+  for (auto _ : state) {
+    net.forward(x);
+    benchmark::DoNotOptimize(net.a.back().data());
+  }
+  state.SetItemsProcessed(state.iterations() * t);
+}
+
+void BM_MlpPolicyForward(benchmark::State& state) {
+  const Eigen::Index t = state.range(0);
+  MlpPolicy policy(pois::Params::defaults(MlpPolicy::schema()), spaces());
+  pois::Rng rng(1);
+  const Eigen::VectorXd theta = policy.initial_parameters(rng);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(obs_dim, t);
+  Eigen::MatrixXd dist(2, t);
+  for (auto _ : state) {
+    policy.forward(theta, x, dist);
+    benchmark::DoNotOptimize(dist.data());
+  }
+  state.SetItemsProcessed(state.iterations() * t);
+}
+
+void BM_PlainEigenForwardBackward(benchmark::State& state) {
+  const Eigen::Index t = state.range(0);
+  PlainEigenMlp net(t);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(obs_dim, t);
+  const Eigen::MatrixXd u = Eigen::MatrixXd::Random(1, t);
+  for (auto _ : state) {
+    net.forward(x);
+    net.backward(u);
+    benchmark::DoNotOptimize(net.gw[0].data());
+  }
+  state.SetItemsProcessed(state.iterations() * t);
+}
+
+// MlpPolicy::backward runs the forward pass itself, so this is the same work as above.
+void BM_MlpPolicyForwardBackward(benchmark::State& state) {
+  const Eigen::Index t = state.range(0);
+  MlpPolicy policy(pois::Params::defaults(MlpPolicy::schema()), spaces());
+  pois::Rng rng(1);
+  const Eigen::VectorXd theta = policy.initial_parameters(rng);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(obs_dim, t);
+  const Eigen::MatrixXd u = Eigen::MatrixXd::Random(2, t);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(theta.size());
+  for (auto _ : state) {
+    policy.backward(theta, x, u, g);
+    benchmark::DoNotOptimize(g.data());
+  }
+  state.SetItemsProcessed(state.iterations() * t);
+}
+
+// Lane-sized calls as the sampler makes them (16 lanes).
+void BM_MlpPolicyForwardLanes(benchmark::State& state) {
+  MlpPolicy policy(pois::Params::defaults(MlpPolicy::schema()), spaces());
+  pois::Rng rng(1);
+  const Eigen::VectorXd theta = policy.initial_parameters(rng);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(obs_dim, 16);
+  Eigen::MatrixXd dist(2, 16);
+  for (auto _ : state) {
+    policy.forward(theta, x, dist);
+    benchmark::DoNotOptimize(dist.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 16);
+}
+
+BENCHMARK(BM_PlainEigenForward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MlpPolicyForward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlainEigenForwardBackward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MlpPolicyForwardBackward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MlpPolicyForwardLanes)->Unit(benchmark::kMicrosecond);
+
+const char* deep_apois_manifest = R"(
+[run]
+seed = 1
+iterations = 2
+episodes = 100
+horizon = 500
+threads = 1
+
+[algorithm]
+name = "a-pois"
+delta = 0.99
+max_offline_iterations = 20
+
+[environment]
+plugin = "box2d"
+component = "cartpole"
+
+[policy]
+plugin = "gaussian"
+component = "mlp-policy"
+hidden = [100, 50, 25]
+
+[step]
+plugin = "linesearch"
+component = "parabolic"
+)";
+
+// One deep A-POIS iteration on the Box2D cart-pole, one thread: sampling (N = 100,
+// H = 500) and the offline phase (20 iterations at most) timed apart.
+void BM_DeepAPoisIteration(benchmark::State& state) {
+  auto doc = pois::ManifestDocument::parse_string(deep_apois_manifest, "deep.toml", ".");
+  std::unique_ptr<pois::Registry> registry;
+  const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
+  pois::Experiment experiment(resolved);
+  pois::Batch& batch = experiment.batch();
+  std::uint64_t iteration = 0;
+  double sample_s = 0, offline_s = 0, steps = 0, evaluations = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    experiment.sampler().collect(iteration++, experiment.algorithm().parameters(), batch);
+    const auto t1 = std::chrono::steady_clock::now();
+    const pois::IterationReport r = experiment.algorithm().update(batch);
+    const auto t2 = std::chrono::steady_clock::now();
+    sample_s += std::chrono::duration<double>(t1 - t0).count();
+    offline_s += std::chrono::duration<double>(t2 - t1).count();
+    steps += static_cast<double>(batch.timesteps());
+    evaluations += r.evaluations;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["sample_s"] = sample_s / n;
+  state.counters["offline_s"] = offline_s / n;
+  state.counters["timesteps"] = steps / n;
+  state.counters["evaluations"] = evaluations / n;
+}
+BENCHMARK(BM_DeepAPoisIteration)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
