@@ -41,6 +41,8 @@ class Mlp {
   std::size_t layers() const { return sizes_.size() - 1; }
   const std::vector<std::size_t>& sizes() const { return sizes_; }
   std::size_t parameter_count() const { return parameter_count_; }
+  // Columns of the last forward() (whose activations backward() uses).
+  Eigen::Index width() const { return width_; }
   // Offset of W_l in the parameter vector (b_l follows it).
   std::size_t weight_offset(std::size_t l) const { return offsets_[l]; }
 

@@ -65,6 +65,8 @@ void MlpPolicy::forward(const Eigen::Ref<const Eigen::VectorXd>& theta,
   // The network writes a contiguous A x T block; the distribution's mean rows are a
   // strided view of it, so go through mean_.
   network_.forward(theta.data(), clipped_.leftCols(t), mean_.leftCols(t));
+  forward_theta_ = theta;  // same size every call: no allocation after the first
+  forward_valid_ = true;
   distribution.topRows(act_dim_) = mean_.leftCols(t);
   distribution.bottomRows(act_dim_).colwise() = theta.tail(act_dim_);
 }
@@ -74,11 +76,22 @@ void MlpPolicy::backward(const Eigen::Ref<const Eigen::VectorXd>& theta,
                          const Eigen::Ref<const Eigen::MatrixXd>& upstream,
                          Eigen::Ref<Eigen::VectorXd> gradient) {
   const Eigen::Index t = observations.cols();
-  if (upstream.cols() != t || upstream.rows() != 2 * act_dim_ ||
+  if (theta.size() != static_cast<Eigen::Index>(parameter_count()) || observations.rows() != obs_dim_ ||
+      upstream.cols() != t || upstream.rows() != 2 * act_dim_ ||
       gradient.size() != static_cast<Eigen::Index>(parameter_count()))
     throw std::invalid_argument("mlp-policy: backward() got arguments of the wrong shape");
-  clip_into_scratch(observations);
-  network_.forward(theta.data(), clipped_.leftCols(t), mean_.leftCols(t));
+  // The offline phase calls backward() right after forward() at the same point: the
+  // network's activations are then still those of this theta and these states (checked
+  // exactly, at a cost of O(T S) against O(T P) for a forward pass).
+  const bool cached = forward_valid_ && clipped_.cols() >= t && network_.width() == t &&
+                      forward_theta_ == theta &&
+                      observations.cwiseMax(-clip_).cwiseMin(clip_) == clipped_.leftCols(t);
+  if (!cached) {
+    clip_into_scratch(observations);
+    network_.forward(theta.data(), clipped_.leftCols(t), mean_.leftCols(t));
+    forward_theta_ = theta;
+    forward_valid_ = true;
+  }
   network_.backward(theta.data(), clipped_.leftCols(t), upstream.topRows(act_dim_), gradient.data());
   gradient.tail(act_dim_) += upstream.bottomRows(act_dim_).rowwise().sum();
 }

@@ -39,6 +39,8 @@ class MlpPolicy final : public ActionPolicy {
   double clip_, initial_std_;
   Mlp network_;
   Eigen::MatrixXd clipped_, mean_;  // scratch, grow-only
+  Eigen::VectorXd forward_theta_;   // theta of the last forward pass (its activations are kept)
+  bool forward_valid_ = false;
 };
 
 }  // namespace pois::gaussian_plugin

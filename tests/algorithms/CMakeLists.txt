@@ -12,6 +12,5 @@ pois_add_test(NAME n_pois_test
   LINK pois_framework pois_gaussian_components pois_linesearch_components)
 pois_add_test(NAME deep_learning_test
   SOURCES deep_learning_test.cpp
-  LINK pois_framework
-  LABELS long)
+  LINK pois_framework)
 add_dependencies(deep_learning_test pois-plugin-gaussian pois-plugin-box2d pois-plugin-linesearch)

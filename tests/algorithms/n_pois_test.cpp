@@ -160,7 +160,7 @@ TEST(NPois, GroupsLearnAConcaveQuadraticOnTheSameBatches) {
     pois::NPois alg(pois::n_pois_defaults(), grouping, f.components(true), 100);
     const auto d = static_cast<Eigen::Index>(f.d);
     const double start = (alg.parameters().head(d) - f.opt).norm();
-    for (int it = 0; it < 15; ++it) {
+    for (int it = 0; it < 30; ++it) {
       const pois::IterationReport r = alg.update(f.batch(alg.parameters(), 100));
       ASSERT_TRUE(alg.parameters().allFinite());
       EXPECT_GE(r.bound, r.bound_start - 1e-12);

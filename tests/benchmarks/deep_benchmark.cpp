@@ -163,10 +163,6 @@ name = "a-pois"
 delta = 0.99
 max_offline_iterations = 20
 
-[environment]
-plugin = "box2d"
-component = "cartpole"
-
 [policy]
 plugin = "gaussian"
 component = "mlp-policy"
@@ -175,12 +171,21 @@ hidden = [100, 50, 25]
 [step]
 plugin = "linesearch"
 component = "parabolic"
+
+[environment]
+plugin = "box2d"
+component = "cartpole"
 )";
 
 // One deep A-POIS iteration on the Box2D cart-pole, one thread: sampling (N = 100,
 // H = 500) and the offline phase (20 iterations at most) timed apart.
+// full_length = 1: the pole may fall without ending the episode (limits at their largest
+// values), so every episode has H = 500 steps and the batch T = 50000 states, the size of
+// a batch once the policy balances.
 void BM_DeepAPoisIteration(benchmark::State& state) {
-  auto doc = pois::ManifestDocument::parse_string(deep_apois_manifest, "deep.toml", ".");
+  std::string manifest = deep_apois_manifest;
+  if (state.range(0) == 1) manifest += "x_limit = 100.0\nangle_limit = 3.14159\n";
+  auto doc = pois::ManifestDocument::parse_string(manifest, "deep.toml", ".");
   std::unique_ptr<pois::Registry> registry;
   const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
@@ -204,7 +209,16 @@ void BM_DeepAPoisIteration(benchmark::State& state) {
   state.counters["timesteps"] = steps / n;
   state.counters["evaluations"] = evaluations / n;
 }
-BENCHMARK(BM_DeepAPoisIteration)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DeepAPoisIteration)
+    ->ArgName("full_length")
+    ->Arg(0)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DeepAPoisIteration)
+    ->ArgName("full_length")
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -152,6 +152,29 @@ TEST(MlpPolicy, BackwardMatchesFiniteDifferences) {
   }
 }
 
+// backward() reuses the last forward pass only for the same theta and the same states.
+TEST(MlpPolicy, BackwardAfterForwardOnOtherStatesOrThetaRecomputes) {
+  pois::Rng rng(17);
+  MlpPolicy policy(params<MlpPolicy>({6, 5}, "tanh"), context(3, 1));
+  MlpPolicy fresh(params<MlpPolicy>({6, 5}, "tanh"), context(3, 1));
+  const Eigen::VectorXd theta = policy.initial_parameters(rng);
+  Eigen::VectorXd other = theta;
+  other(0) += 0.25;
+  const Eigen::MatrixXd s1 = random_matrix(rng, 3, 8), s2 = random_matrix(rng, 3, 8);
+  const Eigen::MatrixXd u = random_matrix(rng, 2, 8);
+  Eigen::MatrixXd dist(2, 8);
+  Eigen::VectorXd expected = Eigen::VectorXd::Zero(theta.size());
+  fresh.backward(theta, s2, u, expected);
+  for (int variant = 0; variant < 3; ++variant) {
+    if (variant == 0) policy.forward(theta, s1, dist);  // other states
+    if (variant == 1) policy.forward(other, s2, dist);  // other theta
+    if (variant == 2) policy.forward(theta, s2, dist);  // the same: reused
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(theta.size());
+    policy.backward(theta, s2, u, g);
+    EXPECT_LT((g - expected).norm(), 1e-12 * expected.norm()) << "variant " << variant;
+  }
+}
+
 TEST(MlpPolicy, DistributionRowsAreMeanOfClippedStateAndLogStd) {
   pois::Rng rng(14);
   pois::Params p = params<MlpPolicy>({6}, "tanh");
