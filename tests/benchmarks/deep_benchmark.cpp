@@ -114,7 +114,8 @@ void BM_PlainEigenForwardBackward(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * t);
 }
 
-// MlpPolicy::backward runs the forward pass itself, so this is the same work as above.
+// forward() then backward() at the same point, as an offline-phase evaluation with
+// gradient: the same work as the plain version above.
 void BM_MlpPolicyForwardBackward(benchmark::State& state) {
   const Eigen::Index t = state.range(0);
   MlpPolicy policy(pois::Params::defaults(MlpPolicy::schema()), spaces());
@@ -123,8 +124,10 @@ void BM_MlpPolicyForwardBackward(benchmark::State& state) {
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(obs_dim, t);
   const Eigen::MatrixXd u = Eigen::MatrixXd::Random(2, t);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(theta.size());
+  Eigen::MatrixXd dist(2, t);
   for (auto _ : state) {
-    policy.backward(theta, x, u, g);
+    policy.forward(theta, x, dist);
+    policy.backward(theta, x, u, g);  // reuses the forward pass, as in the offline phase
     benchmark::DoNotOptimize(g.data());
   }
   state.SetItemsProcessed(state.iterations() * t);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <pois/version.hpp>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -74,7 +75,7 @@ TEST(PluginLibrary, LibraryWithoutTagIsRefusedBeforeLoading) {
 TEST(PluginLibrary, AbiMismatchNamesTheDifferingFields) {
   auto msg = error_of([] { PluginLibrary::load(dir / "pois-otherabi.so"); });
   EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("sdk: plugin 999, host 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sdk: plugin 999, host " POIS_STRINGIFY(POIS_SDK_ABI)), std::string::npos) << msg;
 }
 
 TEST(PluginLibrary, FactoryExceptionBecomesAComponentError) {
