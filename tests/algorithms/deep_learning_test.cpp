@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "manifest/document.hpp"
 #include "manifest/resolve.hpp"
 #include "registry/registry.hpp"
@@ -81,6 +82,29 @@ component = "mlp-policy"
 hidden = [100, 50, 25]
 )";
   expect_clear_improvement(run(m, "apois"));
+}
+
+// Through the plugins (guarded components, the hyperpolicy factory): the controller's
+// groups and the hyperpolicy's marginals reach N-POIS; undeclared groupings are refused.
+TEST(DeepLearning, NPoisBuildsItsGroupsFromThePluginComponents) {
+  const auto build = [](const std::string& controller, const std::string& grouping) {
+    const std::string m = std::string(run_table) + "[algorithm]\nname = \"n-pois\"\ngrouping = \"" +
+                          grouping + "\"\n\n[policy]\nplugin = \"gaussian\"\ncomponent = \"" + controller +
+                          "\"\n";
+    auto doc = pois::ManifestDocument::parse_string(m, "npois.toml", ".");
+    std::unique_ptr<pois::Registry> registry;
+    const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
+    pois::Experiment experiment(resolved);
+    return experiment.algorithm().parameters().size();
+  };
+  EXPECT_EQ(build("mlp-controller", "neuron"), 2 * 6851);
+  EXPECT_EQ(build("mlp-controller", "layer"), 2 * 6851);
+  try {
+    build("linear-controller", "neuron");
+    ADD_FAILURE() << "accepted";
+  } catch (const pois::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no grouping \"neuron\""), std::string::npos) << e.what();
+  }
 }
 
 // (N-POIS with a 100-50-25 controller does not improve clearly within 8 such short
