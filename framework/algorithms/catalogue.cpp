@@ -55,13 +55,19 @@ std::vector<AlgorithmInfo> build_catalogue() {
   {
     AlgorithmInfo p;
     p.name = "n-pois";
-    p.summary = "Neuron-based POIS: P-POIS with one hyperpolicy block, bound and line search per parameter group";
+    p.summary =
+        "Neuron-based POIS: P-POIS with one hyperpolicy block, bound and line search per parameter group";
     p.behaviour = Behaviour::parameter_based;
     p.schema = pois_schema(n_pois_defaults(), false);
-    p.schema.choice("grouping", "neuron", {"neuron", "layer", "all"},
-                    "parameter groups learned apart: each neuron's weights and bias, each layer, or one group");
+    p.schema.choice(
+        "grouping", "neuron", {"neuron", "layer", "all"},
+        "parameter groups learned apart: each neuron's weights and bias, each layer, or one group");
     p.slots = {
-        {"policy", {Kind::controller}, "", "", "deterministic controller a = u_theta(s) declaring parameter groups"},
+        {"policy",
+         {Kind::controller},
+         "",
+         "",
+         "deterministic controller a = u_theta(s) declaring parameter groups"},
         {"hyperpolicy",
          {Kind::parameter_distribution},
          "gaussian",

@@ -12,8 +12,9 @@
 POIS_ACTION_POLICY(linear_policy, pois::gaussian_plugin::LinearPolicy,
                    "Gaussian policy, mean W clip(s) (+ b), learned state-independent log std")
 POIS_CONTROLLER(linear_controller, pois::gaussian_plugin::LinearController, "a = W s + b")
-POIS_ACTION_POLICY(mlp_policy, pois::gaussian_plugin::MlpPolicy,
-                   "Gaussian policy, mean MLP(clip(s)) (tanh hidden layers), learned state-independent log std")
+POIS_ACTION_POLICY(
+    mlp_policy, pois::gaussian_plugin::MlpPolicy,
+    "Gaussian policy, mean MLP(clip(s)) (tanh hidden layers), learned state-independent log std")
 POIS_CONTROLLER(mlp_controller, pois::gaussian_plugin::MlpController,
                 "a = MLP(s), fully connected; neuron, layer or all parameter groups")
 POIS_PARAMETER_DISTRIBUTION(diagonal_gaussian, pois::gaussian_plugin::DiagonalGaussian,
