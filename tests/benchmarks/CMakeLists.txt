@@ -33,3 +33,11 @@ if(POIS_BUILD_BENCHMARKS)
     POIS_PLUGIN_BUILD_DIR="${POIS_PLUGIN_BUILD_DIR}")
   add_dependencies(box2d_sampling_benchmark pois-plugin-box2d pois-plugin-gaussian pois-plugin-linesearch)
 endif()
+
+# Deep policies (docs/performance.md, "Deep policies").
+if(POIS_BUILD_BENCHMARKS)
+  add_executable(deep_benchmark deep_benchmark.cpp)
+  target_link_libraries(deep_benchmark PRIVATE benchmark::benchmark pois_framework pois_gaussian_components
+    pois_warnings)
+  add_dependencies(deep_benchmark pois-plugin-gaussian pois-plugin-box2d pois-plugin-linesearch)
+endif()
