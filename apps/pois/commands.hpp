@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,10 @@ struct PlotOptions {
   std::string title;
   bool png = true;  // also FILE.png when a converter exists
 };
+
+// Prints an exception that stopped a command before it ran and returns the exit code:
+// bad input (InputError) 2, anything else 1.
+int report_error(std::exception_ptr error);
 
 int run_command(const RunOptions& options);
 int resume_command(const ResumeOptions& options);

@@ -70,12 +70,8 @@ int eval_command(const EvalOptions& options) {
       trace.open(options.trace, std::ios::binary | std::ios::trunc);
       if (!trace) throw InputError({"--trace", 0, 0}, "cannot write " + options.trace);
     }
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "pois: " << e.what() << "\n";
-    return exit_failure;
+  } catch (...) {
+    return report_error(std::current_exception());
   }
 
   try {

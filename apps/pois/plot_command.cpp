@@ -315,12 +315,8 @@ int plot_command(const PlotOptions& o) {
     if (!file) throw InputError({"-o", 0, 0}, "cannot write " + o.out);
     file << svg(series, o.x, o.title);
     if (!file.flush()) throw std::runtime_error("cannot write " + o.out);
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "pois: " << e.what() << "\n";
-    return exit_failure;
+  } catch (...) {
+    return report_error(std::current_exception());
   }
   std::printf("figure: %s (%zu series)\n", o.out.c_str(), series.size());
   if (o.png) {

@@ -120,12 +120,8 @@ int run_command(const RunOptions& options) {
                        directory.string() + " exists and is not a directory");
     // A forced rerun must not leave the old run's checkpoints to be resumed.
     fs::remove_all(directory / "checkpoints", ec);
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "pois: " << e.what() << "\n";
-    return exit_failure;
+  } catch (...) {
+    return report_error(std::current_exception());
   }
   return execute(*loaded, directory, options.quiet, nullptr);
 }
@@ -151,12 +147,8 @@ int resume_command(const ResumeOptions& options) {
       throw InputError({options.directory, 0, 0}, "the run has no checkpoint (checkpoints/iteration-*.ckpt)");
     checkpoint = read_checkpoint(latest);
     loaded = load_experiment((directory / "manifest.toml").string(), options.overrides);
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "pois: " << e.what() << "\n";
-    return exit_failure;
+  } catch (...) {
+    return report_error(std::current_exception());
   }
   if (!options.quiet)
     std::printf("resuming %s after iteration %zu\n", directory.string().c_str(), checkpoint.iteration);
@@ -168,12 +160,8 @@ int validate_command(const std::string& manifest, const std::vector<std::string>
     auto loaded = load_experiment(manifest, overrides);
     std::printf("%s: valid (%s)\n", manifest.c_str(), loaded->experiment->description().c_str());
     return exit_success;
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "pois: " << e.what() << "\n";
-    return exit_failure;
+  } catch (...) {
+    return report_error(std::current_exception());
   }
 }
 

@@ -122,12 +122,8 @@ int sweep_command(const SweepOptions& o) {
       throw InputError({"--out", 0, 0}, o.out + " exists and is not a directory");
     fs::create_directories(out, ec);
     if (ec) throw InputError({"--out", 0, 0}, "cannot create " + o.out + ": " + ec.message());
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "pois: " << e.what() << "\n";
-    return exit_failure;
+  } catch (...) {
+    return report_error(std::current_exception());
   }
 
   const auto seeds = static_cast<std::size_t>(o.seeds);

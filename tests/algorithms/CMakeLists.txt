@@ -6,7 +6,7 @@ pois_add_test(NAME algorithms_learning_test
   LINK pois_framework pois_gaussian_components pois_linesearch_components)
 pois_add_test(NAME algorithms_allocation_test
   SOURCES allocation_test.cpp
-  LINK pois_framework pois_gaussian_components pois_linesearch_components)
+  LINK pois_framework pois_gaussian_components pois_linesearch_components pois_test_allocation_counter)
 pois_add_test(NAME n_pois_test
   SOURCES n_pois_test.cpp
   LINK pois_framework pois_gaussian_components pois_linesearch_components)

@@ -2,66 +2,18 @@
 // the global allocation functions in this executable only.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "algorithms/a_pois.hpp"
 #include "algorithms/p_pois.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"
 
 // Eigen allocates with malloc, not operator new, so malloc itself is replaced (glibc
-// supports replacing the malloc family in the executable) and forwarded to glibc.
-namespace {
-std::atomic<long> allocations{0};
-}
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t n) {
-  ++allocations;
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t m) {
-  ++allocations;
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, std::size_t n) {
-  ++allocations;
-  return __libc_realloc(p, n);
-}
-void* memalign(std::size_t a, std::size_t n) {
-  ++allocations;
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) {
-  ++allocations;
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** out, std::size_t a, std::size_t n) {
-  ++allocations;
-  *out = __libc_memalign(a, n);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void free(void* p) {
-  __libc_free(p);
-}
-}
+using pois::testing::count_allocations;
 
 namespace {
-
-template <class F>
-long count_allocations(F&& f) {
-  const long before = allocations.load();
-  f();
-  return allocations.load() - before;
-}
 
 TEST(Allocation, CounterSeesEigenAndNewAllocations) {
   EXPECT_GT(count_allocations([] {

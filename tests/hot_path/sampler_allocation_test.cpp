@@ -1,29 +1,15 @@
-// The sampling hot path allocates nothing per step, in the host and in the plugins: a
+// The sampling hot path allocates nothing per step, in the host and in the plugins (the
+// executable exports the counting malloc, so the plugins it loads call it too): a
 // whole batch of tens of thousands of steps may allocate only a handful of per-iteration
 // buffers (the batch's step matrices when the number of steps changes).
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <memory>
 
+#include "allocation_counter.hpp"
 #include "manifest/document.hpp"
 #include "manifest/resolve.hpp"
 #include "run/experiment.hpp"
-
-namespace {
-std::atomic<long> allocations{0};
-std::atomic<bool> counting{false};
-using malloc_fn = void* (*)(std::size_t);
-}  // namespace
-
-// Every malloc of the process, the plugins' included (the executable exports it).
-extern "C" void* malloc(std::size_t size) {
-  static malloc_fn real = reinterpret_cast<malloc_fn>(dlsym(RTLD_NEXT, "malloc"));
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return real(size);
-}
 
 namespace {
 
@@ -43,12 +29,9 @@ long allocations_per_batch(const std::string& text, std::size_t& steps) {
   const Eigen::VectorXd x = experiment.algorithm().parameters();
   experiment.sampler().collect(0, x, experiment.batch());
   experiment.sampler().collect(1, x, experiment.batch());
-  allocations = 0;
-  counting = true;
-  experiment.sampler().collect(2, x, experiment.batch());
-  counting = false;
+  const long n = pois::testing::count_allocations([&] { experiment.sampler().collect(2, x, experiment.batch()); });
   steps = experiment.batch().timesteps();
-  return allocations.load();
+  return n;
 }
 
 }  // namespace
@@ -68,9 +51,6 @@ TEST(HotPath, ActionBasedSamplingAllocatesNothingPerStep) {
 }
 
 TEST(HotPath, TheCounterSeesAllocations) {
-  counting = true;
-  allocations = 0;
-  std::unique_ptr<Eigen::VectorXd> v(new Eigen::VectorXd(1000));
-  counting = false;
-  EXPECT_GE(allocations.load(), 2);  // the object and its coefficients
+  std::unique_ptr<Eigen::VectorXd> v;
+  EXPECT_GE(pois::testing::count_allocations([&] { v = std::make_unique<Eigen::VectorXd>(1000); }), 2);
 }

@@ -3,7 +3,7 @@ pois_add_test(NAME box2d_tasks_test
   LINK pois_box2d_components)
 
 # Own executable: it replaces malloc to count allocations made by step().
-pois_add_test(NAME box2d_allocation_test SOURCES allocation_test.cpp LINK pois_box2d_components)
+pois_add_test(NAME box2d_allocation_test SOURCES allocation_test.cpp LINK pois_box2d_components pois_test_allocation_counter)
 
 if(POIS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,6 +1,5 @@
-// step() must not allocate: this executable replaces malloc, calloc and realloc (glibc
-// lets the main program interpose them; Box2D's b2Alloc and operator new both land here)
-// and counts the calls made while the tasks step.
+// step() must not allocate: the test allocation counter (tests/support) replaces the
+// malloc family in this executable; Box2D's b2Alloc and operator new both land there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,35 +8,12 @@
 #include <vector>
 
 #include "acrobot.hpp"
+#include "allocation_counter.hpp"
 #include "cartpole.hpp"
 #include "double_inverted_pendulum.hpp"
 #include "inverted_pendulum.hpp"
 #include "mountain_car.hpp"
 #include "pois/environment.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-}
-
-namespace {
-bool counting = false;
-long allocations = 0;
-}  // namespace
-
-extern "C" void* malloc(std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t m) {
-  if (counting) ++allocations;
-  return __libc_calloc(n, m);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  if (counting) ++allocations;
-  return __libc_realloc(p, n);
-}
 
 using namespace pois::box2d;
 
@@ -56,11 +32,8 @@ long allocations_while_stepping() {
     const double a = std::sin(0.05 * t);
     double reward;
     std::uint8_t terminal;
-    allocations = 0;
-    counting = true;
-    env.step(&a, &active, &rng, obs.data(), &reward, &terminal);
-    counting = false;
-    total += allocations;
+    total += pois::testing::count_allocations(
+        [&] { env.step(&a, &active, &rng, obs.data(), &reward, &terminal); });
     if (terminal) env.reset(0, rng, obs.data());
   }
   return total;
@@ -69,11 +42,8 @@ long allocations_while_stepping() {
 }  // namespace
 
 TEST(Box2dAllocation, CounterSeesAllocations) {
-  counting = true;
-  allocations = 0;
-  auto* v = new std::vector<double>(100);
-  counting = false;
-  EXPECT_GE(allocations, 1);
+  std::vector<double>* v = nullptr;
+  EXPECT_GE(pois::testing::count_allocations([&] { v = new std::vector<double>(100); }), 1);
   delete v;
 }
 
