@@ -1,4 +1,3 @@
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pois/CMakeLists.txt)
-  add_subdirectory(pois)
-endif()
+add_subdirectory(pois)
+# The ready-made manifests, for users of an installed pois.
 install(DIRECTORY manifests/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pois/manifests)
