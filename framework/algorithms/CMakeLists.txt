@@ -3,6 +3,7 @@ target_sources(pois_framework PRIVATE
   pois_settings.cpp
   bound_surrogate.cpp
   offline_phase.cpp
+  parallel_policy.cpp
   p_pois.cpp
   a_pois.cpp
   n_pois.cpp

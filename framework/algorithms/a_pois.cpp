@@ -5,6 +5,7 @@
 #include <pois/gaussian.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "estimators/importance_sampling.hpp"
 #include "estimators/log_sum_exp.hpp"
@@ -33,11 +34,12 @@ const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c)
 }
 }  // namespace
 
-APoisSurrogate::APoisSurrogate(ActionPolicy& policy, Divergence& divergence, const PoisSettings& settings)
-    : policy_(policy), divergence_(divergence), settings_(settings) {}
+APoisSurrogate::APoisSurrogate(ActionPolicy& policy, Divergence& divergence, const PoisSettings& settings,
+                               ParallelPolicy::Factory make_policy, WorkerPool* pool)
+    : policy_(policy, std::move(make_policy), pool), divergence_(divergence), settings_(settings) {}
 
 std::size_t APoisSurrogate::dimension() const {
-  return policy_.parameter_count();
+  return policy_.primary().parameter_count();
 }
 
 void APoisSurrogate::prepare(const Eigen::VectorXd& theta, const Batch& batch) {
@@ -68,6 +70,7 @@ void APoisSurrogate::prepare(const Eigen::VectorXd& theta, const Batch& batch) {
   normalized_.resize(n);
   cg_tmp_.resize(n);
 
+  policy_.reserve(t);
   policy_.forward(theta, batch.observations, behavioural_dist_);
   for (Eigen::Index k = 0; k < t; ++k)
     log_behavioural_(k) =
@@ -177,12 +180,7 @@ void APoisSurrogate::direction(const Eigen::VectorXd& x, const Eigen::VectorXd& 
     gaussian::add_log_density_gradient(target_dist_.col(t).data(), b.actions.col(t).data(), action_dim_, 1.0,
                                        upstream_.col(t).data());
   scores_.setZero(p, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto lo = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i)]);
-    const auto len = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i) + 1]) - lo;
-    if (len == 0) continue;
-    policy_.backward(x, b.observations.middleCols(lo, len), upstream_.middleCols(lo, len), scores_.col(i));
-  }
+  policy_.backward_segments(x, b.observations, upstream_, b.offsets, scores_);
   // Conjugate gradient on F n = g from n = 0.
   out.setZero();
   cg_r_ = g;
@@ -213,7 +211,8 @@ APois::APois(const Params& settings, const AlgorithmComponents& components, std:
 APois::APois(const PoisSettings& settings, const AlgorithmComponents& components, std::size_t /*episodes*/)
     : settings_(checked(settings, components)),
       components_(components),
-      surrogate_(*components.policy, *components.divergence, settings_) {
+      surrogate_(*components.policy, *components.divergence, settings_, components.make_policy,
+                 components.pool) {
   set_parameters(components.initial_parameters);
 }
 

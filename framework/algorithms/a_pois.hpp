@@ -8,6 +8,7 @@
 #include "algorithms/bound.hpp"
 #include "algorithms/bound_surrogate.hpp"
 #include "algorithms/offline_phase.hpp"
+#include "algorithms/parallel_policy.hpp"
 #include "algorithms/pois_settings.hpp"
 
 namespace pois {
@@ -17,11 +18,15 @@ namespace pois {
 //   l_i = sum_t [log pi_theta'(a_t|s_t) - log pi_theta(a_t|s_t)]
 //   d2hat = (1/N) sum_i exp(sum_t D_2(pi_theta'(.|s_t) || pi_theta(.|s_t))), in log space.
 // (With a divergence of another order, used by the J and ESS bounds, the same product of
-// exp(D) is reported as the divergence.) Every evaluation makes one forward() over all T states of the batch and, with
-// gradients, one backward(); all buffers are sized in prepare() and reused.
+// exp(D) is reported as the divergence.) Every evaluation makes one forward() over all T
+// states of the batch and, with gradients, one backward(), both split over the pool's
+// workers (see ParallelPolicy); all buffers are sized in prepare() and reused.
 class APoisSurrogate final : public BoundSurrogate {
  public:
-  APoisSurrogate(ActionPolicy& policy, Divergence& divergence, const PoisSettings& settings);
+  // `make_policy` makes further instances of `policy` for the chunks of a batch; without
+  // it (or without a pool of several workers) evaluations run on the calling thread.
+  APoisSurrogate(ActionPolicy& policy, Divergence& divergence, const PoisSettings& settings,
+                 ParallelPolicy::Factory make_policy = {}, WorkerPool* pool = nullptr);
 
   // Sets the batch (must outlive the phase) and the behavioural theta; fixes lambda.
   void prepare(const Eigen::VectorXd& theta, const Batch& batch);
@@ -40,7 +45,7 @@ class APoisSurrogate final : public BoundSurrogate {
   void log_weights_at(const Eigen::VectorXd& x);  // forward + per-episode log-weights
   void fisher_product(const Eigen::VectorXd& v, Eigen::VectorXd& out);
 
-  ActionPolicy& policy_;
+  ParallelPolicy policy_;
   Divergence& divergence_;
   PoisSettings settings_;
   Bound bound_;

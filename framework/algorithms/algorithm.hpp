@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "parallel/worker_pool.hpp"
 #include "pois/component.hpp"
 #include "pois/distribution.hpp"
 #include "pois/divergence.hpp"
@@ -23,16 +24,16 @@ namespace pois {
 // Numbers an iteration reports (progress.csv columns); NaN where not applicable.
 struct IterationReport {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  double bound = nan;        // surrogate at the accepted point
-  double bound_start = nan;  // surrogate at the behavioural point (= estimate there)
-  double estimate = nan;     // J at the accepted point
-  double divergence = nan;   // d_2 (or its estimate) accepted vs behavioural
-  double ess = nan;          // effective sample size of the accepted point's weights
+  double bound = nan;          // surrogate at the accepted point
+  double bound_start = nan;    // surrogate at the behavioural point (= estimate there)
+  double estimate = nan;       // J at the accepted point
+  double divergence = nan;     // d_2 (or its estimate) accepted vs behavioural
+  double ess = nan;            // effective sample size of the accepted point's weights
   double gradient_norm = nan;  // sqrt(g^T G^-1 g) at the behavioural point
   double step_size = nan;      // sum of accepted step sizes of the offline phase
   int offline_iterations = 0;
-  int evaluations = 0;         // surrogate evaluations (line-search steps included)
-  int rollbacks = 0;           // NaN/inf evaluations rolled back
+  int evaluations = 0;              // surrogate evaluations (line-search steps included)
+  int rollbacks = 0;                // NaN/inf evaluations rolled back
   std::vector<std::string> events;  // warnings worth a line in the run log
 };
 
@@ -64,6 +65,10 @@ struct AlgorithmComponents {
   // `parameter_dim` parameters (one per group of N-POIS). Either may be empty where unused.
   Controller* controller = nullptr;
   std::function<std::shared_ptr<ParameterDistribution>(std::size_t parameter_dim)> make_hyperpolicy;
+  // Batched work: the run's workers (null: the calling thread only) and, action-based, a
+  // factory of further instances of `policy` for them. Either may be empty.
+  WorkerPool* pool = nullptr;
+  std::function<std::shared_ptr<ActionPolicy>()> make_policy;
 };
 
 // A slot of the manifest an algorithm fills with a component.
@@ -79,7 +84,7 @@ struct AlgorithmInfo {
   std::string name;  // manifest [algorithm] name
   std::string summary;
   Behaviour behaviour;
-  ParamSchema schema;  // the [algorithm] table's other keys
+  ParamSchema schema;           // the [algorithm] table's other keys
   std::vector<SlotInfo> slots;  // besides [environment], which every algorithm has
   std::unique_ptr<Algorithm> (*create)(const Params& settings, const AlgorithmComponents& components,
                                        std::size_t episodes);

@@ -24,10 +24,12 @@ std::shared_ptr<T> as(const std::shared_ptr<Component>& c) {
 std::shared_ptr<Component> Experiment::create(const ComponentChoice& choice, const Context& context) const {
   const std::string origin = choice.library->name() + "/" + choice.info->name;
   try {
-    return guard_component(choice.info->kind, choice.library->create(*choice.info, choice.params, context), origin);
+    return guard_component(choice.info->kind, choice.library->create(*choice.info, choice.params, context),
+                           origin);
   } catch (const ComponentError& e) {
-    throw InputError(choice.where, "[" + choice.slot + "] " + origin + " refused its parameters: " +
-                                       std::string(e.what()).substr(std::string("component " + origin + ": ").size()));
+    throw InputError(choice.where,
+                     "[" + choice.slot + "] " + origin + " refused its parameters: " +
+                         std::string(e.what()).substr(std::string("component " + origin + ": ").size()));
   }
 }
 
@@ -53,6 +55,9 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
     throw std::logic_error("algorithm " + algorithm.name + " lacks a standard slot");
 
   AlgorithmComponents parts;
+  pool_ = std::make_unique<WorkerPool>(m.run.threads > 0 ? static_cast<std::size_t>(m.run.threads)
+                                                         : hardware_threads());
+  parts.pool = pool_.get();
   Rng init_rng = Rng::derive(m.run.seed, 0, 0, Rng::initialization);
   policy_ = create(*policy_choice, policy_context);
   divergence_ = create(*divergence_choice, Context{});
@@ -69,6 +74,9 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   if (algorithm.behaviour == Behaviour::action_based) {
     auto* policy = static_cast<ActionPolicy*>(policy_.get());
     parts.policy = policy;
+    parts.make_policy = [this, policy_choice, policy_context] {
+      return as<ActionPolicy>(create(*policy_choice, policy_context));
+    };
     parts.initial_parameters = policy->initial_parameters(init_rng);
     if (static_cast<std::size_t>(parts.initial_parameters.size()) != policy->parameter_count())
       throw ComponentError(component_origin(*policy), "initial_parameters() has the wrong size");
@@ -102,8 +110,8 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
     throw InputError(divergence_choice->where,
                      "[divergence] " + divergence_choice->plugin + "/" + divergence_choice->component +
                          " is for the " + std::string(divergence->family()) + " family; the " +
-                         (algorithm.behaviour == Behaviour::action_based ? "policy" : "hyperpolicy") + " is " +
-                         family);
+                         (algorithm.behaviour == Behaviour::action_based ? "policy" : "hyperpolicy") +
+                         " is " + family);
 
   try {
     algorithm_ = algorithm.create(m.algorithm_settings, parts, static_cast<std::size_t>(m.run.episodes));
@@ -116,7 +124,6 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   s.episodes = static_cast<std::size_t>(m.run.episodes);
   s.horizon = static_cast<std::size_t>(m.run.horizon);
   s.gamma = m.run.gamma;
-  s.threads = m.run.threads > 0 ? static_cast<std::size_t>(m.run.threads) : hardware_threads();
   s.lanes = static_cast<std::size_t>(m.run.lanes);
   s.record_steps = algorithm.behaviour == Behaviour::action_based;
   const std::size_t action_dim = policy_context.action_space.dim();
@@ -127,29 +134,33 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   };
   auto make_actor = [&, action_dim, controller_parameters](std::size_t lanes) -> std::unique_ptr<Actor> {
     if (algorithm.behaviour == Behaviour::action_based)
-      return std::make_unique<ActionPolicyActor>(as<ActionPolicy>(create(*policy_choice, policy_context)), action_dim,
-                                                 lanes);
+      return std::make_unique<ActionPolicyActor>(as<ActionPolicy>(create(*policy_choice, policy_context)),
+                                                 action_dim, lanes);
     Context hyper_context;
     hyper_context.parameter_dim = controller_parameters;
     return std::make_unique<ControllerActor>(as<Controller>(create(*policy_choice, policy_context)),
-                                             as<ParameterDistribution>(create(*hyper_choice, hyper_context)), lanes);
+                                             as<ParameterDistribution>(create(*hyper_choice, hyper_context)),
+                                             lanes);
   };
-  sampler_ = std::make_unique<Sampler>(s, make_environment, make_actor);
+  sampler_ = std::make_unique<Sampler>(s, make_environment, make_actor, *pool_);
 }
 
 Experiment::~Experiment() {
-  // The sampler's threads and objects go first; then the algorithm, which refers to the
-  // components.
+  // The sampler's objects go first; then the algorithm, which refers to the components
+  // and the pool; the pool's threads last.
   sampler_.reset();
   algorithm_.reset();
+  pool_.reset();
 }
 
 ActionPolicy* Experiment::action_policy() {
-  return algorithm_->behaviour() == Behaviour::action_based ? static_cast<ActionPolicy*>(policy_.get()) : nullptr;
+  return algorithm_->behaviour() == Behaviour::action_based ? static_cast<ActionPolicy*>(policy_.get())
+                                                            : nullptr;
 }
 
 Controller* Experiment::controller() {
-  return algorithm_->behaviour() == Behaviour::parameter_based ? static_cast<Controller*>(policy_.get()) : nullptr;
+  return algorithm_->behaviour() == Behaviour::parameter_based ? static_cast<Controller*>(policy_.get())
+                                                               : nullptr;
 }
 
 ParameterDistribution* Experiment::hyperpolicy() {

@@ -8,6 +8,7 @@
 
 #include "algorithms/algorithm.hpp"
 #include "manifest/resolve.hpp"
+#include "parallel/worker_pool.hpp"
 #include "pois/environment.hpp"
 #include "sampling/sampler.hpp"
 
@@ -26,12 +27,12 @@ class Experiment {
   Algorithm& algorithm() { return *algorithm_; }
   Sampler& sampler() { return *sampler_; }
   Batch& batch() { return batch_; }
-  std::size_t threads() const { return sampler_->settings().threads; }
+  std::size_t threads() const { return pool_->size(); }
   // Single-lane instances for evaluation (`pois eval`); the sampler has its own.
   Environment& environment() { return *probe_environment_; }
-  ActionPolicy* action_policy();              // action-based runs, else nullptr
-  Controller* controller();                   // parameter-based runs, else nullptr
-  ParameterDistribution* hyperpolicy();       // parameter-based runs, else nullptr
+  ActionPolicy* action_policy();         // action-based runs, else nullptr
+  Controller* controller();              // parameter-based runs, else nullptr
+  ParameterDistribution* hyperpolicy();  // parameter-based runs, else nullptr
   // "a-pois on analytic/cartpole-classic with gaussian/linear-policy"
   std::string description() const;
 
@@ -39,6 +40,7 @@ class Experiment {
   std::shared_ptr<Component> create(const ComponentChoice& choice, const Context& context) const;
 
   ResolvedManifest manifest_;
+  std::unique_ptr<WorkerPool> pool_;  // the run's threads: sampling and batched offline work
   std::shared_ptr<Environment> probe_environment_;
   std::shared_ptr<Component> policy_, hyperpolicy_, divergence_, step_;
   std::unique_ptr<Algorithm> algorithm_;

@@ -23,16 +23,17 @@ struct Sampler::Worker {
 };
 
 Sampler::Sampler(const SamplerSettings& settings, const EnvironmentFactory& make_environment,
-                 const ActorFactory& make_actor)
-    : settings_(settings) {
+                 const ActorFactory& make_actor, WorkerPool& pool)
+    : settings_(settings), pool_(pool) {
   if (settings_.episodes == 0 || settings_.horizon == 0) throw std::invalid_argument("sampler: empty batch");
-  settings_.threads = std::max<std::size_t>(1, std::min(settings_.threads, settings_.episodes));
+  const std::size_t workers = std::min(pool.size(), settings_.episodes);
   settings_.lanes = std::max<std::size_t>(1, settings_.lanes);
-  for (std::size_t i = 0; i < settings_.threads; ++i) {
+  for (std::size_t i = 0; i < workers; ++i) {
     auto w = std::make_unique<Worker>();
     w->environment = make_environment(settings_.lanes);
     const std::size_t k = w->environment->lanes();
-    if (k != settings_.lanes) throw std::runtime_error("environment made a different number of lanes than asked");
+    if (k != settings_.lanes)
+      throw std::runtime_error("environment made a different number of lanes than asked");
     w->actor = make_actor(k);
     observation_dim_ = w->environment->observation_space().dim();
     action_dim_ = w->environment->action_space().dim();
@@ -64,65 +65,23 @@ Sampler::Sampler(const SamplerSettings& settings, const EnvironmentFactory& make
   slot_undiscounted_.resize(N);
   slot_lengths_.assign(settings_.episodes, 0);
   slot_terminated_.assign(settings_.episodes, 0);
-  errors_.resize(settings_.threads);
-  for (std::size_t i = 1; i < settings_.threads; ++i) threads_.emplace_back([this, i] { worker_loop(i); });
 }
 
-Sampler::~Sampler() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  start_cv_.notify_all();
-  for (auto& t : threads_) t.join();
-}
-
-void Sampler::worker_loop(std::size_t index) {
-  std::uint64_t seen = 0;
-  while (true) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      start_cv_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
-    }
-    try {
-      work(*workers_[index]);
-    } catch (...) {
-      errors_[index] = std::current_exception();
-      next_episode_.store(settings_.episodes);  // the others stop taking episodes
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      --running_;
-    }
-    done_cv_.notify_all();
-  }
-}
+Sampler::~Sampler() = default;
 
 void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch) {
   iteration_ = iteration;
   next_episode_.store(0);
   for (auto& w : workers_) w->actor->prepare(x);
-  std::fill(errors_.begin(), errors_.end(), nullptr);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    running_ = threads_.size();
-    ++generation_;
-  }
-  start_cv_.notify_all();
-  try {
-    work(*workers_[0]);
-  } catch (...) {
-    errors_[0] = std::current_exception();
-    next_episode_.store(settings_.episodes);
-  }
-  {
-    std::unique_lock<std::mutex> lock(mutex_);
-    done_cv_.wait(lock, [&] { return running_ == 0; });
-  }
-  for (auto& e : errors_)
-    if (e) std::rethrow_exception(e);
+  pool_.run([this](std::size_t index) {
+    if (index >= workers_.size()) return;
+    try {
+      work(*workers_[index]);
+    } catch (...) {
+      next_episode_.store(settings_.episodes);  // the others stop taking episodes
+      throw;
+    }
+  });
 
   // Episodes back to back, in index order.
   const std::size_t N = settings_.episodes, H = settings_.horizon;
@@ -175,7 +134,8 @@ void Sampler::work(Worker& w) {
     w.environment_rngs[k] = Rng::derive(settings_.seed, iteration_, i, Rng::environment);
     w.policy_rngs[k] = Rng::derive(settings_.seed, iteration_, i, Rng::policy);
     Rng parameter_rng = Rng::derive(settings_.seed, iteration_, i, Rng::parameters);
-    actor.begin_episode(k, parameter_rng, parameter_dim_ ? slot_parameters_.col(static_cast<Eigen::Index>(i)).data() : nullptr);
+    actor.begin_episode(k, parameter_rng,
+                        parameter_dim_ ? slot_parameters_.col(static_cast<Eigen::Index>(i)).data() : nullptr);
     env.reset(k, w.environment_rngs[k], w.observations.col(static_cast<Eigen::Index>(k)).data());
     return true;
   };
@@ -196,8 +156,8 @@ void Sampler::work(Worker& w) {
           slot_actions_.col(static_cast<Eigen::Index>(w.episode[k] * H + w.t[k])) =
               w.actions.col(static_cast<Eigen::Index>(k));
     }
-    env.step(w.actions.data(), w.active.data(), w.environment_rngs.data(), w.observations.data(), w.rewards.data(),
-             w.terminals.data());
+    env.step(w.actions.data(), w.active.data(), w.environment_rngs.data(), w.observations.data(),
+             w.rewards.data(), w.terminals.data());
     for (std::size_t k = 0; k < K; ++k) {
       if (!w.active[k]) continue;
       const double r = w.rewards[static_cast<Eigen::Index>(k)];

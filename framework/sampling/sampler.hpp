@@ -1,19 +1,17 @@
-// Collects a batch of episodes on a pool of threads. Episode i of iteration j draws
+// Collects a batch of episodes on a pool of workers. Episode i of iteration j draws
 // everything from Rng::derive(seed, j, i, stream), and episodes are stored in index
 // order, so the batch is bit-for-bit the same for any number of threads or lanes
 // (given components that compute each lane's column independently, as the SDK asks).
 #pragma once
 
 #include <Eigen/Core>
-#include <condition_variable>
+#include <atomic>
 #include <cstdint>
-#include <exception>
 #include <functional>
 #include <memory>
-#include <mutex>
-#include <thread>
 #include <vector>
 
+#include "parallel/worker_pool.hpp"
 #include "pois/environment.hpp"
 #include "sampling/actor.hpp"
 #include "sampling/batch.hpp"
@@ -25,7 +23,6 @@ struct SamplerSettings {
   std::size_t episodes = 100;
   std::size_t horizon = 500;
   double gamma = 1.0;
-  std::size_t threads = 1;
   std::size_t lanes = 16;
   bool record_steps = true;  // observations, actions, rewards per step (action-based methods)
 };
@@ -35,15 +32,16 @@ class Sampler {
   using EnvironmentFactory = std::function<std::shared_ptr<Environment>(std::size_t lanes)>;
   using ActorFactory = std::function<std::unique_ptr<Actor>(std::size_t lanes)>;
 
-  // Makes one environment (with `lanes` copies) and one actor per thread up front.
+  // Makes one environment (with `lanes` copies) and one actor per worker of `pool` up
+  // front (no more workers than episodes). The pool must outlive the sampler.
   Sampler(const SamplerSettings& settings, const EnvironmentFactory& make_environment,
-          const ActorFactory& make_actor);
+          const ActorFactory& make_actor, WorkerPool& pool);
   ~Sampler();
   Sampler(const Sampler&) = delete;
   Sampler& operator=(const Sampler&) = delete;
 
   // Fills `batch` with the episodes of `iteration` at behavioural parameters `x`.
-  // An exception in any thread is rethrown here after all threads have stopped.
+  // An exception in any worker is rethrown here after all workers have stopped.
   void collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch);
 
   const SamplerSettings& settings() const { return settings_; }
@@ -52,9 +50,9 @@ class Sampler {
   struct Lane;
   struct Worker;
   void work(Worker& w);
-  void worker_loop(std::size_t index);
 
   SamplerSettings settings_;
+  WorkerPool& pool_;
   std::size_t observation_dim_ = 0, action_dim_ = 0, parameter_dim_ = 0;
   std::vector<std::unique_ptr<Worker>> workers_;
 
@@ -67,15 +65,6 @@ class Sampler {
   // The job of the current collect() call.
   std::uint64_t iteration_ = 0;
   std::atomic<std::size_t> next_episode_{0};
-
-  // Pool of threads beyond the calling one.
-  std::vector<std::thread> threads_;
-  std::mutex mutex_;
-  std::condition_variable start_cv_, done_cv_;
-  std::uint64_t generation_ = 0;
-  std::size_t running_ = 0;
-  bool stopping_ = false;
-  std::vector<std::exception_ptr> errors_;
 };
 
 }  // namespace pois

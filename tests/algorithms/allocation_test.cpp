@@ -2,11 +2,12 @@
 // the global allocation functions in this executable only.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <vector>
 
-#include "allocation_counter.hpp"
 #include "algorithms/a_pois.hpp"
 #include "algorithms/p_pois.hpp"
+#include "allocation_counter.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"
 
@@ -80,6 +81,44 @@ TEST(Allocation, APoisSurrogateEvaluationsDoNotAllocate) {
               0)
         << "natural " << natural;
   }
+}
+
+// The same on a batch of several chunks split over two workers, each chunk with its own
+// policy instance: the pool hands work over without allocating either.
+TEST(Allocation, ParallelAPoisSurrogateEvaluationsDoNotAllocate) {
+  pois::Rng rng(73);
+  auto policy = pois::testing::make_policy(3, 2, true);
+  pois::gaussian_plugin::RenyiDivergence d2(2.0);
+  const Eigen::VectorXd theta = policy.initial_parameters(rng);
+  const pois::Batch batch =
+      pois::testing::action_batch(policy, theta, Eigen::MatrixXd::Ones(2, 3), 150, 80, rng);
+  ASSERT_GT(batch.timesteps(), 2 * static_cast<std::size_t>(pois::ParallelPolicy::default_chunk_columns));
+  pois::WorkerPool pool(2);
+  const auto factory = [] {
+    pois::Params params = pois::Params::defaults(pois::gaussian_plugin::LinearPolicy::schema());
+    params.set("bias", true);
+    pois::Context c;
+    c.observation_space = pois::Box::unbounded(3);
+    c.action_space = pois::Box::symmetric(2, 1.0);
+    return std::make_shared<pois::gaussian_plugin::LinearPolicy>(params, c);
+  };
+  pois::PoisSettings s = pois::a_pois_defaults();
+  s.natural_gradient = true;
+  pois::APoisSurrogate f(policy, d2, s, factory, &pool);
+  f.prepare(theta, batch);
+  Eigen::VectorXd x = theta, n(theta.size());
+  x(0) += 0.1;
+  pois::SurrogatePoint p;
+  f.evaluate(x, p, pois::Derivatives::all);
+  f.direction(x, p.gradient, n);
+  EXPECT_EQ(count_allocations([&] {
+              for (int k = 0; k < 5; ++k) {
+                f.evaluate(x, p, pois::Derivatives::value);
+                f.evaluate(x, p, pois::Derivatives::all);
+                f.direction(x, p.gradient, n);
+              }
+            }),
+            0);
 }
 
 }  // namespace

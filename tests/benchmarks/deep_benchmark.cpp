@@ -159,7 +159,6 @@ seed = 1
 iterations = 2
 episodes = 100
 horizon = 500
-threads = 1
 
 [algorithm]
 name = "a-pois"
@@ -180,7 +179,7 @@ plugin = "box2d"
 component = "cartpole"
 )";
 
-// One deep A-POIS iteration on the Box2D cart-pole, one thread: sampling (N = 100,
+// One deep A-POIS iteration on the Box2D cart-pole, on 1 or 2 threads: sampling (N = 100,
 // H = 500) and the offline phase (20 iterations at most) timed apart.
 // full_length = 1: the pole may fall without ending the episode (limits at their largest
 // values), so every episode has H = 500 steps and the batch T = 50000 states, the size of
@@ -188,6 +187,9 @@ component = "cartpole"
 void BM_DeepAPoisIteration(benchmark::State& state) {
   std::string manifest = deep_apois_manifest;
   if (state.range(0) == 1) manifest += "x_limit = 100.0\nangle_limit = 3.14159\n";
+  const std::string horizon = "horizon = 500\n";
+  manifest.insert(manifest.find(horizon) + horizon.size(),
+                  "threads = " + std::to_string(state.range(1)) + "\n");
   auto doc = pois::ManifestDocument::parse_string(manifest, "deep.toml", ".");
   std::unique_ptr<pois::Registry> registry;
   const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
@@ -213,13 +215,15 @@ void BM_DeepAPoisIteration(benchmark::State& state) {
   state.counters["evaluations"] = evaluations / n;
 }
 BENCHMARK(BM_DeepAPoisIteration)
-    ->ArgName("full_length")
-    ->Arg(0)
+    ->ArgNames({"full_length", "threads"})
+    ->Args({0, 1})
+    ->Args({0, 2})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DeepAPoisIteration)
-    ->ArgName("full_length")
-    ->Arg(1)
+    ->ArgNames({"full_length", "threads"})
+    ->Args({1, 1})
+    ->Args({1, 2})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 

@@ -146,8 +146,8 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
   s.episodes = 23;
   s.horizon = 15;
   s.gamma = 0.9;
-  s.threads = 3;
   s.lanes = 16;  // wide enough for Eigen's blocked products, which round differently
+  pois::WorkerPool pool(3);
   pois::Sampler sampler(
       s,
       [&](std::size_t lanes) {
@@ -159,7 +159,8 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
         return std::make_unique<pois::ActionPolicyActor>(
             std::make_shared<pois::gaussian_plugin::LinearPolicy>(policy_params, ctx), ctx.action_space.dim(),
             lanes);
-      });
+      },
+      pool);
   pois::Batch batch;
   const std::uint64_t iteration = 3;
   sampler.collect(iteration, theta, batch);
@@ -194,9 +195,9 @@ TEST(SamplerRollout, ControllerEpisodesMatchDirectRollouts) {
   s.seed = 5;
   s.episodes = 30;
   s.horizon = 200;
-  s.threads = 2;
   s.lanes = 7;
   s.record_steps = false;
+  pois::WorkerPool pool(2);
   pois::Sampler sampler(
       s,
       [&](std::size_t lanes) {
@@ -208,7 +209,8 @@ TEST(SamplerRollout, ControllerEpisodesMatchDirectRollouts) {
         return std::make_unique<pois::ControllerActor>(
             std::make_shared<pois::gaussian_plugin::LinearController>(controller_params, ctx),
             std::make_shared<pois::gaussian_plugin::DiagonalGaussian>(hyper_params, hyper_ctx), lanes);
-      });
+      },
+      pool);
   pois::Batch batch;
   sampler.collect(2, rho, batch);
   ASSERT_EQ(batch.episodes(), s.episodes);

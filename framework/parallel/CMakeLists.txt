@@ -1,0 +1,1 @@
+target_sources(pois_framework PRIVATE worker_pool.cpp)

@@ -1,0 +1,79 @@
+#include "parallel/worker_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace {
+
+TEST(WorkerPool, RefusesZeroWorkers) {
+  EXPECT_THROW(pois::WorkerPool(0), std::invalid_argument);
+}
+
+TEST(WorkerPool, RunCallsEveryWorkerOnceAndTheCallerIsWorkerZero) {
+  for (std::size_t n : {1u, 2u, 4u}) {
+    pois::WorkerPool pool(n);
+    ASSERT_EQ(pool.size(), n);
+    for (int repeat = 0; repeat < 20; ++repeat) {
+      std::vector<int> calls(n, 0);
+      std::thread::id worker0;
+      pool.run([&](std::size_t w) {
+        ++calls[w];  // each worker writes only its own entry
+        if (w == 0) worker0 = std::this_thread::get_id();
+      });
+      for (std::size_t w = 0; w < n; ++w) EXPECT_EQ(calls[w], 1) << "worker " << w;
+      EXPECT_EQ(worker0, std::this_thread::get_id());
+    }
+  }
+}
+
+TEST(WorkerPool, ForEachRunsEveryItemExactlyOnce) {
+  pois::WorkerPool pool(3);
+  for (std::size_t count : {0u, 1u, 2u, 7u, 1000u}) {
+    std::vector<std::atomic<int>> seen(count);
+    std::mutex m;
+    std::set<std::size_t> workers;
+    pool.for_each(count, [&](std::size_t item, std::size_t worker) {
+      seen[item].fetch_add(1);
+      std::lock_guard<std::mutex> lock(m);
+      workers.insert(worker);
+    });
+    for (std::size_t i = 0; i < count; ++i) EXPECT_EQ(seen[i].load(), 1) << "item " << i;
+    for (std::size_t w : workers) EXPECT_LT(w, pool.size());
+  }
+}
+
+TEST(WorkerPool, AnExceptionReachesTheCallerAndThePoolStaysUsable) {
+  pois::WorkerPool pool(2);
+  std::atomic<int> started{0};
+  EXPECT_THROW(pool.for_each(1000,
+                             [&](std::size_t item, std::size_t) {
+                               started.fetch_add(1);
+                               if (item == 3) throw std::runtime_error("item 3");
+                               // Slow items: the other worker cannot finish them all in
+                               // the moment the throw takes to stop the loop.
+                               std::this_thread::sleep_for(std::chrono::microseconds(200));
+                             }),
+               std::runtime_error);
+  EXPECT_LT(started.load(), 1000);  // no new items after the throw
+  // A throw on another worker than the caller is rethrown too.
+  EXPECT_THROW(pool.run([](std::size_t w) {
+    if (w == 1) throw std::logic_error("worker 1");
+  }),
+               std::logic_error);
+  int sum = 0;
+  std::mutex m;
+  pool.for_each(10, [&](std::size_t item, std::size_t) {
+    std::lock_guard<std::mutex> lock(m);
+    sum += static_cast<int>(item);
+  });
+  EXPECT_EQ(sum, 45);
+}
+
+}  // namespace
