@@ -205,7 +205,7 @@ const ParamSchema& run_schema() {
       .integer("episodes", 100, "episodes N per iteration").at_least(1)
       .integer("horizon", 500, "maximum steps H per episode").at_least(1)
       .real("gamma", 1.0, "discount factor of the returns the algorithm optimises").range(0, 1)
-      .integer("threads", 0, "sampling threads; 0 uses every core").at_least(0)
+      .integer("threads", 0, "threads for sampling and the A-POIS offline phase; 0 uses every core").at_least(0)
       .integer("lanes", 16, "environment copies stepped together per thread (speed only; results do not depend on it)")
       .range(1, 4096)
       .integer("checkpoint_every", 10, "write a checkpoint every this many iterations (0: only at the end or on interruption)")

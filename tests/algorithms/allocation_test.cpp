@@ -95,12 +95,8 @@ TEST(Allocation, ParallelAPoisSurrogateEvaluationsDoNotAllocate) {
   ASSERT_GT(batch.timesteps(), 2 * static_cast<std::size_t>(pois::ParallelPolicy::default_chunk_columns));
   pois::WorkerPool pool(2);
   const auto factory = [] {
-    pois::Params params = pois::Params::defaults(pois::gaussian_plugin::LinearPolicy::schema());
-    params.set("bias", true);
-    pois::Context c;
-    c.observation_space = pois::Box::unbounded(3);
-    c.action_space = pois::Box::symmetric(2, 1.0);
-    return std::make_shared<pois::gaussian_plugin::LinearPolicy>(params, c);
+    return std::make_shared<pois::gaussian_plugin::LinearPolicy>(pois::testing::linear_policy_params(true),
+                                                                 pois::testing::spaces(3, 2));
   };
   pois::PoisSettings s = pois::a_pois_defaults();
   s.natural_gradient = true;

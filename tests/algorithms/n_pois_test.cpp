@@ -21,12 +21,7 @@ namespace {
 using pois::gaussian_plugin::DiagonalGaussian;
 using pois::gaussian_plugin::MlpController;
 
-pois::Context spaces(std::size_t obs, std::size_t act) {
-  pois::Context c;
-  c.observation_space = pois::Box::unbounded(obs);
-  c.action_space = pois::Box::symmetric(act, 1.0);
-  return c;
-}
+using pois::testing::spaces;
 
 MlpController small_controller() {
   pois::Params p = pois::Params::defaults(MlpController::schema());

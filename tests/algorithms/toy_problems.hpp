@@ -10,6 +10,7 @@
 #include "diagonal_gaussian.hpp"
 #include "linear_policy.hpp"
 #include "sampling/batch.hpp"
+#include "spaces.hpp"
 
 namespace pois::testing {
 
@@ -21,13 +22,14 @@ inline gaussian_plugin::DiagonalGaussian make_hyperpolicy(std::size_t dim, bool 
   return gaussian_plugin::DiagonalGaussian(p, c);
 }
 
-inline gaussian_plugin::LinearPolicy make_policy(std::size_t obs, std::size_t act, bool bias = false) {
+inline Params linear_policy_params(bool bias) {
   Params p = Params::defaults(gaussian_plugin::LinearPolicy::schema());
   p.set("bias", bias);
-  Context c;
-  c.observation_space = Box::unbounded(obs);
-  c.action_space = Box::symmetric(act, 1.0);
-  return gaussian_plugin::LinearPolicy(p, c);
+  return p;
+}
+
+inline gaussian_plugin::LinearPolicy make_policy(std::size_t obs, std::size_t act, bool bias = false) {
+  return gaussian_plugin::LinearPolicy(linear_policy_params(bias), spaces(obs, act));
 }
 
 // P-POIS: theta_i ~ nu_rho, R_i = reward(theta_i) + noise * N(0, 1).

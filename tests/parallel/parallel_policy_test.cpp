@@ -18,12 +18,7 @@ namespace {
 
 using pois::gaussian_plugin::MlpPolicy;
 
-pois::Context context(std::size_t obs, std::size_t act) {
-  pois::Context c;
-  c.observation_space = pois::Box::unbounded(obs);
-  c.action_space = pois::Box::symmetric(act, 1.0);
-  return c;
-}
+using pois::testing::spaces;
 
 pois::Params small_network() {
   pois::Params p = pois::Params::defaults(MlpPolicy::schema());
@@ -45,7 +40,7 @@ void expect_bitwise_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, co
 // Counts the instances a ParallelPolicy asks for.
 struct Instances {
   pois::Params params = small_network();
-  pois::Context ctx = context(3, 2);
+  pois::Context ctx = spaces(3, 2);
   int made = 0;
   pois::ParallelPolicy::Factory factory() {
     return [this] {

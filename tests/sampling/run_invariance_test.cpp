@@ -1,4 +1,4 @@
-// A whole run is the same for any number of sampling threads and lanes: every progress
+// A whole run is the same for any number of threads and lanes: every progress
 // number except the timings, and the final parameters, are bit-identical for
 // run.threads 1, 2, 3 and run.lanes 1, 5, 16, for a P-POIS and an A-POIS manifest.
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 // Policies. Parameters are flat vectors owned by the caller and passed to every call, so
 // the offline phase can evaluate any candidate without mutating the policy. An instance
-// may keep scratch buffers: the host gives each sampling thread its own instance.
+// may keep scratch buffers: the host never calls one instance from two threads at once,
+// and gives each sampling thread, and each chunk of an A-POIS batch, its own instance.
 #pragma once
 
 #include <Eigen/Core>

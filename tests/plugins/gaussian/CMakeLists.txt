@@ -6,6 +6,7 @@ target_include_directories(gaussian_plugin_test PRIVATE ${PROJECT_SOURCE_DIR}/te
 pois_add_test(NAME gaussian_mlp_test SOURCES mlp_test.cpp LINK pois_gaussian_components)
 target_include_directories(gaussian_mlp_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/algorithms)
 pois_add_test(NAME gaussian_mlp_allocation_test SOURCES mlp_allocation_test.cpp LINK pois_gaussian_components pois_test_allocation_counter)
+target_include_directories(gaussian_mlp_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/algorithms)
 
 pois_add_test(NAME gaussian_plugin_library_test SOURCES plugin_library_test.cpp LINK pois::sdk)
 add_dependencies(gaussian_plugin_library_test pois-plugin-gaussian)

@@ -8,17 +8,13 @@
 #include "allocation_counter.hpp"
 #include "mlp_controller.hpp"
 #include "mlp_policy.hpp"
+#include "spaces.hpp"
 
 using pois::testing::count_allocations;
 
 namespace {
 
-pois::Context context(std::size_t obs, std::size_t act) {
-  pois::Context c;
-  c.observation_space = pois::Box::unbounded(obs);
-  c.action_space = pois::Box::symmetric(act, 1.0);
-  return c;
-}
+using pois::testing::spaces;
 
 TEST(MlpAllocation, CounterSeesEigenAllocations) {
   EXPECT_GT(count_allocations([] {
@@ -30,7 +26,7 @@ TEST(MlpAllocation, CounterSeesEigenAllocations) {
 
 TEST(MlpAllocation, PolicyForwardAndBackwardDoNotAllocateAfterWarmUp) {
   using pois::gaussian_plugin::MlpPolicy;
-  MlpPolicy policy(pois::Params::defaults(MlpPolicy::schema()), context(4, 1));
+  MlpPolicy policy(pois::Params::defaults(MlpPolicy::schema()), spaces(4, 1));
   pois::Rng rng(3);
   const Eigen::VectorXd theta = policy.initial_parameters(rng);
   const Eigen::MatrixXd s = Eigen::MatrixXd::Random(4, 300);
@@ -53,7 +49,7 @@ TEST(MlpAllocation, PolicyForwardAndBackwardDoNotAllocateAfterWarmUp) {
 
 TEST(MlpAllocation, ControllerActDoesNotAllocate) {
   using pois::gaussian_plugin::MlpController;
-  MlpController controller(pois::Params::defaults(MlpController::schema()), context(11, 1));
+  MlpController controller(pois::Params::defaults(MlpController::schema()), spaces(11, 1));
   pois::Rng rng(4);
   Eigen::MatrixXd thetas(static_cast<Eigen::Index>(controller.parameter_count()), 16);
   for (Eigen::Index k = 0; k < 16; ++k) thetas.col(k) = controller.initial_parameters(rng);

@@ -15,6 +15,7 @@
 #include "mlp.hpp"
 #include "mlp_controller.hpp"
 #include "mlp_policy.hpp"
+#include "spaces.hpp"
 
 namespace {
 
@@ -23,12 +24,7 @@ using pois::gaussian_plugin::Mlp;
 using pois::gaussian_plugin::MlpController;
 using pois::gaussian_plugin::MlpPolicy;
 
-pois::Context context(std::size_t obs, std::size_t act) {
-  pois::Context c;
-  c.observation_space = pois::Box::unbounded(obs);
-  c.action_space = pois::Box::symmetric(act, 1.0);
-  return c;
-}
+using pois::testing::spaces;
 
 template <class T>
 pois::Params params(std::vector<double> hidden, const std::string& activation) {
@@ -132,7 +128,7 @@ TEST(Mlp, BackwardMatchesFiniteDifferences) {
 TEST(MlpPolicy, BackwardMatchesFiniteDifferences) {
   pois::Rng rng(13);
   for (const char* act : {"tanh", "relu", "identity"}) {
-    MlpPolicy policy(params<MlpPolicy>({8, 6}, act), context(5, 2));
+    MlpPolicy policy(params<MlpPolicy>({8, 6}, act), spaces(5, 2));
     const auto p = static_cast<Eigen::Index>(policy.parameter_count());
     Eigen::VectorXd theta = policy.initial_parameters(rng);
     theta.tail(2) << -0.3, 0.2;
@@ -155,8 +151,8 @@ TEST(MlpPolicy, BackwardMatchesFiniteDifferences) {
 // backward() reuses the last forward pass only for the same theta and the same states.
 TEST(MlpPolicy, BackwardAfterForwardOnOtherStatesOrThetaRecomputes) {
   pois::Rng rng(17);
-  MlpPolicy policy(params<MlpPolicy>({6, 5}, "tanh"), context(3, 1));
-  MlpPolicy fresh(params<MlpPolicy>({6, 5}, "tanh"), context(3, 1));
+  MlpPolicy policy(params<MlpPolicy>({6, 5}, "tanh"), spaces(3, 1));
+  MlpPolicy fresh(params<MlpPolicy>({6, 5}, "tanh"), spaces(3, 1));
   const Eigen::VectorXd theta = policy.initial_parameters(rng);
   Eigen::VectorXd other = theta;
   other(0) += 0.25;
@@ -180,7 +176,7 @@ TEST(MlpPolicy, DistributionRowsAreMeanOfClippedStateAndLogStd) {
   pois::Params p = params<MlpPolicy>({6}, "tanh");
   p.set("clip", 1.0);
   p.set("initial_std", 0.5);
-  MlpPolicy policy(p, context(3, 2));
+  MlpPolicy policy(p, spaces(3, 2));
   const Eigen::VectorXd theta = policy.initial_parameters(rng);
   EXPECT_DOUBLE_EQ(theta(theta.size() - 1), std::log(0.5));
   Eigen::MatrixXd s(3, 2);
@@ -199,7 +195,7 @@ TEST(MlpPolicy, DistributionRowsAreMeanOfClippedStateAndLogStd) {
 // alone, among others, at another position or in a call of another width.
 TEST(MlpPolicy, ColumnResultsAreBitIdenticalWhateverTheOtherColumns) {
   pois::Rng rng(15);
-  MlpPolicy policy(params<MlpPolicy>({100, 50, 25}, "tanh"), context(11, 1));
+  MlpPolicy policy(params<MlpPolicy>({100, 50, 25}, "tanh"), spaces(11, 1));
   const Eigen::VectorXd theta = policy.initial_parameters(rng);
   const Eigen::MatrixXd s = random_matrix(rng, 11, 37, 2.0);
   Eigen::MatrixXd all(2, 37);
@@ -226,7 +222,7 @@ TEST(MlpPolicy, ColumnResultsAreBitIdenticalWhateverTheOtherColumns) {
 TEST(MlpController, LanesUseTheirOwnParametersIndependently) {
   pois::Rng rng(16);
   for (const char* act : {"tanh", "relu"}) {
-    MlpController controller(params<MlpController>({10, 4}, act), context(4, 2));
+    MlpController controller(params<MlpController>({10, 4}, act), spaces(4, 2));
     const auto p = static_cast<Eigen::Index>(controller.parameter_count());
     EXPECT_EQ(p, 10 * 4 + 10 + 4 * 10 + 4 + 2 * 4 + 2);
     Eigen::MatrixXd thetas(p, 6);
@@ -278,7 +274,7 @@ TEST(Mlp, XavierInitialisationFromTheRng) {
 }
 
 TEST(MlpController, DeclaresNeuronLayerAndAllGroups) {
-  MlpController controller(params<MlpController>({100, 50, 25}, "tanh"), context(4, 1));
+  MlpController controller(params<MlpController>({100, 50, 25}, "tanh"), spaces(4, 1));
   const auto n = controller.parameter_count();
   const auto neuron = controller.parameter_groups("neuron");
   const auto layer = controller.parameter_groups("layer");
@@ -304,9 +300,9 @@ TEST(MlpController, DeclaresNeuronLayerAndAllGroups) {
 }
 
 TEST(MlpPolicy, RefusesHiddenSizesThatAreNotPositiveIntegers) {
-  EXPECT_THROW(MlpPolicy(params<MlpPolicy>({10, 2.5}, "tanh"), context(3, 1)), std::invalid_argument);
-  EXPECT_THROW(MlpController(params<MlpController>({0.0}, "tanh"), context(3, 1)), std::invalid_argument);
-  EXPECT_NO_THROW(MlpController(params<MlpController>({3, 1}, "relu"), context(3, 1)));
+  EXPECT_THROW(MlpPolicy(params<MlpPolicy>({10, 2.5}, "tanh"), spaces(3, 1)), std::invalid_argument);
+  EXPECT_THROW(MlpController(params<MlpController>({0.0}, "tanh"), spaces(3, 1)), std::invalid_argument);
+  EXPECT_NO_THROW(MlpController(params<MlpController>({3, 1}, "relu"), spaces(3, 1)));
   // The schema's lower bound refuses 0 before construction, too.
   const auto* spec = MlpPolicy::schema().find("hidden");
   ASSERT_NE(spec, nullptr);

@@ -52,7 +52,8 @@ TEST(GaussianPluginLibrary, ExportsAndCreatesEveryComponent) {
     ASSERT_NE(c, nullptr) << e.ident;
   }
   std::unique_ptr<pois::Component> c(
-      record(lib, pois::Kind::divergence, "renyi")->create(pois::Params::defaults(record(lib, pois::Kind::divergence, "renyi")->schema()), ctx));
+      record(lib, pois::Kind::divergence, "renyi")
+          ->create(pois::Params::defaults(record(lib, pois::Kind::divergence, "renyi")->schema()), ctx));
   auto* d = dynamic_cast<pois::Divergence*>(c.get());
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->order(), 2.0);

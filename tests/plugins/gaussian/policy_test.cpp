@@ -7,18 +7,14 @@
 #include "finite_difference.hpp"
 #include "linear_controller.hpp"
 #include "linear_policy.hpp"
+#include "spaces.hpp"
 
 namespace {
 
 using pois::gaussian_plugin::LinearController;
 using pois::gaussian_plugin::LinearPolicy;
 
-pois::Context context(std::size_t obs, std::size_t act) {
-  pois::Context c;
-  c.observation_space = pois::Box::unbounded(obs);
-  c.action_space = pois::Box::symmetric(act, 1.0);
-  return c;
-}
+using pois::testing::spaces;
 
 pois::Params policy_params(bool bias, double clip = 5.0) {
   pois::Params p = pois::Params::defaults(LinearPolicy::schema());
@@ -36,7 +32,7 @@ Eigen::VectorXd random_vector(pois::Rng& rng, Eigen::Index n) {
 TEST(LinearPolicy, BackwardMatchesFiniteDifferences) {
   pois::Rng rng(3);
   for (bool bias : {false, true}) {
-    LinearPolicy policy(policy_params(bias, 2.0), context(3, 2));
+    LinearPolicy policy(policy_params(bias, 2.0), spaces(3, 2));
     const Eigen::Index p = static_cast<Eigen::Index>(policy.parameter_count());
     EXPECT_EQ(p, 3 * 2 + (bias ? 2 : 0) + 2);
     const Eigen::VectorXd theta = random_vector(rng, p);
@@ -57,7 +53,7 @@ TEST(LinearPolicy, BackwardMatchesFiniteDifferences) {
 }
 
 TEST(LinearPolicy, ClipsObservationsAndLayout) {
-  LinearPolicy policy(policy_params(true), context(2, 1));
+  LinearPolicy policy(policy_params(true), spaces(2, 1));
   Eigen::VectorXd theta(4);
   theta << 2.0, -1.0, 0.5, std::log(0.3);  // W = [2, -1], b = 0.5, log std
   Eigen::MatrixXd obs(2, 2), dist(2, 2);
@@ -72,19 +68,19 @@ TEST(LinearPolicy, ClipsObservationsAndLayout) {
 TEST(LinearPolicy, InitialParameters) {
   pois::Params params = policy_params(false);
   params.set("initial_std", 0.5);
-  LinearPolicy policy(params, context(3, 2));
+  LinearPolicy policy(params, spaces(3, 2));
   pois::Rng rng(1);
   const Eigen::VectorXd theta = policy.initial_parameters(rng);
   EXPECT_TRUE(theta.head(6).isZero());
   EXPECT_NEAR(theta(6), std::log(0.5), 1e-15);
   params.set("initial_weights_std", 0.1);
-  LinearPolicy noisy(params, context(3, 2));
+  LinearPolicy noisy(params, spaces(3, 2));
   EXPECT_FALSE(noisy.initial_parameters(rng).head(6).isZero());
 }
 
 TEST(LinearController, ActsWithOwnParametersPerLane) {
   pois::Params params = pois::Params::defaults(LinearController::schema());
-  LinearController controller(params, context(3, 2));
+  LinearController controller(params, spaces(3, 2));
   ASSERT_EQ(controller.parameter_count(), 8u);
   pois::Rng rng(4);
   Eigen::MatrixXd thetas(8, 5), obs(3, 5), actions(2, 5);
@@ -98,7 +94,7 @@ TEST(LinearController, ActsWithOwnParametersPerLane) {
   }
   params.set("bias", false);
   params.set("clip", 1.0);
-  LinearController clipped(params, context(3, 2));
+  LinearController clipped(params, spaces(3, 2));
   ASSERT_EQ(clipped.parameter_count(), 6u);
   Eigen::MatrixXd a2(2, 5);
   clipped.act(thetas.topRows(6), obs, a2);
