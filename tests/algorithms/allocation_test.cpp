@@ -53,6 +53,26 @@ TEST(Allocation, PPoisSurrogateEvaluationsDoNotAllocate) {
   }
 }
 
+// Warms `f` up on `batch` at theta, then counts what value, gradient and natural-direction
+// evaluations allocate.
+long allocations_of_evaluations(pois::APoisSurrogate& f, const Eigen::VectorXd& theta,
+                                const pois::Batch& batch) {
+  f.prepare(theta, batch);
+  Eigen::VectorXd x = theta, n(theta.size());
+  x(0) += 0.1;
+  pois::SurrogatePoint p;
+  f.evaluate(x, p, pois::Derivatives::all);
+  f.direction(x, p.gradient, n);  // sizes the natural-gradient work buffers
+  return count_allocations([&] {
+    for (int k = 0; k < 5; ++k) {
+      f.evaluate(x, p, pois::Derivatives::none);
+      f.evaluate(x, p, pois::Derivatives::value);
+      f.evaluate(x, p, pois::Derivatives::all);
+      f.direction(x, p.gradient, n);
+    }
+  });
+}
+
 TEST(Allocation, APoisSurrogateEvaluationsDoNotAllocate) {
   pois::Rng rng(72);
   auto policy = pois::testing::make_policy(3, 2, true);
@@ -64,22 +84,7 @@ TEST(Allocation, APoisSurrogateEvaluationsDoNotAllocate) {
     pois::PoisSettings s = pois::a_pois_defaults();
     s.natural_gradient = natural;
     pois::APoisSurrogate f(policy, d2, s);
-    f.prepare(theta, batch);
-    Eigen::VectorXd x = theta, n(theta.size());
-    x(0) += 0.1;
-    pois::SurrogatePoint p;
-    f.evaluate(x, p, pois::Derivatives::all);
-    f.direction(x, p.gradient, n);  // sizes the natural-gradient work buffers
-    EXPECT_EQ(count_allocations([&] {
-                for (int k = 0; k < 10; ++k) {
-                  f.evaluate(x, p, pois::Derivatives::none);
-                  f.evaluate(x, p, pois::Derivatives::value);
-                  f.evaluate(x, p, pois::Derivatives::all);
-                  f.direction(x, p.gradient, n);
-                }
-              }),
-              0)
-        << "natural " << natural;
+    EXPECT_EQ(allocations_of_evaluations(f, theta, batch), 0) << "natural " << natural;
   }
 }
 
@@ -101,20 +106,7 @@ TEST(Allocation, ParallelAPoisSurrogateEvaluationsDoNotAllocate) {
   pois::PoisSettings s = pois::a_pois_defaults();
   s.natural_gradient = true;
   pois::APoisSurrogate f(policy, d2, s, factory, &pool);
-  f.prepare(theta, batch);
-  Eigen::VectorXd x = theta, n(theta.size());
-  x(0) += 0.1;
-  pois::SurrogatePoint p;
-  f.evaluate(x, p, pois::Derivatives::all);
-  f.direction(x, p.gradient, n);
-  EXPECT_EQ(count_allocations([&] {
-              for (int k = 0; k < 5; ++k) {
-                f.evaluate(x, p, pois::Derivatives::value);
-                f.evaluate(x, p, pois::Derivatives::all);
-                f.direction(x, p.gradient, n);
-              }
-            }),
-            0);
+  EXPECT_EQ(allocations_of_evaluations(f, theta, batch), 0);
 }
 
 }  // namespace

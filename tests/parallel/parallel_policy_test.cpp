@@ -83,6 +83,12 @@ Outputs evaluate(Fixture& f, pois::ParallelPolicy& p) {
   return o;
 }
 
+void expect_same_outputs(const Outputs& a, const Outputs& b) {
+  expect_bitwise_equal(a.distribution, b.distribution, "forward");
+  expect_bitwise_equal(a.gradient, b.gradient, "backward");
+  expect_bitwise_equal(a.scores, b.scores, "segments");
+}
+
 TEST(ParallelPolicy, ChunkedForwardEqualsOneCallAndBackwardEqualsItToRounding) {
   Fixture f(1000);
   pois::ParallelPolicy chunked(f.primary, f.instances.factory(), nullptr, 64);
@@ -117,12 +123,8 @@ TEST(ParallelPolicy, ResultsAreBitIdenticalForAnyNumberOfWorkers) {
     pois::WorkerPool pool(workers);
     MlpPolicy primary(f.instances.params, f.instances.ctx);
     pois::ParallelPolicy parallel(primary, f.instances.factory(), &pool, 64);
-    for (int repeat = 0; repeat < 3; ++repeat) {  // scheduling differs between repeats
-      const Outputs o = evaluate(f, parallel);
-      expect_bitwise_equal(o.distribution, reference.distribution, "forward");
-      expect_bitwise_equal(o.gradient, reference.gradient, "backward");
-      expect_bitwise_equal(o.scores, reference.scores, "segments");
-    }
+    for (int repeat = 0; repeat < 3; ++repeat)  // scheduling differs between repeats
+      expect_same_outputs(evaluate(f, parallel), reference);
   }
 }
 
@@ -133,10 +135,7 @@ TEST(ParallelPolicy, WithoutAFactoryThePrimaryServesEveryChunkWithTheSameResults
   MlpPolicy alone(f.instances.params, f.instances.ctx);
   pois::WorkerPool pool(2);  // unused: one instance cannot serve two threads
   pois::ParallelPolicy primary_only(alone, {}, &pool, 32);
-  const Outputs o = evaluate(f, primary_only);
-  expect_bitwise_equal(o.distribution, reference.distribution, "forward");
-  expect_bitwise_equal(o.gradient, reference.gradient, "backward");
-  expect_bitwise_equal(o.scores, reference.scores, "segments");
+  expect_same_outputs(evaluate(f, primary_only), reference);
 }
 
 TEST(ParallelPolicy, AFactoryMakingAnotherPolicyIsRefused) {
