@@ -17,6 +17,14 @@ struct CartPoleState {
   double x_dot = 0.0;      // m/s
   double theta = 0.0;      // pole angle, 0 upright, counter-clockwise positive, rad
   double theta_dot = 0.0;  // rad/s
+
+  // The tasks' observation (x, x_dot, theta, theta_dot).
+  void write(double* observation) const {
+    observation[0] = x;
+    observation[1] = x_dot;
+    observation[2] = theta;
+    observation[3] = theta_dot;
+  }
 };
 
 class CartPoleWorld {

@@ -32,32 +32,21 @@ void CartPole::reset(Rng& rng, double* observation) {
 
 void CartPole::set_state(const CartPoleState& s, double* observation) {
   world_.build(s);
-  observe(observation);
+  world_.state().write(observation);
 }
 
 Transition CartPole::step(const double* action, Rng&, double* observation) {
   const double force = scaled_action(action[0], world_.force_limit());
   if (std::isnan(force)) {
-    observe(observation);
+    world_.state().write(observation);
     return {std::numeric_limits<double>::quiet_NaN(), true};
   }
   world_.advance(force);
   const CartPoleState s = world_.state();
-  write_observation(s, observation);
+  s.write(observation);
   const bool done = std::abs(s.x) > x_limit_ || std::abs(s.theta) > angle_limit_;
   if (done) return {0.0, true};
   return {10.0 - (1.0 - std::cos(s.theta)) - 1e-5 * force * force, false};
-}
-
-void CartPole::observe(double* o) const {
-  write_observation(world_.state(), o);
-}
-
-void CartPole::write_observation(const CartPoleState& s, double* o) {
-  o[0] = s.x;
-  o[1] = s.x_dot;
-  o[2] = s.theta;
-  o[3] = s.theta_dot;
 }
 
 }  // namespace pois::box2d

@@ -32,31 +32,20 @@ void InvertedPendulum::reset(Rng& rng, double* observation) {
 
 void InvertedPendulum::set_state(const CartPoleState& s, double* observation) {
   world_.build(s);
-  observe(observation);
+  world_.state().write(observation);
 }
 
 Transition InvertedPendulum::step(const double* action, Rng&, double* observation) {
   const double force = scaled_action(action[0], world_.force_limit());
   if (std::isnan(force)) {
-    observe(observation);
+    world_.state().write(observation);
     return {std::numeric_limits<double>::quiet_NaN(), true};
   }
   world_.advance(force);
   const CartPoleState s = world_.state();
-  write_observation(s, observation);
+  s.write(observation);
   if (std::abs(s.x) > x_limit_) return {termination_reward_, true};
   return {std::cos(s.theta), false};
-}
-
-void InvertedPendulum::observe(double* o) const {
-  write_observation(world_.state(), o);
-}
-
-void InvertedPendulum::write_observation(const CartPoleState& s, double* o) {
-  o[0] = s.x;
-  o[1] = s.x_dot;
-  o[2] = s.theta;
-  o[3] = s.theta_dot;
 }
 
 }  // namespace pois::box2d

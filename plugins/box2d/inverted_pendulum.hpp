@@ -23,8 +23,6 @@ class InvertedPendulum {
   const CartPoleWorld& model() const { return world_; }
 
  private:
-  void observe(double* observation) const;
-  static void write_observation(const CartPoleState& s, double* observation);
   CartPoleWorld world_;
   double x_limit_, termination_reward_;
   Box observation_space_ = Box::unbounded(4), action_space_ = Box::symmetric(1, 1.0);

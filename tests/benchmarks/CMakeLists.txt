@@ -40,4 +40,6 @@ if(POIS_BUILD_BENCHMARKS)
   target_link_libraries(deep_benchmark PRIVATE benchmark::benchmark pois_framework pois_gaussian_components
     pois_warnings)
   add_dependencies(deep_benchmark pois-plugin-gaussian pois-plugin-box2d pois-plugin-linesearch)
+  target_compile_definitions(deep_benchmark PRIVATE
+    POIS_DEEP_APOIS_MANIFEST="${PROJECT_SOURCE_DIR}/apps/manifests/paper/cartpole-apois-deep.toml")
 endif()

@@ -2,7 +2,7 @@
 // layer sizes, and one deep A-POIS iteration (N = 100, H = 500) split into sampling and
 // the offline phase. Run from the build directory (plugins are found through
 // POIS_PLUGIN_PATH or the build's plugin directory):
-//   POIS_PLUGIN_PATH=build/plugins build/tests/benchmarks/deep_benchmark
+//   POIS_PLUGIN_PATH=build/lib/pois build/tests/benchmarks/deep_benchmark
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -153,44 +153,19 @@ BENCHMARK(BM_PlainEigenForwardBackward)->Arg(500)->Arg(50000)->Unit(benchmark::k
 BENCHMARK(BM_MlpPolicyForwardBackward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MlpPolicyForwardLanes)->Unit(benchmark::kMicrosecond);
 
-const char* deep_apois_manifest = R"(
-[run]
-seed = 1
-iterations = 2
-episodes = 100
-horizon = 500
-
-[algorithm]
-name = "a-pois"
-delta = 0.99
-max_offline_iterations = 20
-
-[policy]
-plugin = "gaussian"
-component = "mlp-policy"
-hidden = [100, 50, 25]
-
-[step]
-plugin = "linesearch"
-component = "parabolic"
-
-[environment]
-plugin = "box2d"
-component = "cartpole"
-)";
-
-// One deep A-POIS iteration on the Box2D cart-pole, on 1 or 2 threads: sampling (N = 100,
-// H = 500) and the offline phase (20 iterations at most) timed apart.
+// One deep A-POIS iteration of apps/manifests/paper/cartpole-apois-deep.toml (Box2D
+// cart-pole, N = 100, H = 500), on 1 or 2 threads: sampling and the offline phase (20
+// iterations at most) timed apart.
 // full_length = 1: the pole may fall without ending the episode (limits at their largest
 // values), so every episode has H = 500 steps and the batch T = 50000 states, the size of
 // a batch once the policy balances.
 void BM_DeepAPoisIteration(benchmark::State& state) {
-  std::string manifest = deep_apois_manifest;
-  if (state.range(0) == 1) manifest += "x_limit = 100.0\nangle_limit = 3.14159\n";
-  const std::string horizon = "horizon = 500\n";
-  manifest.insert(manifest.find(horizon) + horizon.size(),
-                  "threads = " + std::to_string(state.range(1)) + "\n");
-  auto doc = pois::ManifestDocument::parse_string(manifest, "deep.toml", ".");
+  auto doc = pois::ManifestDocument::parse_file(POIS_DEEP_APOIS_MANIFEST);
+  doc.apply_override("run.threads=" + std::to_string(state.range(1)));
+  if (state.range(0) == 1) {
+    doc.apply_override("environment.x_limit=100.0");
+    doc.apply_override("environment.angle_limit=3.14159");
+  }
   std::unique_ptr<pois::Registry> registry;
   const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
