@@ -10,12 +10,18 @@ if(POIS_BUILD_BENCHMARKS)
 endif()
 
 if(POIS_BUILD_BENCHMARKS)
+  # main() of the benchmarks that load plugins: the build's plugins unless POIS_PLUGIN_PATH is set.
+  add_library(pois_plugin_benchmark_main OBJECT plugin_benchmark_main.cpp)
+  target_link_libraries(pois_plugin_benchmark_main PRIVATE benchmark::benchmark pois_warnings)
+  target_compile_definitions(pois_plugin_benchmark_main PRIVATE POIS_PLUGIN_BUILD_DIR="${POIS_PLUGIN_BUILD_DIR}")
+endif()
+
+if(POIS_BUILD_BENCHMARKS)
   # The framework's P-POIS through plugins against the hand-written one (docs/performance.md).
   add_executable(ppois_overhead_benchmark ppois_overhead_benchmark.cpp)
-  target_link_libraries(ppois_overhead_benchmark PRIVATE benchmark::benchmark pois_framework pois_warnings)
-  target_compile_definitions(ppois_overhead_benchmark PRIVATE
-    POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests"
-    POIS_PLUGIN_BUILD_DIR="${POIS_PLUGIN_BUILD_DIR}")
+  target_link_libraries(ppois_overhead_benchmark PRIVATE pois_plugin_benchmark_main benchmark::benchmark pois_framework
+    pois_warnings)
+  target_compile_definitions(ppois_overhead_benchmark PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
   add_dependencies(ppois_overhead_benchmark pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch)
 endif()
 
@@ -24,21 +30,22 @@ endif()
 if(POIS_BUILD_BENCHMARKS)
   find_package(box2d REQUIRED)
   add_executable(box2d_plugin_step_benchmark box2d_plugin_step_benchmark.cpp)
-  target_link_libraries(box2d_plugin_step_benchmark PRIVATE benchmark::benchmark pois_framework box2d::box2d pois_warnings)
-  target_compile_definitions(box2d_plugin_step_benchmark PRIVATE POIS_PLUGIN_BUILD_DIR="${POIS_PLUGIN_BUILD_DIR}")
+  target_link_libraries(box2d_plugin_step_benchmark PRIVATE pois_plugin_benchmark_main benchmark::benchmark
+    pois_framework box2d::box2d pois_warnings)
   add_dependencies(box2d_plugin_step_benchmark pois-plugin-box2d)
   add_executable(box2d_sampling_benchmark box2d_sampling_benchmark.cpp)
-  target_link_libraries(box2d_sampling_benchmark PRIVATE benchmark::benchmark pois_framework pois_warnings)
-  target_compile_definitions(box2d_sampling_benchmark PRIVATE POIS_PAPER_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests/paper"
-    POIS_PLUGIN_BUILD_DIR="${POIS_PLUGIN_BUILD_DIR}")
+  target_link_libraries(box2d_sampling_benchmark PRIVATE pois_plugin_benchmark_main benchmark::benchmark
+    pois_framework pois_warnings)
+  target_compile_definitions(box2d_sampling_benchmark PRIVATE
+    POIS_PAPER_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests/paper")
   add_dependencies(box2d_sampling_benchmark pois-plugin-box2d pois-plugin-gaussian pois-plugin-linesearch)
 endif()
 
 # Deep policies (docs/performance.md, "Deep policies").
 if(POIS_BUILD_BENCHMARKS)
   add_executable(deep_benchmark deep_benchmark.cpp)
-  target_link_libraries(deep_benchmark PRIVATE benchmark::benchmark pois_framework pois_gaussian_components
-    pois_warnings)
+  target_link_libraries(deep_benchmark PRIVATE pois_plugin_benchmark_main benchmark::benchmark pois_framework
+    pois_gaussian_components pois_warnings)
   add_dependencies(deep_benchmark pois-plugin-gaussian pois-plugin-box2d pois-plugin-linesearch)
   target_compile_definitions(deep_benchmark PRIVATE
     POIS_DEEP_APOIS_MANIFEST="${PROJECT_SOURCE_DIR}/apps/manifests/paper/cartpole-apois-deep.toml")

@@ -10,7 +10,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -181,13 +180,3 @@ void BM_CartPoleRawBox2dStep(benchmark::State& state) {
 BENCHMARK(BM_CartPoleRawBox2dStep);
 
 }  // namespace
-
-// Outside ctest nothing sets POIS_PLUGIN_PATH: point it at the build's plugins unless set.
-int main(int argc, char** argv) {
-  ::setenv("POIS_PLUGIN_PATH", POIS_PLUGIN_BUILD_DIR, 0);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -9,7 +9,6 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
-#include <cstdlib>
 #include <ctime>
 #include <memory>
 #include <string>
@@ -89,13 +88,3 @@ BENCHMARK(BM_PPoisCartPoleSampleInitial)->Arg(1)->Arg(2)->UseRealTime()->Unit(be
 BENCHMARK(BM_PPoisCartPoleSampleTrained)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-// Outside ctest nothing sets POIS_PLUGIN_PATH: point it at the build's plugins unless set.
-int main(int argc, char** argv) {
-  ::setenv("POIS_PLUGIN_PATH", POIS_PLUGIN_BUILD_DIR, 0);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

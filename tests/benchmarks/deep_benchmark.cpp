@@ -1,8 +1,7 @@
 // Deep policies: the batched network against plain Eigen matrix-matrix code of the same
 // layer sizes, and one deep A-POIS iteration (N = 100, H = 500) split into sampling and
-// the offline phase. Run from the build directory (plugins are found through
-// POIS_PLUGIN_PATH or the build's plugin directory):
-//   POIS_PLUGIN_PATH=build/lib/pois build/tests/benchmarks/deep_benchmark
+// the offline phase. Plugins come from POIS_PLUGIN_PATH, else the build's plugin directory:
+//   build/tests/benchmarks/deep_benchmark
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -203,5 +202,3 @@ BENCHMARK(BM_DeepAPoisIteration)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

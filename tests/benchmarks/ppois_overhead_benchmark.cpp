@@ -43,7 +43,6 @@ Measured handwritten(std::uint64_t seed, int iterations) {
 
 Measured framework(std::uint64_t seed, int iterations, int lanes) {
   auto doc = pois::ManifestDocument::parse_file(fs::path(POIS_MANIFEST_DIR) / "cartpole-classic-ppois.toml");
-  doc.apply_override("plugins.paths=[\"" POIS_PLUGIN_BUILD_DIR "\"]");
   doc.apply_override("run.threads=1");
   doc.apply_override("run.seed=" + std::to_string(seed));
   doc.apply_override("run.iterations=" + std::to_string(iterations));
@@ -104,5 +103,3 @@ BENCHMARK(BM_PpoisCartPoleOverhead)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();
