@@ -199,6 +199,30 @@ class GuardedOptimizer final : public Optimizer, public Origin {
   Optimizer& o_;
 };
 
+class GuardedValueFunction final : public ValueFunction, public Origin {
+ public:
+  GuardedValueFunction(std::shared_ptr<Component> inner, std::string origin)
+      : Origin{std::move(origin)}, keep_(std::move(inner)), v_(static_cast<ValueFunction&>(*keep_)) {}
+  void fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+           const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+           const Eigen::Ref<const Eigen::VectorXd>& targets, Rng& rng) override {
+    forward_call(origin, [&] { v_.fit(observations, time_steps, targets, rng); });
+  }
+  void predict(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+               const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+               Eigen::Ref<Eigen::VectorXd> values) override {
+    forward_call(origin, [&] { v_.predict(observations, time_steps, values); });
+  }
+  Eigen::VectorXd state() const override { return forward_call(origin, [&] { return v_.state(); }); }
+  void restore(const Eigen::Ref<const Eigen::VectorXd>& state) override {
+    forward_call(origin, [&] { v_.restore(state); });
+  }
+
+ private:
+  std::shared_ptr<Component> keep_;
+  ValueFunction& v_;
+};
+
 }  // namespace
 
 std::shared_ptr<Component> guard_component(Kind kind, std::shared_ptr<Component> inner, std::string origin) {
@@ -211,6 +235,8 @@ std::shared_ptr<Component> guard_component(Kind kind, std::shared_ptr<Component>
     case Kind::divergence: return std::make_shared<GuardedDivergence>(std::move(inner), std::move(origin));
     case Kind::step_rule: return std::make_shared<GuardedStepRule>(std::move(inner), std::move(origin));
     case Kind::optimizer: return std::make_shared<GuardedOptimizer>(std::move(inner), std::move(origin));
+    case Kind::value_function:
+      return std::make_shared<GuardedValueFunction>(std::move(inner), std::move(origin));
   }
   throw std::logic_error("unknown component kind");
 }

@@ -13,6 +13,7 @@
 #include "pois/environment.hpp"
 #include "pois/optimization.hpp"
 #include "pois/policy.hpp"
+#include "pois/value_function.hpp"
 
 namespace pois {
 

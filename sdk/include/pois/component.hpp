@@ -25,12 +25,13 @@ enum class Kind {
   divergence,              // exact divergence between two members of a family
   step_rule,               // one step along a search direction (line searches, fixed, Adam)
   optimizer,               // owns the whole offline phase (NLopt)
+  value_function,          // V(s, t) fitted to returns-to-go (baselines' critics)
 };
 
 inline constexpr Kind all_kinds[] = {Kind::environment, Kind::action_policy,
                                      Kind::controller,  Kind::parameter_distribution,
                                      Kind::divergence,  Kind::step_rule,
-                                     Kind::optimizer};
+                                     Kind::optimizer,   Kind::value_function};
 
 inline constexpr std::string_view kind_name(Kind k) {
   switch (k) {
@@ -41,6 +42,7 @@ inline constexpr std::string_view kind_name(Kind k) {
     case Kind::divergence: return "divergence";
     case Kind::step_rule: return "step-rule";
     case Kind::optimizer: return "optimizer";
+    case Kind::value_function: return "value-function";
   }
   return "?";
 }

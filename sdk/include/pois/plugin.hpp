@@ -28,6 +28,7 @@
 #include "pois/optimization.hpp"
 #include "pois/params.hpp"
 #include "pois/policy.hpp"
+#include "pois/value_function.hpp"
 #include "pois/version.hpp"
 
 namespace pois::plugin {
@@ -70,7 +71,8 @@ ParamSchema schema() {
 static_assert(static_cast<int>(Kind::environment) == 0 && static_cast<int>(Kind::action_policy) == 1 &&
                   static_cast<int>(Kind::controller) == 2 && static_cast<int>(Kind::parameter_distribution) == 3 &&
                   static_cast<int>(Kind::divergence) == 4 && static_cast<int>(Kind::step_rule) == 5 &&
-                  static_cast<int>(Kind::optimizer) == 6,
+                  static_cast<int>(Kind::optimizer) == 6 &&
+                  static_cast<int>(Kind::value_function) == 7,
               "registration macros encode these kind codes");
 
 template <Kind K, class T>
@@ -89,6 +91,8 @@ constexpr void check_kind() {
     static_assert(std::is_base_of_v<StepRule, T>, "must derive from pois::StepRule");
   else if constexpr (K == Kind::optimizer)
     static_assert(std::is_base_of_v<Optimizer, T>, "must derive from pois::Optimizer");
+  else if constexpr (K == Kind::value_function)
+    static_assert(std::is_base_of_v<ValueFunction, T>, "must derive from pois::ValueFunction");
 }
 
 }  // namespace pois::plugin
@@ -115,3 +119,4 @@ constexpr void check_kind() {
 #define POIS_DIVERGENCE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(4, IDENT, TYPE, SUMMARY)
 #define POIS_STEP_RULE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(5, IDENT, TYPE, SUMMARY)
 #define POIS_OPTIMIZER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(6, IDENT, TYPE, SUMMARY)
+#define POIS_VALUE_FUNCTION(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(7, IDENT, TYPE, SUMMARY)

@@ -12,4 +12,5 @@
 #include "pois/policy.hpp"
 #include "pois/rng.hpp"
 #include "pois/space.hpp"
+#include "pois/value_function.hpp"
 #include "pois/version.hpp"
