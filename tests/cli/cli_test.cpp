@@ -200,6 +200,8 @@ TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {
   EXPECT_EQ(plain.code, 0) << plain.err;
   EXPECT_NE(plain.out.find("walk"), std::string::npos) << plain.out;
   EXPECT_NE(plain.out.find("linear-controller"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("mean-value               value-function"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("linear-feature           value-function"), std::string::npos) << plain.out;
 
   auto verbose = run({"plugins", "--verbose", "--path", plugin_dir});
   // The foreign and other-ABI test libraries are reported, and make the exit code 2.
@@ -208,6 +210,8 @@ TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {
   EXPECT_NE(verbose.err.find("not a pois plugin"), std::string::npos) << verbose.err;
   EXPECT_NE(verbose.out.find("start"), std::string::npos) << verbose.out;
   EXPECT_NE(verbose.out.find("in [-5, 5]"), std::string::npos) << verbose.out;
+  EXPECT_NE(verbose.out.find("mean-value  [value-function]"), std::string::npos) << verbose.out;
+  EXPECT_NE(verbose.out.find("reg_coeff"), std::string::npos) << verbose.out;
   EXPECT_NE(verbose.out.find("p-pois"), std::string::npos) << verbose.out;
   EXPECT_NE(verbose.out.find("max_offline_iterations"), std::string::npos) << verbose.out;
 

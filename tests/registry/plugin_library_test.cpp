@@ -43,6 +43,8 @@ TEST(PluginLibrary, LoadsAGoodPluginAndReadsItsComponents) {
   EXPECT_EQ(lib->find("walk")->kind, Kind::environment);
   ASSERT_NE(lib->find("gain-controller"), nullptr);
   EXPECT_EQ(lib->find("gain-controller")->kind, Kind::controller);
+  ASSERT_NE(lib->find("mean-value"), nullptr);
+  EXPECT_EQ(lib->find("mean-value")->kind, Kind::value_function);
   const ParamSpec* start = lib->find("walk")->schema.find("start");
   ASSERT_NE(start, nullptr);
   EXPECT_EQ(start->type, ParamType::real);
@@ -58,7 +60,8 @@ TEST(PluginLibrary, ListsComponentsWithoutLoading) {
   for (auto& [kind, name] : listed) names.push_back(std::string(kind_name(kind)) + ":" + name);
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"controller:gain-controller", "controller:refusing-controller",
-                                              "environment:throwing-task", "environment:walk"}));
+                                             "environment:throwing-task", "environment:walk",
+                                             "value-function:mean-value"}));
 }
 
 TEST(PluginLibrary, MissingFileIsAClearError) {
@@ -76,6 +79,14 @@ TEST(PluginLibrary, AbiMismatchNamesTheDifferingFields) {
   auto msg = error_of([] { PluginLibrary::load(dir / "pois-otherabi.so"); });
   EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
   EXPECT_NE(msg.find("sdk: plugin 999, host " POIS_STRINGIFY(POIS_SDK_ABI)), std::string::npos) << msg;
+}
+
+TEST(PluginLibrary, APluginOfThePreviousSdkIsRefused) {
+  auto msg = error_of([] { PluginLibrary::load(dir / "pois-previousabi.so"); });
+  EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
+  const std::string only_sdk =
+      "(sdk: plugin " + std::to_string(POIS_SDK_ABI - 1) + ", host " + std::to_string(POIS_SDK_ABI) + ")";
+  EXPECT_NE(msg.find(only_sdk), std::string::npos) << msg;
 }
 
 TEST(PluginLibrary, FactoryExceptionBecomesAComponentError) {
@@ -106,6 +117,30 @@ TEST(PluginLibrary, MethodExceptionBecomesAComponentError) {
   } catch (const ComponentError& e) {
     EXPECT_EQ(e.origin(), "testkit/throwing-task");
     EXPECT_NE(std::string(e.what()).find("boom in step"), std::string::npos);
+  }
+}
+
+TEST(PluginLibrary, AValueFunctionWorksThroughItsGuard) {
+  auto lib = PluginLibrary::load(testkit);
+  const ComponentInfo& info = *lib->find("mean-value");
+  Params p = Params::defaults(info.schema);
+  p.set("offset", 0.5);
+  auto v = std::static_pointer_cast<ValueFunction>(
+      guard_component(info.kind, lib->create(info, p, {}), "testkit/mean-value"));
+  Eigen::MatrixXd obs = Eigen::MatrixXd::Zero(1, 3);
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(3), y(3), values(3);
+  y << 1, 2, 6;
+  Rng rng(1);
+  v->fit(obs, t, y, rng);
+  v->predict(obs, t, values);
+  EXPECT_EQ(values, Eigen::VectorXd::Constant(3, 3.5));
+  EXPECT_EQ(v->state(), Eigen::VectorXd::Constant(1, 3.0));
+  try {
+    v->fit(Eigen::MatrixXd(1, 0), Eigen::VectorXd(), Eigen::VectorXd(), rng);
+    FAIL() << "expected an exception";
+  } catch (const ComponentError& e) {
+    EXPECT_EQ(e.origin(), "testkit/mean-value");
+    EXPECT_NE(std::string(e.what()).find("nothing to fit"), std::string::npos);
   }
 }
 

@@ -85,10 +85,35 @@ class GainController final : public pois::Controller {
 
 int live_count() { return live_gains; }
 
+// V(s, t) = the mean target of the last fit (0 before), so the loader tests can use a
+// value function; throws from fit() on an empty batch.
+class MeanValue final : public pois::ValueFunction {
+ public:
+  static pois::ParamSchema schema() {
+    return pois::ParamSchema().real("offset", 0.0, "added to every prediction");
+  }
+  MeanValue(const pois::Params& p, const pois::Context&) : offset_(p.real("offset")) {}
+  void fit(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+           const Eigen::Ref<const Eigen::VectorXd>& targets, pois::Rng&) override {
+    if (targets.size() == 0) throw std::invalid_argument("mean-value: nothing to fit");
+    mean_ = targets.mean();
+  }
+  void predict(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+               Eigen::Ref<Eigen::VectorXd> values) override {
+    values.setConstant(mean_ + offset_);
+  }
+  Eigen::VectorXd state() const override { return Eigen::VectorXd::Constant(1, mean_); }
+  void restore(const Eigen::Ref<const Eigen::VectorXd>& state) override { mean_ = state(0); }
+
+ private:
+  double offset_, mean_ = 0.0;
+};
+
 }  // namespace
 
 POIS_ENVIRONMENT(walk, Walk, "1-D walk: x' = x + 0.1 a, reward -x^2")
 POIS_ENVIRONMENT(throwing_task, ThrowingTask, "throws from step()")
 POIS_CONTROLLER(refusing_controller, RefusingController, "throws from its factory")
 POIS_CONTROLLER(gain_controller, GainController, "a = gain * theta * s, counts instances")
+POIS_VALUE_FUNCTION(mean_value, MeanValue, "V = mean target of the last fit")
 BOOST_DLL_ALIAS(live_count, testkit_live_count)

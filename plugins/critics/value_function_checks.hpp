@@ -1,0 +1,21 @@
+// Argument checks shared by the critics: a wrong shape or a non-finite input is a clear
+// std::invalid_argument naming the component, never a silent read out of bounds.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace pois::critics_plugin {
+
+void check_fit_inputs(const std::string& who, Eigen::Index obs_dim,
+                      const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                      const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+                      const Eigen::Ref<const Eigen::VectorXd>& targets);
+void check_predict_inputs(const std::string& who, Eigen::Index obs_dim,
+                          const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                          const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+                          const Eigen::Ref<const Eigen::VectorXd>& values);
+void check_state_size(const std::string& who, const Eigen::Ref<const Eigen::VectorXd>& state,
+                      Eigen::Index expected);
+
+}  // namespace pois::critics_plugin

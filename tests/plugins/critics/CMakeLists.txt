@@ -1,0 +1,3 @@
+pois_add_test(NAME critics_linear_feature_test SOURCES linear_feature_test.cpp LINK pois_critics_components)
+pois_add_test(NAME critics_plugin_library_test SOURCES plugin_library_test.cpp LINK pois::sdk)
+add_dependencies(critics_plugin_library_test pois-plugin-critics)
