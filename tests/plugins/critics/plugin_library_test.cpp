@@ -25,7 +25,7 @@ TEST(CriticsPluginLibrary, ExportsAndCreatesEveryValueFunction) {
             pois::abi_tag());
   pois::Context ctx;
   ctx.observation_space = pois::Box::unbounded(3);
-  for (const char* ident : {"linear_feature"}) {
+  for (const char* ident : {"linear_feature", "mlp"}) {
     const auto* r = lib.get_alias<pois::plugin::RecordFunction>(
         pois::plugin::alias_name(pois::Kind::value_function, ident))();
     ASSERT_NE(r, nullptr) << ident;
