@@ -11,6 +11,10 @@ cmake --install "$build" --prefix "$prefix" >"$work/install.log"
 test -x "$prefix/bin/pois"
 test -f "$prefix/lib/cmake/pois/poisConfig.cmake" || test -n "$(find "$prefix" -name poisConfig.cmake)"
 test -f "$prefix/include/pois/pois.hpp"
+test -f "$prefix/include/pois/value_function.hpp"
+for plugin in analytic box2d critics gaussian linesearch nlopt; do
+  test -f "$prefix/lib/pois/pois-$plugin.so" || { echo "FAIL: plugin $plugin not installed" >&2; exit 1; }
+done
 
 echo "== the installed app links neither Box2D nor NLopt"
 if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt'; then
@@ -26,6 +30,7 @@ test -f "$prefix/lib/pois/pois-point-mass.so"
 
 echo "== list and run it with the installed pois"
 "$prefix/bin/pois" plugins | tee "$work/plugins.txt" | grep -q "point-mass"
+grep -Eq "linear-feature +value-function" "$work/plugins.txt"
 "$prefix/bin/pois" validate "$example/point-mass-ppois.toml"
 "$prefix/bin/pois" run "$example/point-mass-ppois.toml" --out "$work/run" --quiet
 rows=$(($(wc -l <"$work/run/progress.csv") - 1))
