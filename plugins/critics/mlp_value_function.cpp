@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "value_function_checks.hpp"
 
@@ -64,11 +65,8 @@ MlpValueFunction::MlpValueFunction(const Params& params, const Context& context)
   gradient_.setZero(p);
   input_moments_ = RunningMoments(obs_dim_, prior_count);
   target_moments_ = RunningMoments(1, prior_count);
-  const auto batch = static_cast<Eigen::Index>(minibatch_);
-  batch_inputs_.resize(input_dim_, batch);
-  batch_z_.resize(batch);
   chunk_inputs_.resize(input_dim_, predict_chunk);
-  outputs_.resize(1, std::max(predict_chunk, batch));
+  outputs_.resize(1, predict_chunk);
 }
 
 void MlpValueFunction::initialize(Rng& rng) {
@@ -125,6 +123,11 @@ double MlpValueFunction::loss(const Eigen::Ref<const Eigen::VectorXd>& weights,
                               const Eigen::Ref<const Eigen::VectorXd>& z,
                               Eigen::Ref<Eigen::VectorXd> gradient) {
   const Eigen::Index n = inputs.cols();
+  const auto p = static_cast<Eigen::Index>(net_.parameter_count());
+  if (weights.size() != p || gradient.size() != p || inputs.rows() != input_dim_ || z.size() != n || n == 0)
+    throw std::invalid_argument("mlp: loss() expects " + std::to_string(p) +
+                                " weights and gradient entries and " + std::to_string(input_dim_) +
+                                " x n inputs with n > 0 targets");
   if (outputs_.cols() < n) outputs_.resize(1, n);
   auto out = outputs_.leftCols(n);
   net_.forward(weights.data(), inputs, out);
@@ -167,8 +170,12 @@ void MlpValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations
   const double mean = normalize_targets_ ? target_moments_.mean()(0) : 0.0, std = target_std();
   z_.head(t) = (targets.array() - mean) / std;
 
-  const Eigen::Index size = std::min<Eigen::Index>(minibatch_, t),
-                     batches = std::max<Eigen::Index>(1, t / size);
+  // floor(T / minibatch) full minibatches, or one of all T samples when T < minibatch.
+  const Eigen::Index size = std::min<Eigen::Index>(minibatch_, t), batches = t / size;
+  if (batch_inputs_.cols() < size) {
+    batch_inputs_.resize(input_dim_, size);
+    batch_z_.resize(size);
+  }
   order_.resize(static_cast<std::size_t>(t));
   for (std::int64_t epoch = 0; epoch < epochs_; ++epoch) {
     std::iota(order_.begin(), order_.end(), Eigen::Index{0});

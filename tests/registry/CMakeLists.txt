@@ -1,6 +1,14 @@
 pois_add_plugin(NAME testkit SOURCES testkit/testkit.cpp NO_INSTALL)
 set_target_properties(pois-plugin-testkit PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
 
+# A plugin of the previous SDK ABI (every other tag field the host's), which the host
+# must refuse; built with the testkit, on which every loader test depends.
+add_library(pois-test-previous-abi MODULE testkit/previous_abi.cpp)
+target_link_libraries(pois-test-previous-abi PRIVATE pois::sdk)
+set_target_properties(pois-test-previous-abi PROPERTIES PREFIX "" OUTPUT_NAME "pois-previousabi"
+  LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
+add_dependencies(pois-plugin-testkit pois-test-previous-abi)
+
 add_library(pois-test-foreign MODULE testkit/foreign.cpp)
 target_link_libraries(pois-test-foreign PRIVATE Boost::headers)
 set_target_properties(pois-test-foreign PROPERTIES PREFIX "" OUTPUT_NAME "pois-foreign"
@@ -11,11 +19,7 @@ target_link_libraries(pois-test-other-abi PRIVATE pois::sdk)
 set_target_properties(pois-test-other-abi PROPERTIES PREFIX "" OUTPUT_NAME "pois-otherabi"
   LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
 
-add_library(pois-test-previous-abi MODULE testkit/previous_abi.cpp)
-target_link_libraries(pois-test-previous-abi PRIVATE pois::sdk)
-set_target_properties(pois-test-previous-abi PROPERTIES PREFIX "" OUTPUT_NAME "pois-previousabi"
-  LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
 
 pois_add_test(NAME registry_tests SOURCES plugin_library_test.cpp LINK pois_framework)
 target_compile_definitions(registry_tests PRIVATE POIS_TEST_PLUGIN_DIR="${POIS_TEST_PLUGIN_DIR}")
-add_dependencies(registry_tests pois-plugin-testkit pois-test-foreign pois-test-other-abi pois-test-previous-abi)
+add_dependencies(registry_tests pois-plugin-testkit pois-test-foreign pois-test-other-abi)

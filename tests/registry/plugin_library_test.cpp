@@ -75,18 +75,18 @@ TEST(PluginLibrary, LibraryWithoutTagIsRefusedBeforeLoading) {
   EXPECT_FALSE(is_loaded(dir / "pois-foreign.so"));
 }
 
-TEST(PluginLibrary, AbiMismatchNamesTheDifferingFields) {
-  auto msg = error_of([] { PluginLibrary::load(dir / "pois-otherabi.so"); });
-  EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("sdk: plugin 999, host " POIS_STRINGIFY(POIS_SDK_ABI)), std::string::npos) << msg;
-}
-
 TEST(PluginLibrary, APluginOfThePreviousSdkIsRefused) {
   auto msg = error_of([] { PluginLibrary::load(dir / "pois-previousabi.so"); });
   EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
   const std::string only_sdk =
       "(sdk: plugin " + std::to_string(POIS_SDK_ABI - 1) + ", host " + std::to_string(POIS_SDK_ABI) + ")";
   EXPECT_NE(msg.find(only_sdk), std::string::npos) << msg;
+}
+
+TEST(PluginLibrary, AbiMismatchNamesTheDifferingFields) {
+  auto msg = error_of([] { PluginLibrary::load(dir / "pois-otherabi.so"); });
+  EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sdk: plugin 999, host " POIS_STRINGIFY(POIS_SDK_ABI)), std::string::npos) << msg;
 }
 
 TEST(PluginLibrary, FactoryExceptionBecomesAComponentError) {

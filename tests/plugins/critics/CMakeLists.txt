@@ -1,5 +1,5 @@
 pois_add_test(NAME critics_linear_feature_test SOURCES linear_feature_test.cpp LINK pois_critics_components)
-pois_add_test(NAME critics_plugin_library_test SOURCES plugin_library_test.cpp LINK pois::sdk)
+pois_add_test(NAME critics_plugin_library_test SOURCES plugin_library_test.cpp LINK pois_framework)
 add_dependencies(critics_plugin_library_test pois-plugin-critics)
 pois_add_test(NAME critics_mlp_test SOURCES mlp_test.cpp LINK pois_critics_components)
 pois_add_test(NAME critics_allocation_test SOURCES allocation_test.cpp

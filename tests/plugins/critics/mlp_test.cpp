@@ -210,3 +210,15 @@ TEST(MlpCritic, RefusesBadShapesAndHiddenSizes) {
                std::invalid_argument);
   EXPECT_THROW(make(2, params({{"hidden", std::vector<double>{2.5}}})), std::invalid_argument);
 }
+
+TEST(MlpCritic, EachEpochTakesFloorOfTOverMinibatchStepsAndAtLeastOne) {
+  // state(1) counts Adam steps: 10 epochs of floor(130 / 64) = 2 steps, then of 1 step
+  // for a batch smaller than a minibatch.
+  auto v = make(1);
+  pois::Rng rng(18);
+  const Smooth a = smooth(130, 19), b = smooth(10, 20);
+  v.fit(a.x, a.t, a.y, rng);
+  EXPECT_EQ(v.state()(1), 20.0);
+  v.fit(b.x, b.t, b.y, rng);
+  EXPECT_EQ(v.state()(1), 30.0);
+}
