@@ -50,3 +50,10 @@ if(POIS_BUILD_BENCHMARKS)
   target_compile_definitions(deep_benchmark PRIVATE
     POIS_DEEP_APOIS_MANIFEST="${PROJECT_SOURCE_DIR}/apps/manifests/paper/cartpole-apois-deep.toml")
 endif()
+
+# The critics' fit and predict cost on one N = 100, H = 500 batch (no baseline to compare:
+# it measures what a baseline algorithm pays per iteration for its value function).
+if(POIS_BUILD_BENCHMARKS)
+  add_executable(critics_benchmark critics_benchmark.cpp)
+  target_link_libraries(critics_benchmark PRIVATE benchmark::benchmark pois_critics_components pois_warnings)
+endif()
