@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# usage: sdk_example_test.sh BUILD_DIR EXAMPLE_DIR WORK_DIR
+# usage: sdk_example_test.sh BUILD_DIR EXAMPLE_DIR WORK_DIR TESTKIT_SOURCE
 set -euo pipefail
-build=$1 example=$2 work=$3
+build=$1 example=$2 work=$3 testkit=$4
 rm -rf "$work"
 mkdir -p "$work"
 prefix=$work/prefix
@@ -38,4 +38,15 @@ test "$rows" -eq 15 || { echo "FAIL: expected 15 progress rows, got $rows" >&2; 
 grep -q '"status": "complete"' "$work/run/summary.json"
 # The controller learns: the last batch does better than the first.
 awk -F, 'NR==2{first=$4} END{last=$4; if (!(last > first)) {print "FAIL: no improvement " first " -> " last; exit 1}; print "mean return " first " -> " last}' "$work/run/progress.csv"
+echo "== an out-of-tree plugin registers a value function"
+mkdir -p "$work/testkit"
+printf '%s\n' 'cmake_minimum_required(VERSION 3.25)' 'project(out_of_tree_testkit LANGUAGES CXX)' \
+  'find_package(pois 0.1 REQUIRED)' "pois_add_plugin(NAME oot-testkit SOURCES $testkit NO_INSTALL)" \
+  >"$work/testkit/CMakeLists.txt"
+cmake -S "$work/testkit" -B "$work/testkit-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_LIBRARY_OUTPUT_DIRECTORY="$work/testkit-lib" >"$work/testkit-configure.log"
+cmake --build "$work/testkit-build" >"$work/testkit-build.log"
+"$prefix/bin/pois" plugins --verbose --path "$work/testkit-lib" >"$work/testkit-plugins.txt" 2>&1 || true
+grep -q "mean-value  \[value-function\]" "$work/testkit-plugins.txt" ||
+  { echo "FAIL: the out-of-tree value function is not listed" >&2; cat "$work/testkit-plugins.txt" >&2; exit 1; }
 echo "install.sdk_example: ok"
