@@ -1,7 +1,7 @@
 // Value functions (critics): V(s, t) fitted to a batch of (state, time step, return-to-go),
 // then evaluated. Baselines (REINFORCE with baseline = "value", TRPO, PPO) use them for
 // advantages. Like policies, an instance may keep scratch buffers: the host never calls
-// one instance from two threads at once.
+// one instance from two threads at once. Its factory's Context has the observation space.
 #pragma once
 
 #include <Eigen/Core>
