@@ -122,6 +122,10 @@ int plugins_command(bool verbose, const std::vector<std::string>& paths) {
         std::printf("  %s  [%s]  %s\n", c.name.c_str(), std::string(kind_name(c.kind)).c_str(), c.summary.c_str());
         print_schema(c.schema, "      ");
       }
+    } catch (const PluginLoadError& e) {  // this file only: the others are still listed
+      std::fflush(stdout);
+      std::cerr << "  " << e.problem() << "\n";
+      status = exit_bad_input;
     } catch (const std::exception& e) {
       std::fflush(stdout);
       std::cerr << "  error: " << e.what() << "\n";

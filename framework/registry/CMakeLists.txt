@@ -1,1 +1,1 @@
-target_sources(pois_framework PRIVATE plugin_library.cpp registry.cpp guarded.cpp)
+target_sources(pois_framework PRIVATE plugin_library.cpp registry.cpp guarded.cpp elf_file.cpp)

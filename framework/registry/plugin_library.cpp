@@ -2,7 +2,7 @@
 
 #include <vector>  // before boost/dll under BOOST_DLL_USE_STD_FS
 
-#include <boost/dll/library_info.hpp>
+#include <algorithm>
 #include <boost/dll/shared_library.hpp>
 #include <iterator>
 #include <map>
@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "pois/plugin.hpp"
 #include "pois/version.hpp"
+#include "registry/elf_file.hpp"
 
 namespace pois {
 
@@ -20,8 +21,14 @@ namespace {
 constexpr std::string_view file_prefix = "pois-";
 constexpr std::string_view file_suffix = ".so";
 
-std::map<std::string, std::string> split_tag(std::string_view tag) {
+// An ABI tag's key=value fields; a field without '=' is kept apart as malformed.
+struct TagFields {
   std::map<std::string, std::string> fields;
+  std::vector<std::string> malformed;
+};
+
+TagFields split_tag(std::string_view tag) {
+  TagFields out;
   std::size_t start = 0;
   while (start <= tag.size()) {
     std::size_t end = tag.find(';', start);
@@ -29,40 +36,54 @@ std::map<std::string, std::string> split_tag(std::string_view tag) {
     std::string_view field = tag.substr(start, end - start);
     std::size_t eq = field.find('=');
     if (eq != std::string_view::npos)
-      fields[std::string(field.substr(0, eq))] = std::string(field.substr(eq + 1));
+      out.fields[std::string(field.substr(0, eq))] = std::string(field.substr(eq + 1));
     else if (!field.empty())
-      fields[std::string(field)] = "";
+      out.malformed.emplace_back(field);
     start = end + 1;
   }
-  return fields;
+  return out;
 }
 
-// "sdk: plugin 2, host 1; eigen-align: plugin 32/32, host 16/16"
+std::string shown(std::string_view text) {
+  constexpr std::size_t most = 80;
+  std::string out = "\"" + std::string(text.substr(0, most)) + (text.size() > most ? "...\"" : "\"");
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  return out;
+}
+
+// "sdk: plugin 2, host 3; eigen-align: plugin 32/32, host 16/16"
 std::string describe_mismatch(std::string_view plugin, std::string_view host) {
-  auto p = split_tag(plugin), h = split_tag(host);
-  std::ostringstream os;
-  bool first = true;
-  auto add = [&](const std::string& key, const std::string& pv, const std::string& hv) {
-    os << (first ? "" : "; ") << key << ": plugin " << (pv.empty() ? "(none)" : pv) << ", host "
-       << (hv.empty() ? "(none)" : hv);
-    first = false;
-  };
-  for (const auto& [k, v] : h) {
-    auto it = p.find(k);
-    std::string pv = it == p.end() ? "" : it->second;
-    if (pv != v) add(k, pv, v);
+  if (plugin.empty()) return "the plugin has no ABI tag";
+  const TagFields p = split_tag(plugin), h = split_tag(host);
+  if (p.fields.empty()) return "the plugin's ABI tag " + shown(plugin) + " has no key=value fields";
+  std::vector<std::string> parts;
+  for (const auto& [k, v] : h.fields) {
+    auto it = p.fields.find(k);
+    if (it == p.fields.end())
+      parts.push_back(k + ": the plugin has none, host " + v);
+    else if (it->second != v)
+      parts.push_back(k + ": plugin " + (it->second.empty() ? "\"\"" : it->second) + ", host " + v);
   }
-  for (const auto& [k, v] : p)
-    if (!h.count(k)) add(k, v, "");
-  return os.str();
+  for (const auto& [k, v] : p.fields)
+    if (!h.fields.count(k))
+      parts.push_back(k + ": plugin " + (v.empty() ? "\"\"" : v) + ", the host has none");
+  for (const auto& m : p.malformed) parts.push_back("the plugin's field " + shown(m) + " is not key=value");
+  if (parts.empty()) return "the tags differ in form: plugin " + shown(plugin) + ", host " + shown(host);
+  std::string out;
+  for (const auto& part : parts) out += (out.empty() ? "" : "; ") + part;
+  return out;
 }
 
-std::vector<std::string> section_symbols(const std::filesystem::path& path, const char* section) {
+// The file checked as ELF; a damaged one is refused with the reason, before anything else
+// (Boost.DLL or the dynamic loader) reads it.
+ElfFile read_elf(const std::filesystem::path& path) {
+  if (const std::string problem = not_a_regular_file(path); !problem.empty())
+    throw PluginLoadError(path, problem);
   try {
-    boost::dll::library_info info(path, false);
-    return info.symbols(section);
-  } catch (const std::exception& e) {
-    throw PluginLoadError(path.string() + ": not a loadable shared library (" + e.what() + ")");
+    return ElfFile::read(path);
+  } catch (const ElfFileError& e) {
+    throw PluginLoadError(path, std::string("unreadable: ") + e.what());
   }
 }
 
@@ -99,6 +120,7 @@ static std::optional<std::pair<Kind, std::string>> parse_component_alias(std::st
   symbol.remove_prefix(std::string_view(plugin::alias_prefix).size());
   std::size_t sep = symbol.find('_');
   if (sep == 0 || sep == std::string_view::npos || sep + 1 >= symbol.size()) return std::nullopt;
+  if (sep > 3) return std::nullopt;  // a kind code has few digits
   int code = 0;
   for (char c : symbol.substr(0, sep)) {
     if (c < '0' || c > '9') return std::nullopt;
@@ -111,55 +133,51 @@ static std::optional<std::pair<Kind, std::string>> parse_component_alias(std::st
 std::vector<std::pair<Kind, std::string>> PluginLibrary::list_without_loading(
     const std::filesystem::path& path) {
   std::vector<std::pair<Kind, std::string>> out;
-  for (const auto& symbol : section_symbols(path, plugin::section))
+  for (const auto& symbol : read_elf(path).exported_symbols(plugin::section))
     if (auto c = parse_component_alias(symbol)) out.push_back(std::move(*c));
   return out;
 }
 
 std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw PluginLoadError(path.string() + ": no such plugin library");
   // The tag is looked for before the library is loaded: a foreign library runs no code
   // of ours and gets a clear message.
-  const auto aliases = section_symbols(path, "boostdll");
-  bool has_tag = false;
-  for (const auto& a : aliases) has_tag = has_tag || a == plugin::abi_alias;
-  if (!has_tag)
-    throw PluginLoadError(path.string() +
-                          ": not a pois plugin (it exports no ABI tag; build plugins with pois_add_plugin())");
+  const ElfFile elf = read_elf(path);
+  const auto aliases = elf.exported_symbols("boostdll");
+  if (std::find(aliases.begin(), aliases.end(), plugin::abi_alias) == aliases.end())
+    throw PluginLoadError(path,
+                          "not a pois plugin (it exports no ABI tag; build plugins with pois_add_plugin())");
 
   auto impl = std::make_unique<Impl>();
   try {
     impl->library.load(path, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
-    throw PluginLoadError(path.string() + ": cannot be loaded: " + e.what());
+    throw PluginLoadError(path, std::string("cannot be loaded: ") + e.what());
   }
   const std::string host_tag = abi_tag();
-  std::string plugin_tag;
+  const char* plugin_tag = nullptr;
   try {
     plugin_tag = impl->library.get_alias<plugin::AbiTagFunction>(plugin::abi_alias)();
   } catch (const std::exception& e) {
-    throw PluginLoadError(path.string() + ": cannot read the ABI tag: " + e.what());
+    throw PluginLoadError(path, std::string("cannot read the ABI tag: ") + e.what());
   }
-  if (plugin_tag != host_tag)
-    throw PluginLoadError(path.string() + ": ABI mismatch, rebuild the plugin against this pois (" +
-                          describe_mismatch(plugin_tag, host_tag) + ")");
+  if (!plugin_tag || plugin_tag != host_tag)
+    throw PluginLoadError(path, "ABI mismatch, rebuild the plugin against this pois (" +
+                                    describe_mismatch(plugin_tag ? plugin_tag : "", host_tag) + ")");
 
   std::string name = plugin_name_from_path(path);
   if (name.empty()) name = path.stem().string();
   std::shared_ptr<PluginLibrary> lib(new PluginLibrary(std::move(impl), path, name));
-  for (const auto& symbol : section_symbols(path, plugin::section)) {
+  for (const auto& symbol : elf.exported_symbols(plugin::section)) {
     const auto listed = parse_component_alias(symbol);
     if (!listed) continue;
     const plugin::ComponentRecord* record = nullptr;
     try {
       record = lib->impl_->library.get_alias<plugin::RecordFunction>(symbol)();
     } catch (const std::exception& e) {
-      throw PluginLoadError(path.string() + ": cannot read component record " + symbol + ": " + e.what());
+      throw PluginLoadError(path, "cannot read component record " + symbol + ": " + e.what());
     }
     if (!record || !record->identifier || !record->schema || !record->create || record->kind != listed->first)
-      throw PluginLoadError(path.string() + ": malformed component record " + symbol);
+      throw PluginLoadError(path, "malformed component record " + symbol);
     ComponentInfo info;
     info.kind = record->kind;
     info.name = component_name_from_identifier(record->identifier);

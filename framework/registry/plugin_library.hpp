@@ -15,10 +15,17 @@
 
 namespace pois {
 
-// A library that cannot be used: missing, not a pois plugin, ABI mismatch, bad records.
+// A library that cannot be used: missing, unreadable, not a pois plugin, ABI mismatch, bad
+// records. problem() is the message without the file ("unreadable: ...").
 class PluginLoadError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  PluginLoadError(const std::filesystem::path& file, const std::string& problem)
+      : std::runtime_error(file.string() + ": " + problem), problem_(problem) {}
+  std::string problem() const { return problem_.empty() ? what() : problem_; }
+
+ private:
+  std::string problem_;
 };
 
 struct ComponentInfo {
@@ -33,10 +40,12 @@ std::string component_name_from_identifier(std::string_view identifier);
 
 class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
  public:
-  // Loads `path` (RTLD_NOW | RTLD_LOCAL), checks the ABI tag before calling anything else
-  // of the library, and reads its component records.
+  // Checks the file's ELF headers, finds the ABI-tag alias without loading, then loads
+  // `path` (RTLD_NOW | RTLD_LOCAL), checks the ABI tag before calling anything else of the
+  // library, and reads its component records.
   static std::shared_ptr<PluginLibrary> load(const std::filesystem::path& path);
-  // The components a library registers, read from its symbol table without loading it.
+  // The components a library registers, read from its checked symbol table without
+  // loading it.
   static std::vector<std::pair<Kind, std::string>> list_without_loading(const std::filesystem::path& path);
 
   ~PluginLibrary();

@@ -4,6 +4,8 @@
 #include <set>
 #include <sstream>
 
+#include "registry/elf_file.hpp"
+
 #ifndef POIS_BUILD_PLUGIN_DIR
 #define POIS_BUILD_PLUGIN_DIR ""
 #endif
@@ -75,8 +77,8 @@ fs::path Registry::locate(const std::string& plugin, const fs::path& base) const
   if (is_path_like(plugin)) {
     fs::path p(plugin);
     if (p.is_relative() && !base.empty()) p = base / p;
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) throw PluginLoadError("plugin library " + p.string() + " does not exist");
+    if (const std::string problem = not_a_regular_file(p); !problem.empty())
+      throw PluginLoadError("plugin library " + p.string() + " " + problem);
     return p;
   }
   const std::string file = "pois-" + plugin + ".so";

@@ -63,7 +63,7 @@ TEST(PluginLibrary, ListsComponentsWithoutLoading) {
 
 TEST(PluginLibrary, MissingFileIsAClearError) {
   auto msg = error_of([] { PluginLibrary::load(dir / "pois-nothing.so"); });
-  EXPECT_NE(msg.find("no such plugin library"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("pois-nothing.so: does not exist"), std::string::npos) << msg;
 }
 
 TEST(PluginLibrary, LibraryWithoutTagIsRefusedBeforeLoading) {
