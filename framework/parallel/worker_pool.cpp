@@ -2,23 +2,48 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
+#include <system_error>
 
 namespace pois {
 
-WorkerPool::WorkerPool(std::size_t workers) {
+WorkerPool::WorkerPool(std::size_t workers)
+    : WorkerPool(workers, [](std::function<void()> body) { return std::thread(std::move(body)); }) {}
+
+WorkerPool::WorkerPool(std::size_t workers, const ThreadStarter& start_thread) {
   if (workers == 0) throw std::invalid_argument("worker pool: at least one worker is needed");
   errors_.resize(workers);
   threads_.reserve(workers - 1);
-  for (std::size_t i = 1; i < workers; ++i) threads_.emplace_back([this, i] { thread_loop(i); });
+  for (std::size_t i = 1; i < workers; ++i) {
+    try {
+      threads_.push_back(start_thread([this, i] { thread_loop(i); }));
+    } catch (const std::system_error& e) {
+      // The destructor will not run: stop the started threads here, before the members
+      // they wait on are destroyed.
+      stop_and_join();
+      throw std::system_error(e.code(), "worker pool of " + std::to_string(workers) +
+                                            " workers: cannot start thread " + std::to_string(i) + " (the " +
+                                            std::to_string(i - 1) +
+                                            " started were stopped again); use fewer threads");
+    } catch (...) {
+      stop_and_join();
+      throw;
+    }
+  }
 }
 
 WorkerPool::~WorkerPool() {
+  stop_and_join();
+}
+
+void WorkerPool::stop_and_join() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
   }
   start_cv_.notify_all();
   for (auto& t : threads_) t.join();
+  threads_.clear();
 }
 
 void WorkerPool::thread_loop(std::size_t worker) {

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -39,7 +40,13 @@ class FunctionRef<R(Args...)> {
 
 class WorkerPool {
  public:
-  explicit WorkerPool(std::size_t workers);  // at least one
+  // Starts a thread running `body`; tests substitute one that fails.
+  using ThreadStarter = std::function<std::thread(std::function<void()> body)>;
+
+  // At least one worker. If a thread cannot be started, the threads already running are
+  // stopped and joined, and std::system_error says how many of how many had started.
+  explicit WorkerPool(std::size_t workers);
+  WorkerPool(std::size_t workers, const ThreadStarter& start_thread);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
@@ -56,6 +63,7 @@ class WorkerPool {
 
  private:
   void thread_loop(std::size_t worker);
+  void stop_and_join();
 
   std::vector<std::thread> threads_;
   std::mutex mutex_;

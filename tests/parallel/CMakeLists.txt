@@ -3,3 +3,4 @@ pois_add_test(NAME parallel_test
   SOURCES worker_pool_test.cpp parallel_policy_test.cpp
   LINK pois_framework pois_gaussian_components pois_linesearch_components)
 target_include_directories(parallel_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/algorithms)
+target_include_directories(parallel_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

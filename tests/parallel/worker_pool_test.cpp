@@ -1,12 +1,18 @@
 #include "parallel/worker_pool.hpp"
 
+#include "child_process.hpp"
+
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -74,6 +80,55 @@ TEST(WorkerPool, AnExceptionReachesTheCallerAndThePoolStaysUsable) {
     sum += static_cast<int>(item);
   });
   EXPECT_EQ(sum, 45);
+}
+
+// Issue 16, item 4: a thread that cannot be started used to leave the started ones waiting
+// on a condition variable being destroyed (a deadlock). Now they are joined and the error says so.
+TEST(WorkerPool, AFailedThreadStartJoinsTheStartedThreadsAndSaysSo) {
+  std::atomic<int> finished{0};
+  int started = 0;
+  const pois::WorkerPool::ThreadStarter fail_at_fifth = [&](std::function<void()> body) {
+    if (++started == 5)
+      throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again));
+    return std::thread([body = std::move(body), &finished] {
+      body();
+      finished.fetch_add(1);
+    });
+  };
+  try {
+    pois::WorkerPool pool(8, fail_at_fifth);
+    FAIL() << "expected the pool to fail";
+  } catch (const std::system_error& e) {
+    EXPECT_EQ(e.code(), std::errc::resource_unavailable_try_again);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cannot start thread 5"), std::string::npos) << what;
+    EXPECT_NE(what.find("the 4 started were stopped"), std::string::npos) << what;
+  }
+  EXPECT_EQ(finished.load(), 4) << "every started thread returns before the error reaches the caller";
+}
+
+// The same with the operating system refusing: the address space is capped so that thread
+// stacks run out. Run in a child: a deadlock ends it by SIGALRM, and fails the test.
+TEST(WorkerPool, RunningOutOfThreadsIsAClearErrorNotADeadlock) {
+  const auto outcome = pois::testing::run_in_child(
+      [] {
+        std::size_t pages = 0;
+        std::ifstream("/proc/self/statm") >> pages;
+        const rlim_t cap =
+            static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (64u << 20);
+        const rlimit limit{cap, cap};
+        if (::setrlimit(RLIMIT_AS, &limit) != 0) return std::string("setrlimit failed");
+        try {
+          pois::WorkerPool pool(1000);
+        } catch (const std::system_error& e) {
+          return std::string("system_error: ") + e.what();
+        }
+        return std::string("started 1000 threads");
+      },
+      30);
+  EXPECT_EQ(outcome.signal, 0) << "the pool deadlocked or crashed";
+  EXPECT_EQ(outcome.output.rfind("system_error: worker pool of 1000 workers: cannot start thread", 0), 0u)
+      << outcome.output;
 }
 
 }  // namespace
