@@ -336,16 +336,12 @@ NloptOptimizer::NloptOptimizer(const Params& params, const Context& /*context*/)
       initial_step_(params.real("initial_step")),
       max_time_(params.real("max_time")),
       warm_start_(params.boolean("warm_start")) {
-  if (params.string("mode") != "bound" && params.string("mode") != "trust-region")
-    throw std::invalid_argument("parameter 'mode': must be \"bound\" or \"trust-region\", got \"" +
-                                params.string("mode") + "\"");
+  // Ranges and choices are the schema's; only what spans parameters is checked here.
   if (mode_ == Mode::trust_region && !takes_constraints(method_))
     throw std::invalid_argument(
         "parameter 'algorithm': \"" + params.string("algorithm") +
         "\" takes no nonlinear constraints; with mode = \"trust-region\" use one of " +
         quoted_constrained_names());
-  if (!(d_max_ > 1.0)) throw std::invalid_argument("parameter 'd_max': must be > 1 (d2 >= 1 always)");
-  if (max_evaluations_ < 1) throw std::invalid_argument("parameter 'max_evaluations': must be >= 1");
   if (!(xtol_rel_ > 0.0) && !(ftol_rel_ > 0.0) && !(ftol_abs_ > 0.0))
     throw std::invalid_argument(
         "parameters 'xtol_rel', 'ftol_rel', 'ftol_abs': at least one tolerance must be positive "
