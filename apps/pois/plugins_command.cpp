@@ -83,6 +83,9 @@ int reference_command(const std::vector<std::string>& paths) {
                     c.summary.c_str());
         markdown_schema(c.schema);
       }
+    } catch (const PluginLoadError& e) {
+      std::cerr << path.string() << ": " << e.problem() << "\n";
+      status = exit_bad_input;
     } catch (const std::exception& e) {
       std::cerr << path.string() << ": " << e.what() << "\n";
       status = exit_bad_input;
