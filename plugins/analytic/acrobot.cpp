@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 namespace {
 double wrap_angle(double x) {
@@ -121,4 +121,4 @@ void Acrobot::write_observation(double* o) const {
   o[5] = state_[3];
 }
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

@@ -18,7 +18,7 @@
 
 #include <pois/environment.hpp>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 class Acrobot {
  public:
@@ -51,4 +51,4 @@ class Acrobot {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

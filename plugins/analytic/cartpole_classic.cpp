@@ -2,7 +2,7 @@
 
 #include <numbers>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 ParamSchema CartPoleClassic::schema() {
   return ParamSchema()
@@ -55,4 +55,4 @@ void CartPoleClassic::set_state(const State& s, double* observation) {
   if (observation) std::copy(s.begin(), s.end(), observation);
 }
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

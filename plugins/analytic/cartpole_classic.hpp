@@ -15,7 +15,7 @@
 
 #include <pois/environment.hpp>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 class CartPoleClassic {
  public:
@@ -66,4 +66,4 @@ class CartPoleClassic {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 namespace {
 std::vector<double> per_dimension(const Params& p, const char* name, std::size_t n) {
@@ -98,4 +98,4 @@ void Lqg::set_state(const std::vector<double>& s, double* observation) {
   if (observation) std::copy(s.begin(), s.end(), observation);
 }
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

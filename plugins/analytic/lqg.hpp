@@ -18,7 +18,7 @@
 
 #include "lqg_closed_form.hpp"
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 class Lqg {
  public:
@@ -45,4 +45,4 @@ class Lqg {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

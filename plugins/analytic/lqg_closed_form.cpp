@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 namespace {
 void check_model(const LqgModel& m) {
@@ -68,4 +68,4 @@ double lqg_expected_return(const LqgModel& m, const Eigen::MatrixXd& K, const Ei
   return total;
 }
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

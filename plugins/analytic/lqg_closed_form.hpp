@@ -23,7 +23,7 @@
 
 #include <Eigen/Core>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 struct LqgModel {
   Eigen::MatrixXd A, B;  // n x n, n x m
@@ -47,4 +47,4 @@ Eigen::MatrixXd lqg_optimal_gain(const LqgModel& model, double gamma);
 double lqg_expected_return(const LqgModel& model, const Eigen::MatrixXd& K, const Eigen::MatrixXd& Sigma,
                            int horizon, double gamma);
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 ParamSchema MountainCarContinuous::schema() {
   return ParamSchema()
@@ -64,4 +64,4 @@ void MountainCarContinuous::set_state(const State& s, double* observation) {
   }
 }
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

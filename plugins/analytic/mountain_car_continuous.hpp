@@ -14,7 +14,7 @@
 
 #include <pois/environment.hpp>
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 
 class MountainCarContinuous {
  public:
@@ -40,4 +40,4 @@ class MountainCarContinuous {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

@@ -5,7 +5,7 @@
 
 #include "angles.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 ParamSchema Acrobot::schema() {
   ParamSchema s;
@@ -102,4 +102,4 @@ void Acrobot::observe(double* o) const {
   o[5] = link2_->GetAngularVelocity();
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -9,7 +9,7 @@
 #include "pois/environment.hpp"
 #include "world_building.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 struct AcrobotState {
   double theta1 = 0.0, theta2 = 0.0;  // absolute link angles, 0 hanging, counter-clockwise
@@ -48,4 +48,4 @@ class Acrobot {
   Box observation_space_ = Box::unbounded(6), action_space_ = Box::symmetric(1, 1.0);
 };
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 // Wraps an angle to (-pi, pi]; Box2D's body and joint angles accumulate turns.
 inline double wrap_angle(double a) {
@@ -20,4 +20,4 @@ inline double scaled_action(double a, double limit) {
   return std::clamp(limit * a, -limit, limit);
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -2,7 +2,7 @@
 
 #include "angles.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 void CartPoleWorld::declare(ParamSchema& schema) {
   schema.real("cart_mass", 1.0, "cart mass (kg); the cart's size is fixed, its density follows")
@@ -68,4 +68,4 @@ CartPoleState CartPoleWorld::state() const {
           pole_->GetAngularVelocity()};
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -10,7 +10,7 @@
 #include "pois/params.hpp"
 #include "world_building.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 struct CartPoleState {
   double x = 0.0;          // cart centre, m
@@ -59,4 +59,4 @@ class CartPoleWorld {
   b2Body* pole_ = nullptr;
 };
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

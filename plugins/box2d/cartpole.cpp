@@ -5,7 +5,7 @@
 
 #include "angles.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 ParamSchema CartPole::schema() {
   ParamSchema s;
@@ -49,4 +49,4 @@ Transition CartPole::step(const double* action, Rng&, double* observation) {
   return {10.0 - (1.0 - std::cos(s.theta)) - 1e-5 * force * force, false};
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -7,7 +7,7 @@
 
 #include "angles.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 namespace {
 constexpr double pi = std::numbers::pi;
@@ -180,4 +180,4 @@ void DoubleInvertedPendulum::observe(double* o) const {
   o[10] = clip10(-static_cast<double>(hinge2_->GetReactionTorque(inv_dt)));
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -11,7 +11,7 @@
 #include "pois/environment.hpp"
 #include "world_building.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 struct DoublePendulumState {
   double x = 0.0;             // cart, m
@@ -58,4 +58,4 @@ class DoubleInvertedPendulum {
   Box observation_space_ = Box::unbounded(11), action_space_ = Box::symmetric(1, 1.0);
 };
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -6,7 +6,7 @@
 
 #include "angles.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 ParamSchema InvertedPendulum::schema() {
   ParamSchema s;
@@ -48,4 +48,4 @@ Transition InvertedPendulum::step(const double* action, Rng&, double* observatio
   return {std::cos(s.theta), false};
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -5,7 +5,7 @@
 #include "cart_pole_world.hpp"
 #include "pois/environment.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 class InvertedPendulum {
  public:
@@ -28,4 +28,4 @@ class InvertedPendulum {
   Box observation_space_ = Box::unbounded(4), action_space_ = Box::symmetric(1, 1.0);
 };
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -7,7 +7,7 @@
 
 #include "angles.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 ParamSchema MountainCar::schema() {
   ParamSchema s;
@@ -111,4 +111,4 @@ void MountainCar::observe(double* o) const {
   o[1] = car_->GetLinearVelocity().x;
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -10,7 +10,7 @@
 #include "pois/environment.hpp"
 #include "world_building.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 // The car body's full planar state (its centre).
 struct MountainCarState {
@@ -49,4 +49,4 @@ class MountainCar {
   Box observation_space_ = Box::unbounded(2), action_space_ = Box::symmetric(1, 1.0);
 };
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -15,7 +15,7 @@
 #include "mountain_car.hpp"
 #include "svg_render.hpp"
 
-using namespace pois::box2d;
+using namespace pois::box2d_plugin;
 
 namespace {
 

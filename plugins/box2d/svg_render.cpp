@@ -4,7 +4,7 @@
 #include <sstream>
 #include <vector>
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 namespace {
 
@@ -157,4 +157,4 @@ std::string render_svg(const b2World& world, const SvgView& v) {
   return os.str();
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 // A task feature that is not a body: a limit or goal line (x = value or y = value) or a
 // target point.
@@ -28,4 +28,4 @@ struct SvgView {
 // a 1 m grid with the world axes.
 std::string render_svg(const b2World& world, const SvgView& view);
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

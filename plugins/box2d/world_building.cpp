@@ -1,6 +1,6 @@
 #include "world_building.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 void declare_solver_params(ParamSchema& schema, double dt, int velocity_iterations, int position_iterations,
                            int steps_per_env_step, double gravity) {
@@ -68,4 +68,4 @@ void set_velocity_about(b2Body* body, b2Vec2 p, b2Vec2 v_p, float w) {
   body->SetAngularVelocity(w);
 }
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -8,7 +8,7 @@
 
 #include "pois/params.hpp"
 
-namespace pois::box2d {
+namespace pois::box2d_plugin {
 
 struct SolverSettings {
   float dt = 0.05f;             // one world step, seconds
@@ -60,4 +60,4 @@ b2Body* add_body(b2World& world, b2BodyType type, b2Vec2 position, float angle);
 // and the angular velocity: v_centre = v_p + w x (centre - p).
 void set_velocity_about(b2Body* body, b2Vec2 p, b2Vec2 v_p, float w);
 
-}  // namespace pois::box2d
+}  // namespace pois::box2d_plugin

@@ -12,7 +12,7 @@
 
 namespace {
 
-using pois::analytic::lqg_expected_return;
+using pois::analytic_plugin::lqg_expected_return;
 
 struct GapClosed {
   double initial = 0, learned = 0, optimal = 0;
@@ -30,8 +30,8 @@ GapClosed learn(const std::string& manifest) {
   const pois::testing::ManifestRun run =
       pois::testing::run_manifest(pois::testing::manifest_path(manifest), {"run.threads=2"});
   EXPECT_EQ(run.outcome.status, "complete") << run.outcome.error;
-  const pois::analytic::Lqg task(run.manifest.find("environment")->params);
-  const pois::analytic::LqgModel model = task.model();
+  const pois::analytic_plugin::Lqg task(run.manifest.find("environment")->params);
+  const pois::analytic_plugin::LqgModel model = task.model();
   const Eigen::Index n = model.A.rows(), m = model.B.cols();
   const int horizon = static_cast<int>(run.manifest.run.horizon);
   const double gamma = run.manifest.run.gamma;
@@ -41,7 +41,7 @@ GapClosed learn(const std::string& manifest) {
   g.initial = lqg_expected_return(model, gain(run.initial_parameters, m, n), no_noise, horizon, gamma);
   g.learned = lqg_expected_return(model, gain(run.final_parameters, m, n), no_noise, horizon, gamma);
   g.optimal =
-      lqg_expected_return(model, pois::analytic::lqg_optimal_gain(model, gamma), no_noise, horizon, gamma);
+      lqg_expected_return(model, pois::analytic_plugin::lqg_optimal_gain(model, gamma), no_noise, horizon, gamma);
   std::printf("%s: J(initial) %.4f  J(learned) %.4f  J(K*) %.4f  gap closed %.4f\n", manifest.c_str(),
               g.initial, g.learned, g.optimal, g.share());
   std::printf("  learned gain %s\n",

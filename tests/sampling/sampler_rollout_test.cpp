@@ -34,7 +34,7 @@ struct Episode {
 };
 
 pois::Params lqg_params() {
-  pois::Params p = pois::Params::defaults(pois::analytic::Lqg::schema());
+  pois::Params p = pois::Params::defaults(pois::analytic_plugin::Lqg::schema());
   p.set("dimension", std::int64_t{2});
   p.set("noise_std", 0.3);  // the environment stream matters in steps too
   return p;
@@ -90,7 +90,7 @@ Episode controller_rollout(const pois::Params& task_params,
                            const pois::gaussian_plugin::DiagonalGaussian& hyperpolicy,
                            const Eigen::VectorXd& rho, std::uint64_t seed, std::uint64_t iteration,
                            std::uint64_t episode, std::size_t horizon) {
-  pois::analytic::CartPoleClassic task(task_params);
+  pois::analytic_plugin::CartPoleClassic task(task_params);
   Rng env = Rng::derive(seed, iteration, episode, Rng::environment);
   Rng par = Rng::derive(seed, iteration, episode, Rng::parameters);
   Episode e;
@@ -133,7 +133,7 @@ void expect_episode(const pois::Batch& b, std::size_t i, const Episode& e, bool 
 
 TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
   const pois::Params task_params = lqg_params();
-  const pois::analytic::Lqg probe(task_params);
+  const pois::analytic_plugin::Lqg probe(task_params);
   const pois::Context ctx = spaces(probe.observation_space(), probe.action_space());
   pois::Params policy_params = pois::Params::defaults(pois::gaussian_plugin::LinearPolicy::schema());
   policy_params.set("bias", true);
@@ -153,7 +153,7 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
       [&](std::size_t lanes) {
         pois::Context c;
         c.lanes = lanes;
-        return std::make_shared<pois::TaskEnvironment<pois::analytic::Lqg>>(task_params, c);
+        return std::make_shared<pois::TaskEnvironment<pois::analytic_plugin::Lqg>>(task_params, c);
       },
       [&](std::size_t lanes) {
         return std::make_unique<pois::ActionPolicyActor>(
@@ -167,7 +167,7 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
   ASSERT_EQ(batch.episodes(), s.episodes);
   for (std::size_t i = 0; i < s.episodes; ++i)
     expect_episode(batch, i,
-                   act_rollout<pois::analytic::Lqg>(task_params, policy, theta, s.seed, iteration, i,
+                   act_rollout<pois::analytic_plugin::Lqg>(task_params, policy, theta, s.seed, iteration, i,
                                                     s.horizon, s.gamma),
                    true);
   // A different iteration draws different episodes.
@@ -177,8 +177,8 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
 }
 
 TEST(SamplerRollout, ControllerEpisodesMatchDirectRollouts) {
-  const pois::Params task_params = pois::Params::defaults(pois::analytic::CartPoleClassic::schema());
-  const pois::analytic::CartPoleClassic probe(task_params);
+  const pois::Params task_params = pois::Params::defaults(pois::analytic_plugin::CartPoleClassic::schema());
+  const pois::analytic_plugin::CartPoleClassic probe(task_params);
   const pois::Context ctx = spaces(probe.observation_space(), probe.action_space());
   const pois::Params controller_params =
       pois::Params::defaults(pois::gaussian_plugin::LinearController::schema());
@@ -203,7 +203,7 @@ TEST(SamplerRollout, ControllerEpisodesMatchDirectRollouts) {
       [&](std::size_t lanes) {
         pois::Context c;
         c.lanes = lanes;
-        return std::make_shared<pois::TaskEnvironment<pois::analytic::CartPoleClassic>>(task_params, c);
+        return std::make_shared<pois::TaskEnvironment<pois::analytic_plugin::CartPoleClassic>>(task_params, c);
       },
       [&](std::size_t lanes) {
         return std::make_unique<pois::ControllerActor>(

@@ -5,7 +5,7 @@
 
 #include "acrobot.hpp"
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 namespace {
 
 Acrobot make() {
@@ -96,4 +96,4 @@ TEST(Acrobot, VelocitiesAreClippedAndAnglesWrapped) {
 }
 
 }  // namespace
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

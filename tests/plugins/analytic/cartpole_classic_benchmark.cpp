@@ -7,7 +7,7 @@
 
 namespace {
 
-using pois::analytic::CartPoleClassic;
+using pois::analytic_plugin::CartPoleClassic;
 
 // Weights that balance the pole (episodes run to the horizon, then restart).
 constexpr double weights[4] = {0.1, 0.3, 3.0, 0.5};

@@ -5,7 +5,7 @@
 
 #include "cartpole_classic.hpp"
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 namespace {
 
 CartPoleClassic make() {
@@ -122,4 +122,4 @@ TEST(CartPoleClassic, InitialStateIsWithinInitRange) {
 }
 
 }  // namespace
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

@@ -7,7 +7,7 @@
 #include "lqg.hpp"
 #include "lqg_closed_form.hpp"
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 namespace {
 
 Params lqg_params(std::int64_t n, std::vector<double> a, std::vector<double> b, std::vector<double> q,
@@ -183,4 +183,4 @@ TEST(Lqg, OptimalGainBeatsPerturbedGainsOverALongHorizon) {
 }
 
 }  // namespace
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

@@ -5,7 +5,7 @@
 
 #include "mountain_car_continuous.hpp"
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 namespace {
 
 MountainCarContinuous make() {
@@ -99,4 +99,4 @@ TEST(MountainCarContinuous, StartsInTheValleyAtRest) {
 }
 
 }  // namespace
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

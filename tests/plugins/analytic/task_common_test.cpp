@@ -10,7 +10,7 @@
 #include "lqg.hpp"
 #include "mountain_car_continuous.hpp"
 
-namespace pois::analytic {
+namespace pois::analytic_plugin {
 namespace {
 
 // Defaults, except a noisy two-dimensional LQG so its steps draw from the Rng too.
@@ -195,4 +195,4 @@ TEST(TaskEnvironmentAdapter, ReportsTerminalsPerLane) {
 }
 
 }  // namespace
-}  // namespace pois::analytic
+}  // namespace pois::analytic_plugin

@@ -15,7 +15,7 @@
 #include "pois/environment.hpp"
 #include "task_helpers.hpp"
 
-using namespace pois::box2d;
+using namespace pois::box2d_plugin;
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include "inverted_pendulum.hpp"
 #include "mountain_car.hpp"
 
-using namespace pois::box2d;
+using namespace pois::box2d_plugin;
 
 namespace {
 

@@ -51,7 +51,7 @@ TEST(Box2dPlugin, CreatedCartPoleMatchesTheTask) {
   EXPECT_EQ(env->action_space().low[0], -1.0);
   EXPECT_EQ(env->action_space().high[0], 1.0);
 
-  pois::box2d::CartPole direct(params);
+  pois::box2d_plugin::CartPole direct(params);
   pois::Rng rngs[2] = {pois::Rng(11), pois::Rng(12)};
   pois::Rng direct_rng(12);
   double obs[8], direct_obs[4], rewards[2];

@@ -13,7 +13,7 @@
 #include "mountain_car.hpp"
 #include "task_helpers.hpp"
 
-using namespace pois::box2d;
+using namespace pois::box2d_plugin;
 using box2d_test::make;
 
 namespace {
