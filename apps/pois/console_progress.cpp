@@ -67,9 +67,10 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
   } else {
     std::fprintf(
         out_,
-        "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10.4g  ess %6.1f  %s  %7.2f s  eta %s\n",
+        "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10s  ess %6s  %s  %7.2f s  eta %s\n",
         width, r.iteration, r.iterations, r.return_mean, r.return_std, r.return_min, r.return_max,
-        r.report.bound, r.report.ess, rate_text(rate).c_str(), r.wall_s, clock_text(eta).c_str());
+        value_text(r.report.bound, "%.4g").c_str(), value_text(r.report.ess, "%.1f").c_str(),
+        rate_text(rate).c_str(), r.wall_s, clock_text(eta).c_str());
   }
   std::fflush(out_);
 }

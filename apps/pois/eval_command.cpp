@@ -4,16 +4,19 @@
 // (or sampled actions). Episode e draws from Rng::derive(seed, evaluation_iteration, e,
 // stream), an iteration index no training batch uses.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include "checkpoint/checkpoint.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
 #include "loading.hpp"
+#include "run/run_lock.hpp"
 #include "run/run_loop.hpp"
 #include "statistics.hpp"
 
@@ -45,8 +48,20 @@ Source locate(const std::string& source) {
   s.checkpoint = source;
   fs::path dir = fs::absolute(source).parent_path();
   if (dir.filename() == "checkpoints") dir = dir.parent_path();
-  s.run_directory = require_run_directory(dir.string());
+  if (!fs::exists(dir / "manifest.toml", ec) || !fs::exists(dir / "progress.csv", ec))
+    throw InputError({source, 0, 0}, "not a checkpoint in a run directory (" + dir.string() +
+                                         " has no manifest.toml and progress.csv)");
+  s.run_directory = dir;
   return s;
+}
+
+// Whether `file` would be written inside `directory`.
+bool inside(const fs::path& file, const fs::path& directory) {
+  std::error_code ec;
+  const fs::path f = fs::weakly_canonical(fs::absolute(file), ec);
+  const fs::path d = fs::weakly_canonical(fs::absolute(directory), ec);
+  auto [d_end, f_at] = std::mismatch(d.begin(), d.end(), f.begin(), f.end());
+  return d_end == d.end();
 }
 
 }  // namespace
@@ -55,9 +70,16 @@ int eval_command(const EvalOptions& options) {
   std::unique_ptr<Loaded> loaded;
   Checkpoint checkpoint;
   std::ofstream trace;
+  std::optional<RunLock> lock;
   try {
     if (options.episodes < 1) throw InputError({"--episodes", 0, 0}, "must be at least 1");
+    std::error_code ec;
+    if (fs::is_regular_file(options.source, ec))
+      read_checkpoint(options.source);  // names the file it refuses
     const Source source = locate(options.source);
+    // A trace written into the run directory makes eval one of its writers.
+    if (!options.trace.empty() && inside(options.trace, source.run_directory))
+      lock.emplace(RunLock::acquire(source.run_directory, "eval --trace"));
     checkpoint = read_checkpoint(source.checkpoint);
     loaded =
         load_experiment((source.run_directory / "manifest.toml").string(), {"run.threads=1", "run.lanes=1"});
@@ -145,9 +167,17 @@ int eval_command(const EvalOptions& options) {
                 checkpoint.measured_iterations, options.source.c_str(),
                 options.stochastic ? "stochastic" : "deterministic", static_cast<unsigned long long>(seed));
     std::printf("episodes %zu, steps %zu, ended by the task %zu\n", m.n, steps, terminated);
-    std::printf("mean return %.6g, 95%% CI [%.6g, %.6g] (Student t, %zu episodes)\n", m.mean,
-                m.mean - m.half_width, m.mean + m.half_width, m.n);
-    if (run.gamma != 1.0) std::printf("mean discounted return %.6g +- %.6g\n", d.mean, d.half_width);
+    if (m.n >= 2)
+      std::printf("mean return %.6g, 95%% CI [%.6g, %.6g] (Student t, %zu episodes)\n", m.mean,
+                  m.mean - m.half_width, m.mean + m.half_width, m.n);
+    else
+      std::printf("mean return %.6g, 95%% CI - (an interval needs at least 2 episodes)\n", m.mean);
+    if (run.gamma != 1.0) {
+      if (d.n >= 2)
+        std::printf("mean discounted return %.6g +- %.6g\n", d.mean, d.half_width);
+      else
+        std::printf("mean discounted return %.6g\n", d.mean);
+    }
     if (!options.trace.empty()) std::printf("trace: %s\n", options.trace.c_str());
     return exit_success;
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -62,15 +63,18 @@ fs::path default_directory(const std::string& name) {
 }
 
 // Runs (or resumes) with signals wired to the stop flag; prints the outcome.
-int execute(Loaded& loaded, const fs::path& directory, bool quiet, const Checkpoint* resume) {
+int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Checkpoint* resume,
+            const fs::path& resume_path) {
+  const fs::path& directory = run_directory.path();
   // The copy in the run directory names the directory it was written to.
   loaded.experiment->set_output_directory(directory.string());
   ConsoleProgress progress(stdout, ::isatty(::fileno(stdout)) != 0);
   RunControl control;
   control.stop = &install_stop_signals();
   control.resume = resume;
+  control.resume_path = resume_path;
   try {
-    RunOutcome o = run_experiment(*loaded.experiment, directory, quiet ? nullptr : &progress, control);
+    RunOutcome o = run_experiment(*loaded.experiment, run_directory, quiet ? nullptr : &progress, control);
     progress.finish();
     if (o.status == "interrupted") {
       std::printf("interrupted by signal %d after iteration %zu of %lld; checkpoint %s\n"
@@ -79,6 +83,12 @@ int execute(Loaded& loaded, const fs::path& directory, bool quiet, const Checkpo
                   o.checkpoint.string().c_str(), directory.string().c_str());
       std::fflush(stdout);
       return 128 + stop_signal();
+    }
+    if (o.status == "failed") {
+      std::fflush(stdout);
+      std::cerr << "pois: run failed: " << o.error << "\n"
+                << "run directory (see summary.json and events.jsonl): " << directory.string() << "\n";
+      return exit_failure;
     }
     std::printf("%s: %zu iterations, %zu episodes, %zu steps in %.2f s; last mean return %.2f\nrun directory: %s\n",
                 o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, o.last_return_mean,
@@ -102,8 +112,9 @@ int execute(Loaded& loaded, const fs::path& directory, bool quiet, const Checkpo
 
 int run_command(const RunOptions& options) {
   std::unique_ptr<Loaded> loaded;
-  fs::path directory;
+  std::optional<RunDirectory> run_directory;
   try {
+    fs::path directory;
     loaded = load_experiment(options.manifest, options.overrides);
     if (!options.out.empty())
       directory = options.out;
@@ -112,25 +123,27 @@ int run_command(const RunOptions& options) {
     else
       directory = default_directory(loaded->name);
     std::error_code ec;
-    if (fs::exists(directory / "progress.csv", ec) && !options.force)
-      throw InputError({options.out.empty() ? "run.output" : "--out", 0, 0},
-                       directory.string() + " already holds a run; choose another directory or pass --force");
+    const std::string flag = options.out.empty() ? "run.output" : "--out";
     if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
-      throw InputError({options.out.empty() ? "run.output" : "--out", 0, 0},
-                       directory.string() + " exists and is not a directory");
-    // A forced rerun must not leave the old run's checkpoints to be resumed.
-    fs::remove_all(directory / "checkpoints", ec);
+      throw InputError({flag, 0, 0}, directory.string() + " exists and is not a directory");
+    // Locked before anything is looked at or changed: --force never mixes two runs.
+    RunLock lock = RunLock::acquire(directory, "run");
+    if (fs::exists(directory / "progress.csv", ec) && !options.force)
+      throw InputError({flag, 0, 0},
+                       directory.string() + " already holds a run; choose another directory or pass --force");
+    run_directory.emplace(std::move(lock));
   } catch (...) {
     return report_error(std::current_exception());
   }
-  return execute(*loaded, directory, options.quiet, nullptr);
+  return execute(*loaded, *run_directory, options.quiet, nullptr, {});
 }
 
 int resume_command(const ResumeOptions& options) {
   static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every"};
   std::unique_ptr<Loaded> loaded;
   Checkpoint checkpoint;
-  fs::path directory;
+  fs::path directory, latest;
+  std::optional<RunDirectory> run_directory;
   try {
     for (const auto& o : options.overrides) {
       const std::string key = o.substr(0, o.find('='));
@@ -142,7 +155,9 @@ int resume_command(const ResumeOptions& options) {
                          "start a new run to change anything else");
     }
     directory = require_run_directory(options.directory);
-    const fs::path latest = latest_checkpoint(directory);
+    // Locked before the checkpoint is read: a writer still at work is refused at once.
+    run_directory.emplace(RunLock::acquire(directory, "resume"));
+    latest = latest_checkpoint(directory);
     if (latest.empty())
       throw InputError({options.directory, 0, 0}, "the run has no checkpoint (checkpoints/iteration-*.ckpt)");
     checkpoint = read_checkpoint(latest);
@@ -152,7 +167,7 @@ int resume_command(const ResumeOptions& options) {
   }
   if (!options.quiet)
     std::printf("resuming %s after iteration %zu\n", directory.string().c_str(), checkpoint.iteration);
-  return execute(*loaded, directory, options.quiet, &checkpoint);
+  return execute(*loaded, *run_directory, options.quiet, &checkpoint, latest);
 }
 
 int validate_command(const std::string& manifest, const std::vector<std::string>& overrides) {

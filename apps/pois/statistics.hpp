@@ -18,5 +18,8 @@ struct MeanInterval {
 
 // The mean of `x` with its 95% Student-t confidence interval.
 MeanInterval mean_interval(const std::vector<double>& x);
+// The same from n values' mean and sum of squared deviations from it (a pass over data
+// that is not kept in memory).
+MeanInterval mean_interval(std::size_t n, double mean, double squared_deviations);
 
 }  // namespace pois::app

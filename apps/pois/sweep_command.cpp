@@ -14,11 +14,11 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -27,6 +27,7 @@
 #include "core/errors.hpp"
 #include "csv_table.hpp"
 #include "loading.hpp"
+#include "run/run_lock.hpp"
 #include "statistics.hpp"
 #include "stop_signals.hpp"
 
@@ -37,6 +38,9 @@ namespace pois::app {
 namespace fs = std::filesystem;
 
 namespace {
+
+// run.seed is a TOML integer: at most 2^63 - 1.
+constexpr std::uint64_t largest_seed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
 
 std::string csv_number(double v) {
   if (std::isnan(v)) return "";
@@ -74,32 +78,44 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool appe
   return pid;
 }
 
-}  // namespace
+fs::path seed_directory(const fs::path& out, std::uint64_t seed) {
+  return out / ("seed-" + std::to_string(seed));
+}
 
 // Per iteration: the mean over seeds of the seeds' mean returns and its 95% Student-t
-// interval (K - 1 degrees of freedom).
-void write_aggregate(const fs::path& out, const std::vector<fs::path>& runs) {
-  std::vector<CsvTable> tables;
+// interval (K - 1 degrees of freedom). Two passes over the seeds' progress.csv files keep
+// one table in memory, whatever the number of seeds.
+void write_aggregate(const fs::path& out, std::uint64_t first_seed, std::uint64_t seeds) {
   std::size_t rows = std::numeric_limits<std::size_t>::max();
-  for (const auto& r : runs) {
-    tables.push_back(CsvTable::read(r / "progress.csv"));
-    rows = std::min(rows, tables.back().rows.size());
-  }
+  std::vector<double> sum, episodes, timesteps, squares;
+  auto each_seed = [&](const auto& visit) {
+    for (std::uint64_t k = 0; k < seeds; ++k) {
+      const fs::path path = seed_directory(out, first_seed + k) / "progress.csv";
+      const CsvTable t = CsvTable::read(path);
+      rows = std::min(rows, t.rows.size());
+      const std::size_t r = t.column("return_mean", path.string());
+      const std::size_t e = t.column("episodes", path.string());
+      const std::size_t s = t.column("timesteps", path.string());
+      for (std::size_t i = 0; i < rows; ++i) visit(i, t.rows[i][r], t.rows[i][e], t.rows[i][s]);
+    }
+  };
+  sum.resize(CsvTable::read(seed_directory(out, first_seed) / "progress.csv").rows.size());
+  episodes = timesteps = squares = sum;
+  each_seed([&](std::size_t i, double ret, double eps, double steps) {
+    sum[i] += ret;
+    episodes[i] += eps;
+    timesteps[i] += steps;
+  });
+  const double k = static_cast<double>(seeds);
+  each_seed([&](std::size_t i, double ret, double, double) {
+    const double d = ret - sum[i] / k;
+    squares[i] += d * d;
+  });
   std::ostringstream os;
   os << "iteration,seeds,episodes,timesteps,return_mean,return_sd,return_ci_low,return_ci_high\n";
   for (std::size_t i = 0; i < rows; ++i) {
-    std::vector<double> returns;
-    double episodes = 0, timesteps = 0;
-    for (std::size_t k = 0; k < tables.size(); ++k) {
-      const std::string origin = (runs[k] / "progress.csv").string();
-      const auto& row = tables[k].rows[i];
-      returns.push_back(row[tables[k].column("return_mean", origin)]);
-      episodes += row[tables[k].column("episodes", origin)];
-      timesteps += row[tables[k].column("timesteps", origin)];
-    }
-    const MeanInterval m = mean_interval(returns);
-    const double k = static_cast<double>(tables.size());
-    os << i + 1 << "," << tables.size() << "," << csv_number(episodes / k) << "," << csv_number(timesteps / k)
+    const MeanInterval m = mean_interval(static_cast<std::size_t>(seeds), sum[i] / k, squares[i]);
+    os << i + 1 << "," << seeds << "," << csv_number(episodes[i] / k) << "," << csv_number(timesteps[i] / k)
        << "," << csv_number(m.mean) << "," << csv_number(m.sd) << "," << csv_number(m.mean - m.half_width)
        << "," << csv_number(m.mean + m.half_width) << "\n";
   }
@@ -108,27 +124,40 @@ void write_aggregate(const fs::path& out, const std::vector<fs::path>& runs) {
   if (!file.flush()) throw std::runtime_error("cannot write " + (out / "aggregate.csv").string());
 }
 
+}  // namespace
+
 int sweep_command(const SweepOptions& o) {
   std::unique_ptr<Loaded> loaded;
   const fs::path out(o.out);
+  std::optional<RunLock> lock;
   try {
     if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
     if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
     std::vector<std::string> check = o.overrides;
     check.push_back("run.threads=1");
     loaded = load_experiment(o.manifest, check);  // refuses a bad manifest before anything starts
+    // Seeds run.seed .. run.seed + K - 1 must all be seeds a manifest can hold.
+    const std::uint64_t base = loaded->manifest.run.seed, most = largest_seed;
+    if (base > most || static_cast<std::uint64_t>(o.seeds) - 1 > most - base)
+      throw InputError({"--seeds", 0, 0}, std::to_string(o.seeds) + " seeds from run.seed " +
+                                              std::to_string(base) + " go past the largest seed, " +
+                                              std::to_string(most) +
+                                              " (run.seed + seeds - 1 must be at most that)");
     std::error_code ec;
     if (fs::exists(out, ec) && !fs::is_directory(out, ec))
       throw InputError({"--out", 0, 0}, o.out + " exists and is not a directory");
     fs::create_directories(out, ec);
     if (ec) throw InputError({"--out", 0, 0}, "cannot create " + o.out + ": " + ec.message());
+    // One sweep at a time in OUT; each seed's run also locks its own directory.
+    lock.emplace(RunLock::acquire(out, "sweep"));
   } catch (...) {
     return report_error(std::current_exception());
   }
 
-  const auto seeds = static_cast<std::size_t>(o.seeds);
+  const auto seeds = static_cast<std::uint64_t>(o.seeds);
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::min(seeds, o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores);
+  const auto jobs = static_cast<std::size_t>(
+      std::min<std::uint64_t>(seeds, o.jobs > 0 ? static_cast<std::uint64_t>(o.jobs) : cores));
   bool user_threads = false;
   for (const auto& s : o.overrides) user_threads = user_threads || s.rfind("run.threads=", 0) == 0;
   // Jobs x threads stays within the cores (at least one thread each).
@@ -136,27 +165,24 @@ int sweep_command(const SweepOptions& o) {
   const std::uint64_t base_seed = loaded->manifest.run.seed;
   const std::string iterations = std::to_string(loaded->manifest.run.iterations);
   const std::string self = fs::read_symlink("/proc/self/exe").string();
-  std::printf("sweep %s: %zu seeds from %llu, %zu at a time, %s threads each -> %s\n", o.manifest.c_str(),
-              seeds, static_cast<unsigned long long>(base_seed), jobs,
+  std::printf("sweep %s: %llu seeds from %llu, %zu at a time, %s threads each -> %s\n", o.manifest.c_str(),
+              static_cast<unsigned long long>(seeds), static_cast<unsigned long long>(base_seed), jobs,
               user_threads ? "run.threads" : std::to_string(threads).c_str(), out.string().c_str());
   std::fflush(stdout);
   loaded.reset();
 
   const std::atomic<bool>& stop = install_stop_signals();
-  std::deque<std::uint64_t> queue;
-  for (std::size_t k = 0; k < seeds; ++k) queue.push_back(base_seed + k);
+  // Seeds are handed out one by one: nothing is kept per seed but the running ones.
+  std::uint64_t handed_out = 0;
   std::map<pid_t, std::uint64_t> running;
-  std::vector<fs::path> runs;
   std::size_t failed = 0, interrupted = 0;
   bool forwarded = false;
-  auto seed_dir = [&](std::uint64_t s) { return out / ("seed-" + std::to_string(s)); };
-  for (std::size_t k = 0; k < seeds; ++k) runs.push_back(seed_dir(base_seed + k));
+  auto seed_dir = [&](std::uint64_t s) { return seed_directory(out, s); };
 
   try {
-    while (!queue.empty() || !running.empty()) {
-      while (!stop.load() && running.size() < jobs && !queue.empty()) {
-        const std::uint64_t s = queue.front();
-        queue.pop_front();
+    while (handed_out < seeds || !running.empty()) {
+      while (!stop.load() && running.size() < jobs && handed_out < seeds) {
+        const std::uint64_t s = base_seed + handed_out++;
         const fs::path dir = seed_dir(s);
         fs::create_directories(dir);
         std::vector<std::string> args{self};
@@ -219,17 +245,18 @@ int sweep_command(const SweepOptions& o) {
     return 128 + (stop_signal() ? stop_signal() : SIGINT);
   }
   if (failed) {
-    std::fprintf(stderr, "pois: %zu of %zu seeds failed; aggregate.csv not written\n", failed, seeds);
+    std::fprintf(stderr, "pois: %zu of %llu seeds failed; aggregate.csv not written\n", failed,
+                 static_cast<unsigned long long>(seeds));
     return exit_failure;
   }
   try {
-    write_aggregate(out, runs);
+    write_aggregate(out, base_seed, seeds);
   } catch (const std::exception& e) {
     std::cerr << "pois: " << e.what() << "\n";
     return exit_failure;
   }
-  std::printf("aggregate: %s (mean and 95%% Student-t interval over %zu seeds)\n",
-              (out / "aggregate.csv").string().c_str(), seeds);
+  std::printf("aggregate: %s (mean and 95%% Student-t interval over %llu seeds)\n",
+              (out / "aggregate.csv").string().c_str(), static_cast<unsigned long long>(seeds));
   return exit_success;
 }
 

@@ -8,7 +8,8 @@
 
 namespace pois {
 
-// Throws std::runtime_error naming the path on any failure.
+// Throws std::runtime_error naming the path and the OS error on any failure, and then
+// leaves no temporary file behind.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace pois

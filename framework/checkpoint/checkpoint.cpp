@@ -1,5 +1,6 @@
 #include "checkpoint/checkpoint.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -184,10 +185,9 @@ fs::path checkpoint_path(const fs::path& run_directory, std::size_t iteration) {
   return run_directory / "checkpoints" / name;
 }
 
-fs::path latest_checkpoint(const fs::path& run_directory) {
+std::vector<fs::path> checkpoints(const fs::path& run_directory) {
   std::error_code ec;
-  fs::path best;
-  std::size_t best_iteration = 0;
+  std::vector<std::pair<std::size_t, fs::path>> found;
   for (const auto& entry : fs::directory_iterator(run_directory / "checkpoints", ec)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("iteration-", 0) != 0 || entry.path().extension() != ".ckpt") continue;
@@ -195,12 +195,17 @@ fs::path latest_checkpoint(const fs::path& run_directory) {
     const char* first = name.data() + 10;
     const auto r = std::from_chars(first, name.data() + name.size() - 5, k);
     if (r.ec != std::errc()) continue;
-    if (best.empty() || k >= best_iteration) {
-      best = entry.path();
-      best_iteration = k;
-    }
+    found.emplace_back(k, entry.path());
   }
-  return best;
+  std::sort(found.begin(), found.end());
+  std::vector<fs::path> paths;
+  for (auto& f : found) paths.push_back(std::move(f.second));
+  return paths;
+}
+
+fs::path latest_checkpoint(const fs::path& run_directory) {
+  const auto all = checkpoints(run_directory);
+  return all.empty() ? fs::path() : all.back();
 }
 
 }  // namespace pois

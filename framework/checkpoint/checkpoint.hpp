@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace pois {
 
@@ -51,5 +52,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path);
 std::filesystem::path checkpoint_path(const std::filesystem::path& run_directory, std::size_t iteration);
 // The one with the highest iteration; empty when there is none.
 std::filesystem::path latest_checkpoint(const std::filesystem::path& run_directory);
+// All of them, by iteration (lowest first).
+std::vector<std::filesystem::path> checkpoints(const std::filesystem::path& run_directory);
 
 }  // namespace pois

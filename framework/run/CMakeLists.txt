@@ -1,1 +1,1 @@
-target_sources(pois_framework PRIVATE experiment.cpp progress_table.cpp run_directory.cpp run_loop.cpp)
+target_sources(pois_framework PRIVATE experiment.cpp progress_table.cpp run_directory.cpp run_lock.cpp run_loop.cpp)

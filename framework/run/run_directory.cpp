@@ -22,6 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr const char* reserve_name = "pois.reserve";
+
 std::string json_string(const std::string& s) {
   std::ostringstream os;
   os << '"';
@@ -52,6 +54,10 @@ std::string read_text(const fs::path& path, const char* what) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::string plural(std::size_t n, const char* one) {
+  return std::to_string(n) + " " + one + (n == 1 ? "" : "s");
 }
 
 }  // namespace
@@ -85,13 +91,11 @@ class RunDirectory::AppendFile {
   int fd_ = -1;
 };
 
-RunDirectory::RunDirectory(fs::path path) : path_(std::move(path)) {
-  std::error_code ec;
-  fs::create_directories(path_, ec);
-  if (ec) throw std::runtime_error("cannot create run directory " + path_.string() + ": " + ec.message());
-}
+RunDirectory::RunDirectory(RunLock lock) : lock_(std::move(lock)) {}
 
-RunDirectory::~RunDirectory() = default;
+RunDirectory::~RunDirectory() {
+  release_space();
+}
 
 void RunDirectory::write_manifest(const std::string& toml) {
   write_file_atomically(path() / "manifest.toml", toml);
@@ -112,23 +116,127 @@ void RunDirectory::start() {
   progress_->append(progress_header() + "\n");
 }
 
-void RunDirectory::resume(const Checkpoint& checkpoint) {
+ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& latest_path) {
   const fs::path csv = path() / "progress.csv";
   const std::string text = read_text(csv, "progress.csv");
-  // The header and the checkpoint's rows.
-  std::size_t keep = 0, n = 0;
-  if ((keep = text.find('\n')) == std::string::npos) throw InputError({csv.string(), 0, 0}, "empty progress.csv");
-  ++keep;
-  while (n < checkpoint.iteration && keep < text.size()) {
-    const std::size_t end = text.find('\n', keep);
-    keep = end == std::string::npos ? text.size() : end + 1;
-    ++n;
+  const std::size_t header_end = text.find('\n');
+  if (header_end == std::string::npos || text.compare(0, header_end, progress_header()) != 0)
+    throw InputError({csv.string(), 1, 1},
+                     "the first line is not the progress.csv header of this pois; "
+                     "the run cannot be resumed");
+
+  // The whole rows, in order: each ends with a line end, parses, and continues the count.
+  struct Row {
+    std::size_t end;  // offset after its line end
+    std::size_t episodes, timesteps;
+  };
+  std::vector<Row> rows;
+  std::string damage;  // the first row that is not whole, and why
+  std::uint32_t damage_line = 0;
+  for (std::size_t at = header_end + 1; at < text.size();) {
+    const std::size_t row = rows.size() + 1;
+    const std::string where = "row " + std::to_string(row) + " (line " + std::to_string(row + 1) + ")";
+    const std::size_t end = text.find('\n', at);
+    IterationRecord r;
+    std::string why;
+    if (end == std::string::npos)
+      damage = where + " is cut short (no line end)";
+    else if (!parse_progress_row(std::string_view(text).substr(at, end - at), r, why))
+      damage = where + " is damaged (" + why + ")";
+    else if (r.iteration != row)
+      damage = where + " is damaged (its iteration is " + std::to_string(r.iteration) + ")";
+    else if (!rows.empty() && (r.episodes < rows.back().episodes || r.timesteps < rows.back().timesteps))
+      damage = where + " is damaged (its episodes or timesteps count down)";
+    if (!damage.empty()) {
+      damage_line = static_cast<std::uint32_t>(row + 1);
+      break;
+    }
+    rows.push_back({end + 1, r.episodes, r.timesteps});
+    at = end + 1;
   }
-  if (n < checkpoint.iteration)
-    throw InputError({csv.string(), 0, 0}, "has " + std::to_string(n) + " rows; the checkpoint needs " +
-                                               std::to_string(checkpoint.iteration));
-  write_file_atomically(csv, text.substr(0, keep));
+  auto whole_for = [&](const Checkpoint& c) {
+    if (c.iteration > rows.size()) return false;
+    return c.iteration == 0 ||
+           (rows[c.iteration - 1].episodes == c.episodes && rows[c.iteration - 1].timesteps == c.timesteps);
+  };
+
+  ResumePoint point;
+  point.checkpoint = latest;
+  point.path = latest_path;
+  if (!whole_for(latest)) {
+    const std::string need =
+        latest_path.filename().string() + " needs rows 1 to " + std::to_string(latest.iteration);
+    const std::string problem =
+        latest.iteration <= rows.size()
+            ? "row " + std::to_string(latest.iteration) + " does not have the episodes and timesteps " +
+                  need + " records"
+            : (damage.empty() ? "progress.csv has " + plural(rows.size(), "row") + "; " + need
+                              : damage + "; " + need);
+    // The latest earlier checkpoint of this experiment whose rows are whole.
+    std::vector<fs::path> later;
+    bool found = false;
+    const auto all = checkpoints(path());
+    for (auto it = all.rbegin(); it != all.rend(); ++it) {
+      if (*it == latest_path) continue;
+      Checkpoint c;
+      try {
+        c = read_checkpoint(*it);
+      } catch (const InputError&) {
+        later.push_back(*it);
+        continue;
+      }
+      if (c.measured_iterations >= latest.measured_iterations) {
+        later.push_back(*it);
+        continue;
+      }
+      if (c.manifest_fingerprint != latest.manifest_fingerprint || c.algorithm != latest.algorithm ||
+          c.parameters.size() != latest.parameters.size())
+        continue;
+      if (whole_for(c)) {
+        point.checkpoint = c;
+        point.path = *it;
+        found = true;
+        break;
+      }
+      later.push_back(*it);
+    }
+    if (!found)
+      throw InputError({csv.string(), damage_line, 0},
+                       problem +
+                           ", and no earlier checkpoint has whole rows; the run cannot be resumed "
+                           "(start it again with pois run --force)");
+    later.push_back(latest_path);
+    std::string removed;
+    for (const auto& p : later) {
+      std::error_code ec;
+      fs::remove(p, ec);
+      removed += (removed.empty() ? "" : ", ") + p.filename().string();
+    }
+    point.repairs.push_back("progress.csv: " + problem + "; continued from " +
+                            point.path.filename().string() +
+                            ", the latest checkpoint whose rows are whole, and removed " + removed);
+  } else if (!damage.empty()) {
+    point.repairs.push_back("progress.csv: " + damage + ", after the " + plural(latest.iteration, "row") +
+                            " of " + latest_path.filename().string() + "; cut back to them");
+  }
+  const std::size_t k = point.checkpoint.iteration;
+  point.recomputed_rows = rows.size() - k;
+  const std::size_t keep = k == 0 ? header_end + 1 : rows[k - 1].end;
+  if (keep != text.size()) write_file_atomically(csv, text.substr(0, keep));
+
+  // events.jsonl: a run killed while appending may leave half a line.
+  const fs::path log = path() / "events.jsonl";
+  std::error_code ec;
+  if (fs::exists(log, ec)) {
+    const std::string events = read_text(log, "events.jsonl");
+    if (!events.empty() && events.back() != '\n') {
+      const std::size_t last = events.rfind('\n');
+      write_file_atomically(log, last == std::string::npos ? std::string() : events.substr(0, last + 1));
+      point.repairs.push_back("events.jsonl: its last line was cut short; removed it");
+    }
+  }
   open_appending(false);
+  return point;
 }
 
 void RunDirectory::append_row(const IterationRecord& record) {
@@ -164,6 +272,22 @@ void RunDirectory::write_summary(const RunSummary& s) {
     os << (i ? ", " : "") << json_number(s.parameters[i]);
   os << "]\n}\n";
   write_file_atomically(path() / "summary.json", os.str());
+}
+
+void RunDirectory::reserve_space(std::size_t bytes) {
+  const fs::path p = path() / reserve_name;
+  const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return;
+  const int rc = ::posix_fallocate(fd, 0, static_cast<off_t>(bytes));
+  ::close(fd);
+  reserved_ = true;
+  if (rc != 0) release_space();
+}
+
+void RunDirectory::release_space() {
+  if (!reserved_) return;
+  reserved_ = false;
+  ::unlink((path() / reserve_name).c_str());
 }
 
 }  // namespace pois

@@ -1,9 +1,12 @@
 // A run directory and the files a run keeps in it (docs/workflow.md):
+//   pois.lock       the RunLock: one writing process at a time
 //   manifest.toml   the resolved manifest
 //   progress.csv    a row per iteration (run/progress_table.hpp)
 //   events.jsonl    what is not a number per iteration
 //   checkpoints/    checkpoint/checkpoint.hpp
 //   summary.json    the run's status, written at the start and the end
+//   pois.reserve    disk space held while the run writes, given back so that summary.json
+//                   can still be written when the disk fills up
 // Whole files are replaced atomically (checkpoint/atomic_file.hpp: temporary file, fsync,
 // rename); progress.csv and events.jsonl are appended to a line at a time.
 #pragma once
@@ -18,12 +21,14 @@
 
 #include "checkpoint/checkpoint.hpp"
 #include "run/progress_table.hpp"
+#include "run/run_lock.hpp"
 
 namespace pois {
 
 // A line of events.jsonl: {"iteration": i, "wall_s": t, "kind": k, "message": m}.
 // Kinds: "algorithm" (IterationReport::events: optimizer warnings, fallbacks),
-// "rollback", "checkpoint", "interrupted", "resumed", "complete", "failed".
+// "rollback", "non-finite", "checkpoint", "interrupted", "resumed", "repaired", "lock",
+// "complete", "failed".
 struct RunEvent {
   std::size_t iteration = 0;  // the iteration it belongs to (0: before the first)
   double wall_s = 0;
@@ -51,20 +56,27 @@ struct ResumePoint {
 
 class RunDirectory {
  public:
-  // Creates the directory if needed.
-  explicit RunDirectory(std::filesystem::path path);
+  // Takes over a lock on the directory (RunLock::acquire).
+  explicit RunDirectory(RunLock lock);
   ~RunDirectory();
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;
 
-  const std::filesystem::path& path() const { return path_; }
+  const std::filesystem::path& path() const { return lock_.directory(); }
+  const RunLock& lock() const { return lock_; }
 
   void write_manifest(const std::string& toml);
   // A new run: no checkpoints, progress.csv holding its header alone, an empty events.jsonl.
   void start();
-  // A run continued after `checkpoint`: progress.csv is cut back to its rows (throws
-  // InputError when it has fewer), events.jsonl is appended to.
-  void resume(const Checkpoint& checkpoint);
+  // A run continued after `latest` (the directory's latest checkpoint, already checked
+  // against the experiment). Every progress.csv row that is kept is parsed and checked:
+  // its cells, its iteration number, and the counters the checkpoint records. When rows
+  // the latest checkpoint needs are damaged, the run falls back to the latest earlier
+  // checkpoint (same fingerprint) whose rows are whole, and the later checkpoints are
+  // removed. progress.csv is cut back to the chosen checkpoint's rows and events.jsonl to
+  // its last whole line. Throws InputError naming progress.csv when no checkpoint has
+  // whole rows, or when its header is not pois's.
+  ResumePoint resume(const Checkpoint& latest, const std::filesystem::path& latest_path);
 
   void append_row(const IterationRecord& record);
   void append_event(const RunEvent& event);
@@ -72,12 +84,18 @@ class RunDirectory {
   std::filesystem::path save_checkpoint(const Checkpoint& checkpoint);
   void write_summary(const RunSummary& summary);
 
+  // Holds `bytes` of disk in pois.reserve (best effort: nothing when the disk has no room).
+  void reserve_space(std::size_t bytes);
+  // Gives the reserved space back (before the last writes of a failing run).
+  void release_space();
+
  private:
   class AppendFile;
   void open_appending(bool truncate);
 
-  std::filesystem::path path_;
+  RunLock lock_;
   std::unique_ptr<AppendFile> progress_, events_;
+  bool reserved_ = false;
 };
 
 }  // namespace pois

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/errors.hpp"
+#include "pois/params.hpp"
 
 namespace pois {
 
@@ -56,6 +57,15 @@ IterationRecord sample(Experiment& experiment, std::size_t it, std::size_t n_ite
   return rec;
 }
 
+// "divergence = inf, bound = -inf": the diagnostics that overflowed (NaN means not computed).
+std::string infinite_diagnostics(const IterationReport& p) {
+  std::string text;
+  for (const auto& c : progress_table())
+    if (const auto* field = std::get_if<double IterationReport::*>(&c.field); field && std::isinf(p.**field))
+      text += (text.empty() ? "" : ", ") + std::string(c.name) + " = " + (p.**field > 0 ? "inf" : "-inf");
+  return text;
+}
+
 RunSummary summary_of(Experiment& experiment, const RunOutcome& o) {
   return {o.status,
           experiment.description(),
@@ -90,7 +100,7 @@ RunOutcome run_experiment(Experiment& experiment, const fs::path& directory, Run
 
 RunOutcome run_experiment(Experiment& experiment, const fs::path& directory, RunObserver* observer,
                           const RunControl& control) {
-  RunDirectory dir(directory);
+  RunDirectory dir(RunLock::acquire(directory, control.resume ? "resume" : "run"));
   return run_experiment(experiment, dir, observer, control);
 }
 
@@ -103,10 +113,14 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
   outcome.status = "running";
   std::size_t first = 0;
   double wall_before = 0;  // of the run's earlier sessions
+  ResumePoint resumed;
   if (control.resume) {
     check_belongs(experiment, dir.path(), *control.resume, fingerprint, n_iterations);
-    dir.resume(*control.resume);
-    const Checkpoint& c = *control.resume;
+    resumed =
+        dir.resume(*control.resume, control.resume_path.empty()
+                                        ? checkpoint_path(dir.path(), control.resume->measured_iterations)
+                                        : control.resume_path);
+    const Checkpoint& c = resumed.checkpoint;
     experiment.algorithm().set_parameters(c.parameters);
     first = c.iteration;
     outcome.episodes = c.episodes;
@@ -117,6 +131,8 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     dir.start();
   }
   dir.write_manifest(to_toml(experiment.manifest()));
+  // Room for the last summary.json and events when the disk fills up.
+  dir.reserve_space(16384 + 48 * static_cast<std::size_t>(experiment.algorithm().parameters().size()));
   dir.write_summary(summary_of(experiment, outcome));
   if (observer) observer->on_start(experiment);
 
@@ -127,9 +143,18 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     dir.append_event(e);
     if (observer) observer->on_event(e);
   };
+  if (const RunLock& lock = dir.lock(); lock.stale_pid() != 0)
+    emit(first, wall_before, "lock",
+         "took over the lock of pois process " + std::to_string(lock.stale_pid()) +
+             (lock.stale_command().empty() ? "" : " (" + lock.stale_command() + ")") +
+             ", which ended without releasing it");
+  for (const auto& repair : resumed.repairs) emit(first, wall_before, "repaired", repair);
   if (control.resume)
     emit(first, wall_before, "resumed",
-         "resumed after iteration " + std::to_string(first) + " of " + std::to_string(n_iterations));
+         "resumed after iteration " + std::to_string(first) + " of " + std::to_string(n_iterations) +
+             (resumed.recomputed_rows
+                  ? " (" + std::to_string(resumed.recomputed_rows) + " later rows are computed again)"
+                  : ""));
 
   // The state after `updated` updated iterations, with the counters through that row.
   std::size_t saved_episodes = outcome.episodes, saved_timesteps = outcome.timesteps;
@@ -152,14 +177,17 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
   };
 
   try {
-    for (std::size_t it = first; it < n_iterations; ++it) {
+    for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
       if (control.stop && control.stop->load()) {
         outcome.status = "interrupted";
         break;
       }
       IterationRecord rec = sample(experiment, it, n_iterations, outcome);
+      // A batch without finite returns has nothing to learn from: it ends the run.
+      const bool finite =
+          std::isfinite(rec.return_mean) && std::isfinite(rec.return_min) && std::isfinite(rec.return_max);
       // The last batch is only measured: its update would have no batch to show it.
-      const bool update = it + 1 < n_iterations;
+      const bool update = finite && it + 1 < n_iterations;
       const auto t0 = Clock::now();
       if (update) rec.report = experiment.algorithm().update(experiment.batch());
       rec.optimize_s = seconds_since(t0);
@@ -174,8 +202,16 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
         emit(rec.iteration, rec.wall_s, "rollback",
              std::to_string(p.rollbacks) + " non-finite evaluation" + (p.rollbacks == 1 ? "" : "s") +
                  " rolled back");
+      if (const std::string inf = infinite_diagnostics(p); !inf.empty())
+        emit(rec.iteration, rec.wall_s, "non-finite", inf + " at the accepted point");
       if (observer) observer->on_iteration(rec);
-      if (update) {
+      if (!finite) {
+        outcome.status = "failed";
+        outcome.error = "iteration " + std::to_string(rec.iteration) +
+                        ": the batch's returns are not finite (mean " + format_real(rec.return_mean) +
+                        ", min " + format_real(rec.return_min) + ", max " + format_real(rec.return_max) +
+                        "); the run stops";
+      } else if (update) {
         saved_episodes = outcome.episodes;
         saved_timesteps = outcome.timesteps;
         saved_wall = rec.wall_s;
@@ -188,24 +224,34 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       // Parameters are those of the last batch, which was measured and not updated.
       save(n_iterations - 1, n_iterations);
       emit(n_iterations, wall(), "complete", "run complete");
-    } else {
+    } else if (outcome.status == "interrupted") {
       save(outcome.iterations, outcome.iterations);
       emit(outcome.iterations, wall(), "interrupted",
            "stopped after iteration " + std::to_string(outcome.iterations) + " of " +
                std::to_string(n_iterations));
+    } else {
+      emit(outcome.iterations, wall(), "failed", outcome.error);
     }
   } catch (const std::exception& e) {
     outcome.status = "failed";
     outcome.error = e.what();
     outcome.wall_s = wall();
+    // A full disk may be why: the reserve gives the last writes their room.
+    dir.release_space();
     try {
       emit(outcome.iterations, outcome.wall_s, "failed", e.what());
     } catch (const std::exception&) {
     }
-    dir.write_summary(summary_of(experiment, outcome));
+    try {
+      dir.write_summary(summary_of(experiment, outcome));
+    } catch (const std::exception& also) {
+      throw std::runtime_error(std::string(e.what()) +
+                               "; summary.json is not updated either: " + also.what());
+    }
     throw;
   }
   outcome.wall_s = wall();
+  dir.release_space();
   dir.write_summary(summary_of(experiment, outcome));
   return outcome;
 }

@@ -4,7 +4,7 @@
 // on interruption and at the end; see checkpoint/checkpoint.hpp) and, last,
 // summary.json, whose "status" says whether the run is whole. A run resumed from a
 // checkpoint continues bit-for-bit as if it had never stopped (all but the timing
-// columns).
+// columns). A batch whose returns are not finite ends the run as "failed".
 #pragma once
 
 #include <atomic>
@@ -41,10 +41,11 @@ struct RunOutcome {
 
 struct RunControl {
   const std::atomic<bool>* stop = nullptr;  // checked between iterations
-  // Continue the run in the directory from this checkpoint: progress.csv is cut back to
-  // its rows, events.jsonl is appended to. Throws InputError when the checkpoint does not
-  // belong to this experiment.
+  // Continue the run in the directory from this checkpoint (RunDirectory::resume checks
+  // and repairs progress.csv; events.jsonl is appended to). Throws InputError when the
+  // checkpoint does not belong to this experiment.
   const Checkpoint* resume = nullptr;
+  std::filesystem::path resume_path;  // its file (default: checkpoints/iteration-<measured>.ckpt)
 };
 
 // FNV-1a of the resolved manifest without the keys that do not change results
@@ -55,7 +56,7 @@ std::uint64_t manifest_fingerprint(const ResolvedManifest& manifest);
 // Exceptions propagate after summary.json records the failure.
 RunOutcome run_experiment(Experiment& experiment, RunDirectory& directory, RunObserver* observer,
                           const RunControl& control);
-// The same in `directory`.
+// The same in `directory`, locked for the run (RunLock).
 RunOutcome run_experiment(Experiment& experiment, const std::filesystem::path& directory, RunObserver* observer,
                           const std::atomic<bool>* stop = nullptr);
 RunOutcome run_experiment(Experiment& experiment, const std::filesystem::path& directory, RunObserver* observer,

@@ -260,3 +260,13 @@ TEST_F(Cli, LiveLineOnATerminal) {
   for (const char* field : {"return", "bound", "ess", "steps/s", "elapsed", "eta"})
     EXPECT_NE(text.find(field, fourth), std::string::npos) << field;
 }
+
+TEST_F(Cli, PlainLinesShowADashForWhatAnIterationDoesNotCompute) {
+  auto m = write("walk.toml", walk_manifest());
+  auto r = run({"run", m.string(), "--out", (dir_ / "plain").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  // The last batch is measured, not optimised: no bound, no ESS.
+  const auto last = r.out.substr(r.out.find("iter 4/4"));
+  EXPECT_NE(last.find("bound          -  ess      -"), std::string::npos) << last;
+}
