@@ -75,6 +75,13 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
   std::fflush(out_);
 }
 
+void ConsoleProgress::on_event(const RunEvent& e) {
+  if (e.kind != "repaired" && e.kind != "lock") return;
+  finish();
+  std::fprintf(out_, "%s: %s\n", e.kind.c_str(), e.message.c_str());
+  std::fflush(out_);
+}
+
 void ConsoleProgress::finish() {
   if (line_open_) {
     std::fputc('\n', out_);

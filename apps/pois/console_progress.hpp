@@ -1,7 +1,9 @@
 // Progress of a run on the console. On a terminal: one status line rewritten in place
 // (iteration i/n, mean return, bound, ESS, environment steps per second, elapsed, ETA).
-// Otherwise: one plain line per iteration. Events go to events.jsonl only: the app
-// prints the outcome (complete, interrupted, failed) itself.
+// Otherwise: one plain line per iteration. Events go to events.jsonl; only what resume
+// repaired and a lock taken over from a killed process are also printed, since they change
+// what the user's directory holds. The app prints the outcome (complete, interrupted,
+// failed) itself.
 #pragma once
 
 #include <chrono>
@@ -18,6 +20,7 @@ class ConsoleProgress final : public RunObserver {
   ~ConsoleProgress() override { finish(); }
   void on_start(const Experiment& experiment) override;
   void on_iteration(const IterationRecord& record) override;
+  void on_event(const RunEvent& event) override;
   // Ends the live line so later output starts on a fresh one.
   void finish();
 

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -154,63 +155,66 @@ ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& lates
     rows.push_back({end + 1, r.episodes, r.timesteps});
     at = end + 1;
   }
-  auto whole_for = [&](const Checkpoint& c) {
-    if (c.iteration > rows.size()) return false;
-    return c.iteration == 0 ||
-           (rows[c.iteration - 1].episodes == c.episodes && rows[c.iteration - 1].timesteps == c.timesteps);
+  // The run's checkpoints (oldest first; unreadable or foreign ones are not candidates):
+  // each pins the episodes and timesteps of its row, so a row that disagrees with one is
+  // damaged, and so is every row after it.
+  struct Saved {
+    fs::path path;
+    Checkpoint checkpoint;
   };
+  std::vector<Saved> saved;
+  const auto all = checkpoints(path());
+  for (const auto& p : all) {
+    if (p == latest_path) {
+      saved.push_back({p, latest});
+      continue;
+    }
+    try {
+      Checkpoint c = read_checkpoint(p);
+      if (c.manifest_fingerprint == latest.manifest_fingerprint && c.algorithm == latest.algorithm &&
+          c.parameters.size() == latest.parameters.size() &&
+          c.measured_iterations < latest.measured_iterations)
+        saved.push_back({p, std::move(c)});
+    } catch (const InputError&) {
+    }
+  }
+  for (const auto& [p, c] : saved) {
+    if (c.iteration == 0 || c.iteration > rows.size()) continue;
+    const Row& row = rows[c.iteration - 1];
+    if (row.episodes != c.episodes || row.timesteps != c.timesteps) {
+      damage = "row " + std::to_string(c.iteration) + " (line " + std::to_string(c.iteration + 1) +
+               ") is damaged (its episodes and timesteps, " + std::to_string(row.episodes) + " and " +
+               std::to_string(row.timesteps) + ", are not the " + std::to_string(c.episodes) + " and " +
+               std::to_string(c.timesteps) + " " + p.filename().string() + " records)";
+      damage_line = static_cast<std::uint32_t>(c.iteration + 1);
+      rows.resize(c.iteration - 1);
+      break;
+    }
+  }
 
   ResumePoint point;
   point.checkpoint = latest;
   point.path = latest_path;
-  if (!whole_for(latest)) {
-    const std::string need =
-        latest_path.filename().string() + " needs rows 1 to " + std::to_string(latest.iteration);
-    const std::string problem =
-        latest.iteration <= rows.size()
-            ? "row " + std::to_string(latest.iteration) + " does not have the episodes and timesteps " +
-                  need + " records"
-            : (damage.empty() ? "progress.csv has " + plural(rows.size(), "row") + "; " + need
-                              : damage + "; " + need);
-    // The latest earlier checkpoint of this experiment whose rows are whole.
-    std::vector<fs::path> later;
-    bool found = false;
-    const auto all = checkpoints(path());
-    for (auto it = all.rbegin(); it != all.rend(); ++it) {
-      if (*it == latest_path) continue;
-      Checkpoint c;
-      try {
-        c = read_checkpoint(*it);
-      } catch (const InputError&) {
-        later.push_back(*it);
-        continue;
-      }
-      if (c.measured_iterations >= latest.measured_iterations) {
-        later.push_back(*it);
-        continue;
-      }
-      if (c.manifest_fingerprint != latest.manifest_fingerprint || c.algorithm != latest.algorithm ||
-          c.parameters.size() != latest.parameters.size())
-        continue;
-      if (whole_for(c)) {
-        point.checkpoint = c;
-        point.path = *it;
-        found = true;
-        break;
-      }
-      later.push_back(*it);
-    }
-    if (!found)
+  if (latest.iteration > rows.size()) {
+    const std::string problem = (damage.empty() ? "it has " + plural(rows.size(), "row") : damage) + "; " +
+                                latest_path.filename().string() + " needs rows 1 to " +
+                                std::to_string(latest.iteration);
+    // The latest earlier checkpoint whose rows are whole.
+    auto chosen = saved.rbegin();
+    while (chosen != saved.rend() && chosen->checkpoint.iteration > rows.size()) ++chosen;
+    if (chosen == saved.rend())
       throw InputError({csv.string(), damage_line, 0},
                        problem +
                            ", and no earlier checkpoint has whole rows; the run cannot be resumed "
                            "(start it again with pois run --force)");
-    later.push_back(latest_path);
+    point.checkpoint = chosen->checkpoint;
+    point.path = chosen->path;
+    // The later checkpoints point at rows that are gone; the resumed run writes them again.
     std::string removed;
-    for (const auto& p : later) {
+    for (auto p = std::find(all.begin(), all.end(), point.path) + 1; p != all.end(); ++p) {
       std::error_code ec;
-      fs::remove(p, ec);
-      removed += (removed.empty() ? "" : ", ") + p.filename().string();
+      fs::remove(*p, ec);
+      removed += (removed.empty() ? "" : ", ") + p->filename().string();
     }
     point.repairs.push_back("progress.csv: " + problem + "; continued from " +
                             point.path.filename().string() +

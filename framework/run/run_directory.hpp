@@ -70,7 +70,8 @@ class RunDirectory {
   void start();
   // A run continued after `latest` (the directory's latest checkpoint, already checked
   // against the experiment). Every progress.csv row that is kept is parsed and checked:
-  // its cells, its iteration number, and the counters the checkpoint records. When rows
+  // its line end and cells, its iteration number, counters that count up, and the
+  // episodes and timesteps each of the run's checkpoints records for its row. When rows
   // the latest checkpoint needs are damaged, the run falls back to the latest earlier
   // checkpoint (same fingerprint) whose rows are whole, and the later checkpoints are
   // removed. progress.csv is cut back to the chosen checkpoint's rows and events.jsonl to

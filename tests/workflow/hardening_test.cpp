@@ -176,6 +176,42 @@ TEST_F(Hardening, ResumeCutsADamagedTailBackToAWholeCheckpoint) {
   EXPECT_EQ(pois::checkpoints(early).size(), 3u);
 }
 
+TEST_F(Hardening, ResumeChecksTheHeaderTheCountersAndTheEventLog) {
+  // Not pois's header: refused before anything changes.
+  const fs::path header = small_run("header", 4);
+  replace_line(header / "progress.csv", 1, "iteration,episodes,return");
+  Result r = run({"resume", header.string(), "--set", "run.iterations=6"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(
+      r.err.rfind((header / "progress.csv").string() + ":1:1: the first line is not the progress.csv header",
+                  0),
+      0u)
+      << r.err;
+
+  // A row whose counters disagree with the checkpoint's: back to the checkpoint before.
+  const fs::path counters = small_run("counters", 6);
+  auto row = cells(lines(slurp(counters / "progress.csv")).at(4));
+  row.at(1) = std::to_string(std::stoul(row.at(1)) + 1);  // row 4's episodes
+  std::string edited;
+  for (const auto& c : row) edited += (edited.empty() ? "" : ",") + c;
+  replace_line(counters / "progress.csv", 5, edited);
+  r = run({"resume", counters.string(), "--quiet", "--set", "run.iterations=8"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const std::string events = slurp(counters / "events.jsonl");
+  EXPECT_NE(events.find("continued from iteration-000002.ckpt"), std::string::npos) << events;
+  EXPECT_EQ(progress_without_timing(counters), progress_without_timing(small_run("whole", 8)));
+
+  // Half a line at the end of events.jsonl (a run killed while appending) is cut; the
+  // repair is printed too.
+  const fs::path log = small_run("log", 4);
+  std::ofstream(log / "events.jsonl", std::ios::app) << "{\"iteration\": 4, \"wall_s";
+  r = run({"resume", log.string(), "--set", "run.iterations=6"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("repaired: events.jsonl: its last line was cut short; removed it"), std::string::npos)
+      << r.out;
+  for (const auto& e : lines(slurp(log / "events.jsonl"))) EXPECT_EQ(e.back(), '}') << e;
+}
+
 TEST_F(Hardening, NonFiniteReturnsFailTheRun) {
   const fs::path d = dir_ / "run";
   Result r = run({"run", lqg_manifest, "--out", d.string(), "--quiet", "--set", "environment.a=[100.0]",
