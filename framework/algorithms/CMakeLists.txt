@@ -1,10 +1,10 @@
 target_sources(pois_framework PRIVATE
-  bound.cpp
-  pois_settings.cpp
-  bound_surrogate.cpp
-  offline_phase.cpp
-  parallel_policy.cpp
-  p_pois.cpp
-  a_pois.cpp
-  n_pois.cpp
+  pois/bound.cpp
+  pois/pois_settings.cpp
+  pois/bound_surrogate.cpp
+  pois/offline_phase.cpp
+  pois/p_pois.cpp
+  pois/a_pois.cpp
+  pois/n_pois.cpp
+  shared/parallel_policy.cpp
   catalogue.cpp)

@@ -1,11 +1,11 @@
 // The algorithms the host implements, with their options and component slots.
 #include <memory>
 
-#include "algorithms/a_pois.hpp"
+#include "algorithms/pois/a_pois.hpp"
 #include "algorithms/algorithm.hpp"
-#include "algorithms/n_pois.hpp"
-#include "algorithms/p_pois.hpp"
-#include "algorithms/pois_settings.hpp"
+#include "algorithms/pois/n_pois.hpp"
+#include "algorithms/pois/p_pois.hpp"
+#include "algorithms/pois/pois_settings.hpp"
 
 namespace pois {
 

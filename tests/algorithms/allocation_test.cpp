@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
-#include "algorithms/a_pois.hpp"
-#include "algorithms/p_pois.hpp"
+#include "algorithms/pois/a_pois.hpp"
+#include "algorithms/pois/p_pois.hpp"
 #include "allocation_counter.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "algorithms/n_pois.hpp"
-#include "algorithms/p_pois.hpp"
+#include "algorithms/pois/n_pois.hpp"
+#include "algorithms/pois/p_pois.hpp"
 #include "diagonal_gaussian.hpp"
 #include "linear_controller.hpp"
 #include "mlp_controller.hpp"

@@ -5,8 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "algorithms/a_pois.hpp"
-#include "algorithms/p_pois.hpp"
+#include "algorithms/pois/a_pois.hpp"
+#include "algorithms/pois/p_pois.hpp"
 #include "fixed_step.hpp"
 #include "kl_divergence.hpp"
 #include "parabolic_line_search.hpp"

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "algorithms/a_pois.hpp"
-#include "algorithms/p_pois.hpp"
+#include "algorithms/pois/a_pois.hpp"
+#include "algorithms/pois/p_pois.hpp"
 #include "finite_difference.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"

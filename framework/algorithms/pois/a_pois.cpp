@@ -1,4 +1,4 @@
-#include "algorithms/a_pois.hpp"
+#include "algorithms/pois/a_pois.hpp"
 
 #include <cmath>
 #include <limits>

@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "algorithms/algorithm.hpp"
-#include "algorithms/bound.hpp"
-#include "algorithms/bound_surrogate.hpp"
-#include "algorithms/offline_phase.hpp"
-#include "algorithms/parallel_policy.hpp"
-#include "algorithms/pois_settings.hpp"
+#include "algorithms/pois/bound.hpp"
+#include "algorithms/pois/bound_surrogate.hpp"
+#include "algorithms/pois/offline_phase.hpp"
+#include "algorithms/shared/parallel_policy.hpp"
+#include "algorithms/pois/pois_settings.hpp"
 
 namespace pois {
 

@@ -1,4 +1,4 @@
-#include "algorithms/bound.hpp"
+#include "algorithms/pois/bound.hpp"
 
 #include <cmath>
 #include <stdexcept>

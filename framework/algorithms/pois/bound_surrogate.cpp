@@ -1,4 +1,4 @@
-#include "algorithms/bound_surrogate.hpp"
+#include "algorithms/pois/bound_surrogate.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "algorithms/n_pois.hpp"
+#include "algorithms/pois/n_pois.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "algorithms/algorithm.hpp"
-#include "algorithms/offline_phase.hpp"
-#include "algorithms/p_pois.hpp"
-#include "algorithms/pois_settings.hpp"
+#include "algorithms/pois/offline_phase.hpp"
+#include "algorithms/pois/p_pois.hpp"
+#include "algorithms/pois/pois_settings.hpp"
 
 namespace pois {
 

@@ -1,4 +1,4 @@
-#include "algorithms/offline_phase.hpp"
+#include "algorithms/pois/offline_phase.hpp"
 
 #include <cmath>
 #include <stdexcept>

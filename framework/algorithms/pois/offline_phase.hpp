@@ -5,7 +5,7 @@
 #include <pois/optimization.hpp>
 
 #include "algorithms/algorithm.hpp"
-#include "algorithms/bound_surrogate.hpp"
+#include "algorithms/pois/bound_surrogate.hpp"
 
 namespace pois {
 

@@ -1,4 +1,4 @@
-#include "algorithms/p_pois.hpp"
+#include "algorithms/pois/p_pois.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "algorithms/pois_settings.hpp"
+#include "algorithms/pois/pois_settings.hpp"
 
 #include <string>
 

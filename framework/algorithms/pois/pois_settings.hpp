@@ -15,7 +15,7 @@
 
 #include <pois/params.hpp>
 
-#include "algorithms/bound.hpp"
+#include "algorithms/pois/bound.hpp"
 #include "estimators/importance_sampling.hpp"
 
 namespace pois {

@@ -1,4 +1,4 @@
-#include "algorithms/parallel_policy.hpp"
+#include "algorithms/shared/parallel_policy.hpp"
 
 #include <algorithm>
 #include <stdexcept>
