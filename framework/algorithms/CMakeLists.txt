@@ -7,4 +7,5 @@ target_sources(pois_framework PRIVATE
   pois/a_pois.cpp
   pois/n_pois.cpp
   shared/parallel_policy.cpp
+  validate_components.cpp
   catalogue.cpp)

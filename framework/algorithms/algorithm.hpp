@@ -3,9 +3,11 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -78,6 +80,13 @@ struct SlotInfo {
   std::string default_plugin;  // empty: the manifest must name the component
   std::string default_component;
   std::string description;
+  // A distribution family the component must belong to (the host evaluates its
+  // densities), or empty for any. Divergences must always match the family of the
+  // algorithm's behavioural distribution (policy or hyperpolicy).
+  std::string family = {};
+  // The algorithm may run without it (the host fills the slot anyway): P-POIS's
+  // controller serves the sampler only.
+  bool optional = false;
 };
 
 struct AlgorithmInfo {
@@ -93,5 +102,18 @@ struct AlgorithmInfo {
 // Every algorithm the host implements.
 const std::vector<AlgorithmInfo>& algorithm_catalogue();
 const AlgorithmInfo* find_algorithm(std::string_view name);
+
+// A component that does not fit the slot the catalogue declares for it: `slot` names the
+// manifest table.
+struct SlotMismatch : std::invalid_argument {
+  SlotMismatch(std::string slot_name, const std::string& message)
+      : std::invalid_argument(message), slot(std::move(slot_name)) {}
+  std::string slot;
+};
+
+// The one check of the components against `info`'s slot declarations: every declared
+// slot is filled with a component of a declared kind, families match (a slot's declared
+// family; each divergence the behavioural distribution's family). Throws SlotMismatch.
+void validate_components(const AlgorithmInfo& info, const AlgorithmComponents& components);
 
 }  // namespace pois

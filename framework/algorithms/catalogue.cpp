@@ -23,6 +23,15 @@ std::unique_ptr<Algorithm> make_a_pois(const Params& settings, const AlgorithmCo
   return std::make_unique<APois>(settings, components, episodes);
 }
 
+SlotInfo gaussian_policy_slot() {
+  return {"policy",
+          {Kind::action_policy},
+          "",
+          "",
+          "stochastic differentiable policy pi_theta(a|s)",
+          std::string(diagonal_gaussian)};
+}
+
 std::vector<AlgorithmInfo> build_catalogue() {
   std::vector<AlgorithmInfo> all;
   {
@@ -32,7 +41,7 @@ std::vector<AlgorithmInfo> build_catalogue() {
     p.behaviour = Behaviour::parameter_based;
     p.schema = pois_schema(p_pois_defaults(), false);
     p.slots = {
-        {"policy", {Kind::controller}, "", "", "deterministic controller a = u_theta(s)"},
+        {"policy", {Kind::controller}, "", "", "deterministic controller a = u_theta(s)", "", true},
         {"hyperpolicy",
          {Kind::parameter_distribution},
          "gaussian",
@@ -94,7 +103,7 @@ std::vector<AlgorithmInfo> build_catalogue() {
     a.behaviour = Behaviour::action_based;
     a.schema = pois_schema(a_pois_defaults(), true);
     a.slots = {
-        {"policy", {Kind::action_policy}, "", "", "stochastic differentiable policy pi_theta(a|s)"},
+        gaussian_policy_slot(),
         {"divergence", {Kind::divergence}, "gaussian", "renyi", "exact divergence of the policy's family"},
         {"step",
          {Kind::step_rule, Kind::optimizer},

@@ -28,8 +28,7 @@ std::shared_ptr<Component> Experiment::create(const ComponentChoice& choice, con
                            origin);
   } catch (const ComponentError& e) {
     throw InputError(choice.where,
-                     "[" + choice.slot + "] " + origin + " refused its parameters: " +
-                         std::string(e.what()).substr(std::string("component " + origin + ": ").size()));
+                     "[" + choice.slot + "] " + origin + " refused its parameters: " + e.message());
   }
 }
 
@@ -47,49 +46,84 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   if (policy_context.observation_space.dim() == 0 || policy_context.action_space.dim() == 0)
     throw InputError(env_choice.where, "[environment] has an empty observation or action space");
 
-  const ComponentChoice* policy_choice = m.find("policy");
-  const ComponentChoice* hyper_choice = m.find("hyperpolicy");
-  const ComponentChoice* divergence_choice = m.find("divergence");
-  const ComponentChoice* step_choice = m.find("step");
-  if (!policy_choice || !divergence_choice || !step_choice)
-    throw std::logic_error("algorithm " + algorithm.name + " lacks a standard slot");
-
-  AlgorithmComponents parts;
   pool_ = std::make_unique<WorkerPool>(m.run.threads > 0 ? static_cast<std::size_t>(m.run.threads)
                                                          : hardware_threads());
+  AlgorithmComponents& parts = parts_;
   parts.pool = pool_.get();
-  Rng init_rng = Rng::derive(m.run.seed, 0, 0, Rng::initialization);
-  policy_ = create(*policy_choice, policy_context);
-  divergence_ = create(*divergence_choice, Context{});
-  auto* divergence = static_cast<Divergence*>(divergence_.get());
-  parts.divergence = divergence;
-  step_ = create(*step_choice, Context{});
-  if (step_choice->info->kind == Kind::step_rule)
-    parts.step_rule = static_cast<StepRule*>(step_.get());
-  else
-    parts.optimizer = static_cast<Optimizer*>(step_.get());
 
-  std::string family;
+  // One component per slot the catalogue declares, in its order (a hyperpolicy is over
+  // the controller of an earlier slot); the kind decides where it goes.
+  const ComponentChoice* policy_choice = nullptr;
+  const ComponentChoice* hyper_choice = nullptr;
+  for (const SlotInfo& slot : algorithm.slots) {
+    const ComponentChoice* choice = m.find(slot.name);
+    if (!choice)
+      throw std::logic_error("the manifest lacks the [" + slot.name + "] slot of " + algorithm.name);
+    Context context = policy_context;
+    const Kind kind = choice->info->kind;
+    if (kind == Kind::parameter_distribution) {
+      if (!parts.controller)
+        throw std::logic_error(algorithm.name + " declares a hyperpolicy before a controller");
+      context.parameter_dim = parts.controller->parameter_count();
+    }
+    std::shared_ptr<Component> component = create(*choice, context);
+    components_.push_back(component);
+    Component* c = component.get();
+    switch (kind) {
+      case Kind::action_policy:
+        parts.policy = static_cast<ActionPolicy*>(c);
+        policy_choice = choice;
+        parts.make_policy = [this, choice, policy_context] {
+          return as<ActionPolicy>(create(*choice, policy_context));
+        };
+        break;
+      case Kind::controller:
+        parts.controller = static_cast<Controller*>(c);
+        policy_choice = choice;
+        break;
+      case Kind::parameter_distribution:
+        parts.hyperpolicy = static_cast<ParameterDistribution*>(c);
+        hyper_choice = choice;
+        parts.make_hyperpolicy = [this, choice](std::size_t dim) {
+          Context h;
+          h.parameter_dim = dim;
+          return as<ParameterDistribution>(create(*choice, h));
+        };
+        break;
+      case Kind::divergence:
+        parts.divergence = static_cast<Divergence*>(c);
+        break;
+      case Kind::step_rule:
+        parts.step_rule = static_cast<StepRule*>(c);
+        break;
+      case Kind::optimizer:
+        parts.optimizer = static_cast<Optimizer*>(c);
+        break;
+      case Kind::value_function:
+        throw std::logic_error(algorithm.name + " declares a value-function slot");
+      case Kind::environment:
+        throw std::logic_error(algorithm.name + " declares an environment slot");
+    }
+  }
+  try {
+    validate_components(algorithm, parts);
+  } catch (const SlotMismatch& e) {
+    const ComponentChoice* choice = m.find(e.slot);
+    throw InputError(
+        choice ? choice->where : m.algorithm_where,
+        "[" + e.slot + "] " + (choice ? choice->plugin + "/" + choice->component + " " : "") + e.what());
+  }
+
+  Rng init_rng = Rng::derive(m.run.seed, 0, 0, Rng::initialization);
   std::size_t controller_parameters = 0;
   if (algorithm.behaviour == Behaviour::action_based) {
-    auto* policy = static_cast<ActionPolicy*>(policy_.get());
-    parts.policy = policy;
-    parts.make_policy = [this, policy_choice, policy_context] {
-      return as<ActionPolicy>(create(*policy_choice, policy_context));
-    };
-    parts.initial_parameters = policy->initial_parameters(init_rng);
-    if (static_cast<std::size_t>(parts.initial_parameters.size()) != policy->parameter_count())
-      throw ComponentError(component_origin(*policy), "initial_parameters() has the wrong size");
-    family = std::string(policy->family());
+    parts.initial_parameters = parts.policy->initial_parameters(init_rng);
+    if (static_cast<std::size_t>(parts.initial_parameters.size()) != parts.policy->parameter_count())
+      throw ComponentError(component_origin(*parts.policy), "initial_parameters() has the wrong size");
   } else {
-    if (!hyper_choice) throw std::logic_error("parameter-based algorithm without a hyperpolicy slot");
-    auto* controller = static_cast<Controller*>(policy_.get());
+    Controller* controller = parts.controller;
+    ParameterDistribution* hyper = parts.hyperpolicy;
     controller_parameters = controller->parameter_count();
-    Context hyper_context;
-    hyper_context.parameter_dim = controller_parameters;
-    hyperpolicy_ = create(*hyper_choice, hyper_context);
-    auto* hyper = static_cast<ParameterDistribution*>(hyperpolicy_.get());
-    parts.hyperpolicy = hyper;
     const Eigen::VectorXd theta0 = controller->initial_parameters(init_rng);
     if (static_cast<std::size_t>(theta0.size()) != controller_parameters)
       throw ComponentError(component_origin(*controller), "initial_parameters() has the wrong size");
@@ -98,20 +132,7 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
                                                 " parameters; the controller has " +
                                                 std::to_string(controller_parameters));
     parts.initial_parameters = hyper->initial_parameters(theta0);
-    parts.controller = controller;
-    parts.make_hyperpolicy = [this, hyper_choice](std::size_t dim) {
-      Context c;
-      c.parameter_dim = dim;
-      return as<ParameterDistribution>(create(*hyper_choice, c));
-    };
-    family = std::string(hyper->family());
   }
-  if (divergence->family() != family)
-    throw InputError(divergence_choice->where,
-                     "[divergence] " + divergence_choice->plugin + "/" + divergence_choice->component +
-                         " is for the " + std::string(divergence->family()) + " family; the " +
-                         (algorithm.behaviour == Behaviour::action_based ? "policy" : "hyperpolicy") +
-                         " is " + family);
 
   try {
     algorithm_ = algorithm.create(m.algorithm_settings, parts, static_cast<std::size_t>(m.run.episodes));
@@ -154,17 +175,15 @@ Experiment::~Experiment() {
 }
 
 ActionPolicy* Experiment::action_policy() {
-  return algorithm_->behaviour() == Behaviour::action_based ? static_cast<ActionPolicy*>(policy_.get())
-                                                            : nullptr;
+  return parts_.policy;
 }
 
 Controller* Experiment::controller() {
-  return algorithm_->behaviour() == Behaviour::parameter_based ? static_cast<Controller*>(policy_.get())
-                                                               : nullptr;
+  return parts_.controller;
 }
 
 ParameterDistribution* Experiment::hyperpolicy() {
-  return static_cast<ParameterDistribution*>(hyperpolicy_.get());
+  return parts_.hyperpolicy;
 }
 
 std::string Experiment::description() const {

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "algorithms/algorithm.hpp"
 #include "manifest/resolve.hpp"
@@ -42,7 +43,8 @@ class Experiment {
   ResolvedManifest manifest_;
   std::unique_ptr<WorkerPool> pool_;  // the run's threads: sampling and batched offline work
   std::shared_ptr<Environment> probe_environment_;
-  std::shared_ptr<Component> policy_, hyperpolicy_, divergence_, step_;
+  std::vector<std::shared_ptr<Component>> components_;  // one per slot of the algorithm
+  AlgorithmComponents parts_;                           // non-owning views of components_
   std::unique_ptr<Algorithm> algorithm_;
   std::unique_ptr<Sampler> sampler_;
   Batch batch_;

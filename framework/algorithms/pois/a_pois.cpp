@@ -14,16 +14,7 @@ namespace pois {
 
 namespace {
 const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c) {
-  if (!c.policy) throw std::invalid_argument("a-pois needs an action policy");
-  if (!c.divergence) throw std::invalid_argument("a-pois needs a divergence");
-  if ((c.step_rule == nullptr) == (c.optimizer == nullptr))
-    throw std::invalid_argument("a-pois needs exactly one of a step rule and an optimizer");
-  if (c.policy->family() != diagonal_gaussian)
-    throw std::invalid_argument("a-pois: policy family '" + std::string(c.policy->family()) +
-                                "' is not supported (the host evaluates diagonal-gaussian densities)");
-  if (c.divergence->family() != c.policy->family())
-    throw std::invalid_argument("a-pois: divergence family '" + std::string(c.divergence->family()) +
-                                "' does not match the policy's '" + std::string(c.policy->family()) + "'");
+  validate_components(*find_algorithm("a-pois"), c);
   if (!(s.delta > 0.0 && s.delta < 1.0)) throw std::invalid_argument("a-pois: delta must be in (0, 1)");
   const bool needs_d2 = s.bound == BoundKind::max_d2 || s.bound == BoundKind::std_d2;
   if (needs_d2 && c.divergence->order() != 2.0)

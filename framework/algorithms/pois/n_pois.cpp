@@ -18,15 +18,7 @@ PoisSettings n_pois_defaults() {
 namespace {
 
 const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c) {
-  if (!c.hyperpolicy) throw std::invalid_argument("n-pois needs a hyperpolicy");
-  if (!c.divergence) throw std::invalid_argument("n-pois needs a divergence");
-  if (!c.controller) throw std::invalid_argument("n-pois needs the controller (for its parameter groups)");
-  if ((c.step_rule == nullptr) == (c.optimizer == nullptr))
-    throw std::invalid_argument("n-pois needs exactly one of a step rule and an optimizer");
-  if (c.divergence->family() != c.hyperpolicy->family())
-    throw std::invalid_argument("n-pois: divergence family '" + std::string(c.divergence->family()) +
-                                "' does not match the hyperpolicy's '" +
-                                std::string(c.hyperpolicy->family()) + "'");
+  validate_components(*find_algorithm("n-pois"), c);
   if (!(s.delta > 0.0 && s.delta < 1.0)) throw std::invalid_argument("n-pois: delta must be in (0, 1)");
   const bool needs_d2 = s.bound == BoundKind::max_d2 || s.bound == BoundKind::std_d2;
   if (needs_d2 && c.divergence->order() != 2.0)
