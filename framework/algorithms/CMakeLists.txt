@@ -7,5 +7,15 @@ target_sources(pois_framework PRIVATE
   pois/a_pois.cpp
   pois/n_pois.cpp
   shared/parallel_policy.cpp
+  shared/advantages.cpp
+  shared/conjugate_gradient.cpp
+  shared/fisher_vector_product.cpp
+  shared/adam.cpp
+  shared/gradient_step.cpp
+  policy_gradient/reinforce.cpp
+  policy_gradient/pgpe.cpp
+  trust_region/trpo.cpp
+  trust_region/ppo.cpp
+  algorithm.cpp
   validate_components.cpp
   catalogue.cpp)

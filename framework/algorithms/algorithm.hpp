@@ -19,6 +19,7 @@
 #include "pois/optimization.hpp"
 #include "pois/params.hpp"
 #include "pois/policy.hpp"
+#include "pois/value_function.hpp"
 #include "sampling/batch.hpp"
 
 namespace pois {
@@ -52,6 +53,15 @@ class Algorithm {
   virtual void set_parameters(const Eigen::VectorXd& x) = 0;
   // Offline phase on the batch collected at parameters(); moves parameters() on.
   virtual IterationReport update(const Batch& batch) = 0;
+  // Parameter-based methods with symmetric sampling: episodes 2k and 2k+1 use theta and
+  // its mirror image about the hyperpolicy's mean (the sampler draws them so).
+  virtual bool antithetic_sampling() const { return false; }
+  // What the next update() depends on besides parameters() (optimiser moments, the
+  // critic's fit, counters), as a flat vector for checkpoints; empty when nothing.
+  // restore(state()) makes later updates identical; a vector of the wrong size throws
+  // std::invalid_argument.
+  virtual Eigen::VectorXd state() const { return {}; }
+  virtual void restore(const Eigen::VectorXd& state);
 };
 
 // The components an algorithm works with (non-owning; the run keeps them alive).
@@ -71,6 +81,11 @@ struct AlgorithmComponents {
   // factory of further instances of `policy` for them. Either may be empty.
   WorkerPool* pool = nullptr;
   std::function<std::shared_ptr<ActionPolicy>()> make_policy;
+  // Baselines: the critic (null where the algorithm has no [value_function] slot), the
+  // run's discount and seed (the algorithm's own random draws derive from it).
+  ValueFunction* value_function = nullptr;
+  double gamma = 1.0;
+  std::uint64_t seed = 1;
 };
 
 // A slot of the manifest an algorithm fills with a component.
@@ -84,8 +99,8 @@ struct SlotInfo {
   // densities), or empty for any. Divergences must always match the family of the
   // algorithm's behavioural distribution (policy or hyperpolicy).
   std::string family = {};
-  // The algorithm may run without it (the host fills the slot anyway): P-POIS's
-  // controller serves the sampler only.
+  // The algorithm may run without it (the host fills the slot anyway): P-POIS's and
+  // PGPE's controller serves the sampler only, reinforce's critic baseline = "value" only.
   bool optional = false;
 };
 

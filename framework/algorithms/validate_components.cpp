@@ -23,7 +23,7 @@ bool filled(const AlgorithmComponents& c, Kind kind) {
     case Kind::optimizer:
       return c.optimizer != nullptr;
     case Kind::value_function:
-      return false;  // no algorithm has a critic slot yet
+      return c.value_function != nullptr;
     case Kind::environment:
       return false;
   }

@@ -104,8 +104,13 @@ std::string format_checkpoint(const Checkpoint& c) {
      << "wall_s " << shortest(c.wall_s) << "\n"
      << "rng_seed " << c.rng_seed << "\n"
      << "rng_next_iteration " << c.iteration << "\n"
-     << "optimizer_state none\n"
-     << "parameters " << c.parameters.size() << "\n";
+     << "optimizer_state ";
+  if (c.algorithm_state.size() == 0)
+    os << "none\n";
+  else
+    os << c.algorithm_state.size() << "\n";
+  for (Eigen::Index i = 0; i < c.algorithm_state.size(); ++i) os << shortest(c.algorithm_state[i]) << "\n";
+  os << "parameters " << c.parameters.size() << "\n";
   for (Eigen::Index i = 0; i < c.parameters.size(); ++i) os << shortest(c.parameters[i]) << "\n";
   const std::string body = os.str();
   return body + "end " + std::to_string(body.size()) + " " + hex64(fnv1a64(body)) + "\n";
@@ -152,7 +157,17 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& origin) 
   c.rng_seed = r.unsigned_value("rng_seed");
   if (r.unsigned_value("rng_next_iteration") != c.iteration)
     r.refuse("rng_next_iteration differs from iteration");
-  if (r.value("optimizer_state") != "none") r.refuse("unknown optimizer state");
+  const std::string state = r.value("optimizer_state");
+  if (state != "none") {
+    std::uint64_t m = 0;
+    const auto [end, ec] = std::from_chars(state.data(), state.data() + state.size(), m);
+    if (ec != std::errc() || end != state.data() + state.size() || m == 0 || m > (1u << 24))
+      r.refuse("unknown optimizer state \"" + state + "\"");
+    c.algorithm_state.resize(static_cast<Eigen::Index>(m));
+    for (Eigen::Index i = 0; i < c.algorithm_state.size(); ++i)
+      c.algorithm_state[i] =
+          r.real(r.line("optimizer state " + std::to_string(i)), "optimizer state " + std::to_string(i));
+  }
   const std::uint64_t n = r.unsigned_value("parameters");
   if (n > (1u << 24)) r.refuse("implausible parameter count");
   c.parameters.resize(static_cast<Eigen::Index>(n));

@@ -1,7 +1,7 @@
-// Run checkpoints: everything a run needs to continue exactly where it stopped. The
-// algorithms keep no state across iterations besides their parameters (step rules reset
-// in begin_phase), and every random draw derives from (seed, iteration, episode), so the
-// parameters, the iteration counter and the cumulative counters are the whole state.
+// Run checkpoints: everything a run needs to continue exactly where it stopped. Every
+// random draw derives from (seed, iteration, episode), so the parameters, the algorithm's
+// state across iterations (Algorithm::state(); none for POIS), the iteration counter and
+// the cumulative counters are the whole state.
 //
 // Format (text, version 1), one "key value" per line, see docs/workflow.md:
 //   pois-checkpoint 1
@@ -11,7 +11,9 @@
 //   measured_iterations m            (rows written when saved: k, or k + 1 at the end of a run)
 //   episodes, timesteps, wall_s      (cumulative through row k)
 //   rng_seed s, rng_next_iteration k (the generator state: Rng::derive(s, k, episode, stream))
-//   optimizer_state none             (step rules and optimizers restart every offline phase)
+//   optimizer_state none | m, then m lines  (Algorithm::state(): what the baselines keep
+//                                    across batches, e.g. Adam's moments and the critic's fit;
+//                                    none for POIS, whose step rules restart every phase)
 //   parameters n, then n lines       (std::to_chars shortest round-trip: reads back bit-exactly)
 //   end <bytes> <fnv1a64>            (length and checksum of everything before this line)
 #pragma once
@@ -34,6 +36,7 @@ struct Checkpoint {
   double wall_s = 0;
   std::uint64_t rng_seed = 0;
   Eigen::VectorXd parameters;
+  Eigen::VectorXd algorithm_state;  // Algorithm::state(), empty for none
 };
 
 std::uint64_t fnv1a64(const std::string& bytes);

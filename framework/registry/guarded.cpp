@@ -180,6 +180,12 @@ class GuardedStepRule final : public StepRule, public Origin {
   StepResult step(Surrogate& f, const StepRequest& request) override {
     return forward_call(origin, [&] { return s_.step(f, request); });
   }
+  Eigen::VectorXd state() const override {
+    return forward_call(origin, [&] { return s_.state(); });
+  }
+  void restore(const Eigen::Ref<const Eigen::VectorXd>& state) override {
+    forward_call(origin, [&] { s_.restore(state); });
+  }
 
  private:
   std::shared_ptr<Component> keep_;

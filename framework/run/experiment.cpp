@@ -50,6 +50,8 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
                                                          : hardware_threads());
   AlgorithmComponents& parts = parts_;
   parts.pool = pool_.get();
+  parts.gamma = m.run.gamma;
+  parts.seed = m.run.seed;
 
   // One component per slot the catalogue declares, in its order (a hyperpolicy is over
   // the controller of an earlier slot); the kind decides where it goes.
@@ -100,7 +102,8 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
         parts.optimizer = static_cast<Optimizer*>(c);
         break;
       case Kind::value_function:
-        throw std::logic_error(algorithm.name + " declares a value-function slot");
+        parts.value_function = static_cast<ValueFunction*>(c);
+        break;
       case Kind::environment:
         throw std::logic_error(algorithm.name + " declares an environment slot");
     }
@@ -147,6 +150,7 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   s.gamma = m.run.gamma;
   s.lanes = static_cast<std::size_t>(m.run.lanes);
   s.record_steps = algorithm.behaviour == Behaviour::action_based;
+  s.antithetic = algorithm_->antithetic_sampling();
   const std::size_t action_dim = policy_context.action_space.dim();
   auto make_environment = [this, &env_choice](std::size_t lanes) {
     Context c;

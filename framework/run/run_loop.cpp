@@ -203,6 +203,11 @@ RunOutcome run_experiment(Experiment& experiment, const fs::path& directory, Run
   double wall_before = 0;  // of the run's earlier sessions
   if (resume) {
     experiment.algorithm().set_parameters(resume->parameters);
+    try {
+      experiment.algorithm().restore(resume->algorithm_state);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({(directory / "checkpoints").string(), 0, 0}, e.what());
+    }
     first = resume->iteration;
     outcome.episodes = resume->episodes;
     outcome.timesteps = resume->timesteps;
@@ -232,6 +237,7 @@ RunOutcome run_experiment(Experiment& experiment, const fs::path& directory, Run
     c.wall_s = saved_wall;
     c.rng_seed = run.seed;
     c.parameters = experiment.algorithm().parameters();
+    c.algorithm_state = experiment.algorithm().state();
     const fs::path path = checkpoint_path(directory, measured);
     write_checkpoint(path, c);
     outcome.checkpoint = path;

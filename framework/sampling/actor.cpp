@@ -25,11 +25,16 @@ ControllerActor::ControllerActor(std::shared_ptr<Controller> controller,
       hyperpolicy_(std::move(hyperpolicy)),
       thetas_(static_cast<Eigen::Index>(controller_->parameter_count()), static_cast<Eigen::Index>(lanes)) {
   thetas_.setZero();
+  mean_.setZero(thetas_.rows());
 }
 
-void ControllerActor::begin_episode(std::size_t lane, Rng& rng, double* episode_parameters) {
+void ControllerActor::begin_episode(std::size_t lane, Rng& rng, double* episode_parameters, bool mirror) {
   auto theta = thetas_.col(static_cast<Eigen::Index>(lane));
   hyperpolicy_->sample(rho_, rng, theta);
+  if (mirror) {
+    hyperpolicy_->mean(rho_, mean_);
+    theta = 2.0 * mean_ - theta;
+  }
   std::copy(theta.data(), theta.data() + theta.size(), episode_parameters);
 }
 

@@ -20,8 +20,9 @@ class Actor {
   // The behavioural parameters of the coming batch.
   virtual void prepare(const Eigen::VectorXd& behavioural) = 0;
   // `lane` starts an episode; `rng` is the episode's parameter stream; writes the
-  // episode's parameters (episode_parameter_dim() values) when there are any.
-  virtual void begin_episode(std::size_t lane, Rng& rng, double* episode_parameters) = 0;
+  // episode's parameters (episode_parameter_dim() values) when there are any. `mirror`:
+  // use the draw's mirror image about the distribution's mean (symmetric sampling).
+  virtual void begin_episode(std::size_t lane, Rng& rng, double* episode_parameters, bool mirror) = 0;
   // actions.col(k) for observations.col(k); rngs[k] is lane k's policy stream.
   virtual void act(const Eigen::Ref<const Eigen::MatrixXd>& observations, Rng* rngs,
                    Eigen::Ref<Eigen::MatrixXd> actions) = 0;
@@ -33,7 +34,7 @@ class ActionPolicyActor final : public Actor {
   ActionPolicyActor(std::shared_ptr<ActionPolicy> policy, std::size_t action_dim, std::size_t lanes);
   std::size_t episode_parameter_dim() const override { return 0; }
   void prepare(const Eigen::VectorXd& theta) override { theta_ = theta; }
-  void begin_episode(std::size_t, Rng&, double*) override {}
+  void begin_episode(std::size_t, Rng&, double*, bool) override {}
   void act(const Eigen::Ref<const Eigen::MatrixXd>& observations, Rng* rngs,
            Eigen::Ref<Eigen::MatrixXd> actions) override;
 
@@ -50,7 +51,7 @@ class ControllerActor final : public Actor {
                   std::size_t lanes);
   std::size_t episode_parameter_dim() const override { return static_cast<std::size_t>(thetas_.rows()); }
   void prepare(const Eigen::VectorXd& rho) override { rho_ = rho; }
-  void begin_episode(std::size_t lane, Rng& rng, double* episode_parameters) override;
+  void begin_episode(std::size_t lane, Rng& rng, double* episode_parameters, bool mirror) override;
   void act(const Eigen::Ref<const Eigen::MatrixXd>& observations, Rng* rngs,
            Eigen::Ref<Eigen::MatrixXd> actions) override;
 
@@ -59,6 +60,7 @@ class ControllerActor final : public Actor {
   std::shared_ptr<ParameterDistribution> hyperpolicy_;
   Eigen::VectorXd rho_;
   Eigen::MatrixXd thetas_;  // P x lanes
+  Eigen::VectorXd mean_;    // P: the hyperpolicy's mean, for mirrored draws
 };
 
 }  // namespace pois

@@ -133,9 +133,12 @@ void Sampler::work(Worker& w) {
     w.active[k] = 1;
     w.environment_rngs[k] = Rng::derive(settings_.seed, iteration_, i, Rng::environment);
     w.policy_rngs[k] = Rng::derive(settings_.seed, iteration_, i, Rng::policy);
-    Rng parameter_rng = Rng::derive(settings_.seed, iteration_, i, Rng::parameters);
+    // Antithetic pairs: episode 2k+1 redraws episode 2k's parameters and mirrors them.
+    const bool mirror = settings_.antithetic && i % 2 == 1;
+    Rng parameter_rng = Rng::derive(settings_.seed, iteration_, mirror ? i - 1 : i, Rng::parameters);
     actor.begin_episode(k, parameter_rng,
-                        parameter_dim_ ? slot_parameters_.col(static_cast<Eigen::Index>(i)).data() : nullptr);
+                        parameter_dim_ ? slot_parameters_.col(static_cast<Eigen::Index>(i)).data() : nullptr,
+                        mirror);
     env.reset(k, w.environment_rngs[k], w.observations.col(static_cast<Eigen::Index>(k)).data());
     return true;
   };

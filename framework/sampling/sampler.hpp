@@ -25,6 +25,7 @@ struct SamplerSettings {
   double gamma = 1.0;
   std::size_t lanes = 16;
   bool record_steps = true;  // observations, actions, rewards per step (action-based methods)
+  bool antithetic = false;   // parameter-based: episode 2k+1 mirrors episode 2k's parameters
 };
 
 class Sampler {

@@ -1,6 +1,8 @@
 #include "adam_step.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace pois::linesearch_plugin {
 
@@ -51,6 +53,24 @@ StepResult AdamStep::step(Surrogate& f, const StepRequest& request) {
     result.value = point_.value;
   }
   return result;
+}
+
+Eigen::VectorXd AdamStep::state() const {
+  Eigen::VectorXd s(1 + m_.size() + v_.size());
+  s(0) = t_;
+  s.segment(1, m_.size()) = m_;
+  s.tail(v_.size()) = v_;
+  return s;
+}
+
+void AdamStep::restore(const Eigen::Ref<const Eigen::VectorXd>& state) {
+  if (state.size() < 1 || state.size() % 2 != 1)
+    throw std::invalid_argument("adam: a state is [t; m; v] (odd length), got " +
+                                std::to_string(state.size()) + " values");
+  const Eigen::Index d = (state.size() - 1) / 2;
+  t_ = static_cast<int>(state(0));
+  m_ = state.segment(1, d);
+  v_ = state.tail(d);
 }
 
 }  // namespace pois::linesearch_plugin

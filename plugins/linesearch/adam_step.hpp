@@ -7,7 +7,8 @@
 namespace pois::linesearch_plugin {
 
 // The direction n (an ascent direction) plays the role of Adam's gradient; the moment
-// estimates live for one offline phase and are reset by begin_phase(). One evaluation per
+// estimates live for one offline phase and are reset by begin_phase() (an algorithm that
+// never calls it between batches keeps them across batches and checkpoints state()). One evaluation per
 // step; a candidate worse than x0 (or not finite) is refused and x0 returned (the moments
 // keep the update, so the next step differs). step_size reports |x - x0| / |n|.
 class AdamStep final : public StepRule {
@@ -18,6 +19,9 @@ class AdamStep final : public StepRule {
 
   void begin_phase(std::size_t dimension) override;
   StepResult step(Surrogate& f, const StepRequest& request) override;
+  // [t; m; v] (empty before the first phase).
+  Eigen::VectorXd state() const override;
+  void restore(const Eigen::Ref<const Eigen::VectorXd>& state) override;
 
  private:
   double learning_rate_, beta1_, beta2_, epsilon_;

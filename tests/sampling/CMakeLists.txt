@@ -1,5 +1,6 @@
 # Sampling and run reproducibility, and the validity of the shipped manifests.
-set(POIS_SAMPLING_PLUGINS pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch pois-plugin-nlopt)
+set(POIS_SAMPLING_PLUGINS pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch pois-plugin-nlopt
+  pois-plugin-critics)
 set(POIS_SAMPLING_MANIFESTS "${PROJECT_SOURCE_DIR}/apps/manifests")
 
 pois_add_test(NAME sampling_test

@@ -1,6 +1,7 @@
 // A whole run is the same for any number of threads and lanes: every progress
 // number except the timings, and the final parameters, are bit-identical for
-// run.threads 1, 2, 3 and run.lanes 1, 5, 16, for a P-POIS and an A-POIS manifest.
+// run.threads 1, 2, 3 and run.lanes 1, 5, 16, for a P-POIS and an A-POIS manifest and
+// each baseline (PGPE with symmetric sampling too).
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -103,6 +104,28 @@ TEST(RunInvariance, PPoisIsTheSameForAnyThreadsAndLanes) {
 
 TEST(RunInvariance, APoisIsTheSameForAnyThreadsAndLanes) {
   expect_invariant("cartpole-classic-apois.toml", {"run.iterations=3", "run.episodes=40", "run.horizon=200"});
+}
+
+TEST(RunInvariance, ReinforceIsTheSameForAnyThreadsAndLanes) {
+  expect_invariant("baselines/cartpole-classic-reinforce.toml",
+                   {"run.iterations=3", "run.episodes=40", "run.horizon=200"});
+  expect_invariant("baselines/cartpole-classic-reinforce.toml",
+                   {"run.iterations=3", "run.episodes=40", "run.horizon=200", "algorithm.baseline=value"});
+}
+
+TEST(RunInvariance, PgpeIsTheSameForAnyThreadsAndLanes) {
+  expect_invariant("baselines/cartpole-classic-pgpe.toml",
+                   {"run.iterations=3", "run.episodes=40", "run.horizon=200", "algorithm.symmetric=true"});
+}
+
+TEST(RunInvariance, TrpoIsTheSameForAnyThreadsAndLanes) {
+  expect_invariant("baselines/cartpole-classic-trpo.toml",
+                   {"run.iterations=3", "run.episodes=40", "run.horizon=200"});
+}
+
+TEST(RunInvariance, PpoIsTheSameForAnyThreadsAndLanes) {
+  expect_invariant("baselines/cartpole-classic-ppo.toml",
+                   {"run.iterations=3", "run.episodes=40", "run.horizon=200"});
 }
 
 }  // namespace

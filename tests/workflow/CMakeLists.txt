@@ -4,4 +4,5 @@ target_compile_definitions(workflow_tests PRIVATE
   POIS_EXECUTABLE="$<TARGET_FILE:pois>"
   POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests"
   POIS_WORKFLOW_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(workflow_tests pois pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch)
+add_dependencies(workflow_tests pois pois-plugin-analytic pois-plugin-gaussian pois-plugin-linesearch
+  pois-plugin-critics)

@@ -175,6 +175,23 @@ TEST_F(Workflow, ActionBasedResumeEqualsUninterruptedRun) {
   EXPECT_EQ(progress_without_timing(part), progress_without_timing(whole));
 }
 
+// The baselines keep state across batches (Adam's moments, the critic's fit, PPO's Adam
+// and its shuffles' iteration counter): a resumed run restores it from the checkpoint.
+TEST_F(Workflow, BaselinesResumeEqualsUninterruptedRun) {
+  for (const std::string name : {"reinforce", "pgpe", "trpo", "ppo"}) {
+    SCOPED_TRACE(name);
+    const std::string manifest =
+        std::string(POIS_MANIFEST_DIR) + "/baselines/cartpole-classic-" + name + ".toml";
+    const fs::path whole = small_run(name + "-whole", 5, manifest);
+    const fs::path part = small_run(name + "-part", 2, manifest);
+    const pois::Checkpoint c = pois::read_checkpoint(pois::latest_checkpoint(part));
+    EXPECT_GT(c.algorithm_state.size(), 0) << "nothing to restore: the test would prove nothing";
+    Result r = run({"resume", part.string(), "--quiet", "--set", "run.iterations=5"});
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_EQ(progress_without_timing(part), progress_without_timing(whole));
+  }
+}
+
 TEST_F(Workflow, InterruptCheckpointsAndResumes) {
   const fs::path d = dir_ / "interrupted";
   std::vector<std::string> args = {pois,

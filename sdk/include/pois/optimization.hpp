@@ -54,6 +54,11 @@ class POIS_INTERFACE StepRule : public Component {
   // Called at the start of each offline phase (stateful rules reset there).
   virtual void begin_phase(std::size_t /*dimension*/) {}
   virtual StepResult step(Surrogate& f, const StepRequest& request) = 0;
+  // What later steps depend on (Adam's moments), for the checkpoints of algorithms that
+  // keep one rule across batches (reinforce, pgpe); restore(state()) makes later steps
+  // identical. Stateless rules keep the defaults.
+  virtual Eigen::VectorXd state() const { return {}; }
+  virtual void restore(const Eigen::Ref<const Eigen::VectorXd>& /*state*/) {}
 };
 
 struct PhaseLimits {

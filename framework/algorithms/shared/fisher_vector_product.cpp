@@ -1,0 +1,44 @@
+#include "algorithms/shared/fisher_vector_product.hpp"
+
+#include <cmath>
+
+namespace pois {
+
+void GaussianFisherProduct::prepare(const Eigen::VectorXd& theta, const Eigen::MatrixXd& observations,
+                                    const Eigen::MatrixXd& distribution) {
+  theta_ = theta;
+  observations_ = &observations;
+  distribution_ = &distribution;
+  plus_.resize(distribution.rows(), distribution.cols());
+  minus_.resize(distribution.rows(), distribution.cols());
+}
+
+void GaussianFisherProduct::product(const Eigen::VectorXd& v, double damping, Eigen::VectorXd& out) {
+  out.setZero(v.size());
+  const double norm = v.norm();
+  const Eigen::Index t = distribution_->cols();
+  if (!(norm > 0.0) || t == 0) {
+    out = damping * v;
+    return;
+  }
+  // h |v| is a small relative change of theta: central differences are then accurate to
+  // about 1e-8 relative for smooth maps, exact up to rounding for linear ones.
+  const double h = 1e-5 * (1.0 + theta_.norm()) / norm;
+  shifted_ = theta_ + h * v;
+  policy_.forward(shifted_, *observations_, plus_);
+  shifted_ = theta_ - h * v;
+  policy_.forward(shifted_, *observations_, minus_);
+  // plus_ := M_t (J_t v) / T.
+  const Eigen::Index a = distribution_->rows() / 2;
+  const double scale = 1.0 / (2.0 * h * static_cast<double>(t));
+  for (Eigen::Index c = 0; c < t; ++c)
+    for (Eigen::Index j = 0; j < a; ++j) {
+      const double inv_var = std::exp(-2.0 * (*distribution_)(a + j, c));
+      plus_(j, c) = (plus_(j, c) - minus_(j, c)) * scale * inv_var;
+      plus_(a + j, c) = (plus_(a + j, c) - minus_(a + j, c)) * scale * 2.0;
+    }
+  policy_.backward(theta_, *observations_, plus_, out);
+  out += damping * v;
+}
+
+}  // namespace pois

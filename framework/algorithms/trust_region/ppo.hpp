@@ -1,0 +1,69 @@
+// PPO with the clipped surrogate (Schulman et al. 2017; thesis 3.6.1) on a
+// diagonal-gaussian action policy. Per batch: A_t by GAE(gamma, gae_lambda) with the
+// [value_function] critic (refitted each batch), standardised; then `epochs` passes over
+// the batch in minibatches of `minibatch` steps (shuffled by Rng::derive(seed, iteration,
+// epoch, minibatch_stream), the last one possibly smaller), each one Adam ascent step on
+//   L(theta') = 1/m sum_t min(r_t A_t, clip(r_t, 1 - clip, 1 + clip) A_t),
+//   r_t = pi_theta'(a_t|s_t) / pi_theta(a_t|s_t),
+// whose gradient is 1/m sum_t [unclipped branch active] A_t r_t grad log pi_theta'(a_t|s_t).
+// Adam's moments live across batches, as in OpenAI baselines.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "algorithms/algorithm.hpp"
+#include "algorithms/shared/adam.hpp"
+#include "algorithms/shared/advantages.hpp"
+#include "algorithms/shared/parallel_policy.hpp"
+
+namespace pois {
+
+struct PpoSettings {
+  double clip = 0.2;
+  int epochs = 10;
+  int minibatch = 64;
+  AdamSettings adam;
+  double gae_lambda = 0.95;
+  bool normalize_advantages = true;
+};
+
+ParamSchema ppo_schema();
+PpoSettings read_ppo_settings(const Params& params);
+
+// The clipped objective over columns with old log-densities `log_old` and advantages
+// `advantages` at the distributions `dist` (2A x m); adds its gradient with respect to
+// `dist` (2A x m) to `upstream` when non-null. Public for the tests.
+double clipped_objective(const Eigen::MatrixXd& dist, const Eigen::MatrixXd& actions,
+                         const Eigen::VectorXd& log_old, const Eigen::VectorXd& advantages, double clip,
+                         Eigen::MatrixXd* upstream);
+
+class Ppo final : public Algorithm {
+ public:
+  Ppo(const PpoSettings& settings, const AlgorithmComponents& components);
+
+  Behaviour behaviour() const override { return Behaviour::action_based; }
+  const Eigen::VectorXd& parameters() const override { return theta_; }
+  void set_parameters(const Eigen::VectorXd& x) override;
+  IterationReport update(const Batch& batch) override;
+  // [updates; Adam state; value-function state].
+  Eigen::VectorXd state() const override;
+  void restore(const Eigen::VectorXd& state) override;
+
+ private:
+  PpoSettings settings_;
+  AlgorithmComponents components_;
+  ParallelPolicy policy_;
+  Adam adam_;
+  Eigen::VectorXd theta_;
+  std::uint64_t updates_ = 0;
+
+  CriticBuffers critic_;
+  Eigen::MatrixXd dist_;  // 2A x T at the behavioural theta
+  Eigen::VectorXd log_old_, gradient_;
+  std::vector<Eigen::Index> order_;
+  Eigen::MatrixXd mb_obs_, mb_actions_, mb_dist_, mb_upstream_;
+  Eigen::VectorXd mb_log_old_, mb_adv_;
+};
+
+}  // namespace pois

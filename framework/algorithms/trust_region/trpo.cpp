@@ -1,0 +1,185 @@
+#include "algorithms/trust_region/trpo.hpp"
+
+#include <cmath>
+#include <limits>
+#include <pois/gaussian.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "algorithms/shared/conjugate_gradient.hpp"
+#include "algorithms/shared/packed_state.hpp"
+
+namespace pois {
+
+ParamSchema trpo_schema() {
+  const TrpoSettings d;
+  return ParamSchema()
+      .real("max_kl", d.max_kl, "trust region: mean KL(old || new) over the batch's states at most")
+      .greater_than(0.0)
+      .integer("cg_iterations", d.cg_iterations, "conjugate-gradient iterations for F^-1 g")
+      .at_least(1)
+      .real("cg_damping", d.cg_damping, "ridge added to the Fisher in the products")
+      .at_least(0.0)
+      .real("backtrack_ratio", d.backtrack_ratio, "line search: step multiplied by this after each rejection")
+      .range(0.0, 1.0, true, true)
+      .integer("max_backtracks", d.max_backtracks, "line search: candidates tried at most")
+      .at_least(1)
+      .real("gae_lambda", d.gae_lambda, "lambda of generalised advantage estimation")
+      .range(0.0, 1.0, false, false)
+      .boolean("normalize_advantages", d.normalize_advantages, "standardise the advantages of each batch");
+}
+
+TrpoSettings read_trpo_settings(const Params& p) {
+  TrpoSettings s;
+  if (p.contains("max_kl")) s.max_kl = p.real("max_kl");
+  if (p.contains("cg_iterations")) s.cg_iterations = static_cast<int>(p.integer("cg_iterations"));
+  if (p.contains("cg_damping")) s.cg_damping = p.real("cg_damping");
+  if (p.contains("backtrack_ratio")) s.backtrack_ratio = p.real("backtrack_ratio");
+  if (p.contains("max_backtracks")) s.max_backtracks = static_cast<int>(p.integer("max_backtracks"));
+  if (p.contains("gae_lambda")) s.gae_lambda = p.real("gae_lambda");
+  if (p.contains("normalize_advantages")) s.normalize_advantages = p.boolean("normalize_advantages");
+  return s;
+}
+
+namespace {
+const AlgorithmComponents& checked(const AlgorithmComponents& c) {
+  validate_components(*find_algorithm("trpo"), c);
+  if (c.divergence->order() != 1.0)
+    throw std::invalid_argument(
+        "trpo: the trust region is a KL divergence (order 1); [divergence] has order " +
+        std::to_string(c.divergence->order()));
+  return c;
+}
+}  // namespace
+
+Trpo::Trpo(const TrpoSettings& settings, const AlgorithmComponents& components)
+    : settings_(settings),
+      components_(checked(components)),
+      policy_(*components.policy, components.make_policy, components.pool),
+      fisher_(policy_) {
+  set_parameters(components.initial_parameters);
+}
+
+void Trpo::set_parameters(const Eigen::VectorXd& x) {
+  if (x.size() != static_cast<Eigen::Index>(components_.policy->parameter_count()))
+    throw std::invalid_argument("trpo: theta has " + std::to_string(x.size()) + " entries, the policy " +
+                                std::to_string(components_.policy->parameter_count()));
+  theta_ = x;
+}
+
+void Trpo::prepare(const Batch& b, const Eigen::VectorXd& advantages) {
+  batch_ = &b;
+  advantages_ = advantages;
+  const Eigen::Index t = static_cast<Eigen::Index>(b.timesteps()), a = b.actions.rows();
+  policy_.reserve(t);
+  old_dist_.resize(2 * a, t);
+  new_dist_.resize(2 * a, t);
+  kl_.resize(t);
+  log_old_.resize(t);
+  policy_.forward(theta_, b.observations, old_dist_);
+  upstream_.setZero(2 * a, t);
+  const double inv_t = 1.0 / static_cast<double>(t);
+  for (Eigen::Index c = 0; c < t; ++c) {
+    log_old_(c) = gaussian::log_density(old_dist_.col(c).data(), b.actions.col(c).data(), a);
+    // At theta' = theta the ratio is 1: dL/d dist_t = A_t / T * d log pi / d dist_t.
+    gaussian::add_log_density_gradient(old_dist_.col(c).data(), b.actions.col(c).data(), a,
+                                       advantages_(c) * inv_t, upstream_.col(c).data());
+  }
+  gradient_.setZero(theta_.size());
+  policy_.backward(theta_, b.observations, upstream_, gradient_);
+  fisher_.prepare(theta_, b.observations, old_dist_);
+}
+
+double Trpo::surrogate(const Eigen::VectorXd& candidate) {
+  const Batch& b = *batch_;
+  const Eigen::Index t = old_dist_.cols(), a = b.actions.rows();
+  policy_.forward(candidate, b.observations, new_dist_);
+  double sum = 0.0;
+  for (Eigen::Index c = 0; c < t; ++c)
+    sum +=
+        std::exp(gaussian::log_density(new_dist_.col(c).data(), b.actions.col(c).data(), a) - log_old_(c)) *
+        advantages_(c);
+  components_.divergence->evaluate(old_dist_, new_dist_, kl_);
+  last_kl_ = kl_.mean();
+  return sum / static_cast<double>(t);
+}
+
+void Trpo::fisher_product(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+  fisher_.product(v, settings_.cg_damping, out);
+}
+
+Eigen::VectorXd Trpo::search(IterationReport& report) {
+  Eigen::VectorXd x;
+  const ConjugateGradientResult cg =
+      conjugate_gradient([this](const Eigen::VectorXd& v, Eigen::VectorXd& out) { fisher_product(v, out); },
+                         gradient_, settings_.cg_iterations, 1e-10, x);
+  if (cg.breakdown)
+    report.events.push_back("conjugate gradient met a non-positive curvature; direction truncated");
+  Eigen::VectorXd fx;
+  fisher_product(x, fx);
+  const double shs = x.dot(fx);
+  report.gradient_norm = std::sqrt(std::max(0.0, gradient_.dot(x)));
+  const double l0 = surrogate(theta_);
+  report.bound_start = l0;
+  report.evaluations = 1;
+  if (!(shs > 0.0) || !std::isfinite(shs) || !x.allFinite()) {
+    report.events.push_back("no natural direction (zero or non-finite gradient); policy unchanged");
+    return theta_;
+  }
+  const double scale = std::sqrt(2.0 * settings_.max_kl / shs);
+  double fraction = 1.0;
+  for (int k = 0; k < settings_.max_backtracks; ++k, fraction *= settings_.backtrack_ratio) {
+    Eigen::VectorXd candidate = theta_ + (fraction * scale) * x;
+    const double l = surrogate(candidate);
+    ++report.evaluations;
+    if (std::isfinite(l) && std::isfinite(last_kl_) && l > l0 && last_kl_ <= settings_.max_kl) {
+      report.bound = l;
+      report.estimate = l;
+      report.divergence = last_kl_;
+      report.step_size = fraction * scale;
+      report.offline_iterations = 1;
+      return candidate;
+    }
+    if (!std::isfinite(l) || !std::isfinite(last_kl_)) ++report.rollbacks;
+  }
+  report.events.push_back(
+      "line search found no step that improves the surrogate within max_kl; policy unchanged");
+  report.bound = l0;
+  report.divergence = 0.0;
+  report.step_size = 0.0;
+  return theta_;
+}
+
+IterationReport Trpo::update(const Batch& batch) {
+  IterationReport report;
+  if (batch.episodes() == 0) {
+    report.events.push_back("empty batch; parameters unchanged");
+    return report;
+  }
+  critic_advantages(*components_.value_function, batch, components_.gamma, settings_.gae_lambda,
+                    settings_.normalize_advantages, components_.seed, updates_, critic_);
+  ++updates_;
+  if (!critic_.advantages.allFinite()) {
+    ++report.rollbacks;
+    report.events.push_back("non-finite advantages (critic predictions); policy unchanged");
+    return report;
+  }
+  prepare(batch, critic_.advantages);
+  theta_ = search(report);
+  return report;
+}
+
+Eigen::VectorXd Trpo::state() const {
+  return StateWriter().value(static_cast<double>(updates_)).block(components_.value_function->state()).done();
+}
+
+void Trpo::restore(const Eigen::VectorXd& state) {
+  StateReader r(state, "trpo");
+  const double updates = r.value();
+  const Eigen::VectorXd critic = r.block();
+  r.finish();
+  updates_ = static_cast<std::uint64_t>(updates);
+  if (critic.size() > 0) components_.value_function->restore(critic);
+}
+
+}  // namespace pois
