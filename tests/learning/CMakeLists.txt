@@ -23,8 +23,9 @@ pois_add_test(NAME cartpole_apois_learning_test
 target_compile_definitions(cartpole_apois_learning_test PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
 add_dependencies(cartpole_apois_learning_test ${POIS_LEARNING_PLUGINS})
 
-# The baselines, seeds 1-5: LQG (seconds, default suite) and 100 iterations of the classic
-# cart-pole (minutes; PPO's critic dominates), labelled long.
+# The baselines, seeds 1-5: LQG (8 s) and 100 iterations of the classic cart-pole (about
+# 2 minutes of wall time on the shared 2-core machine, PPO 80 s of it), both in the default
+# suite; the cart-pole one labelled learning like the A-POIS one.
 pois_add_test(NAME baselines_lqg_learning_test
   SOURCES baselines_learning_test.cpp
   LINK pois_framework pois_analytic_components)
@@ -32,7 +33,7 @@ target_compile_definitions(baselines_lqg_learning_test PRIVATE POIS_BASELINES_CA
 pois_add_test(NAME baselines_cartpole_learning_test
   SOURCES baselines_learning_test.cpp
   LINK pois_framework pois_analytic_components
-  LABELS "learning;long")
+  LABELS learning)
 target_compile_definitions(baselines_cartpole_learning_test PRIVATE POIS_BASELINES_CARTPOLE=1)
 foreach(t baselines_lqg_learning_test baselines_cartpole_learning_test)
   target_compile_definitions(${t} PRIVATE POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests")
