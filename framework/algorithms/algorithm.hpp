@@ -3,9 +3,11 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "pois/optimization.hpp"
 #include "pois/params.hpp"
 #include "pois/policy.hpp"
+#include "pois/value_function.hpp"
 #include "sampling/batch.hpp"
 
 namespace pois {
@@ -50,6 +53,15 @@ class Algorithm {
   virtual void set_parameters(const Eigen::VectorXd& x) = 0;
   // Offline phase on the batch collected at parameters(); moves parameters() on.
   virtual IterationReport update(const Batch& batch) = 0;
+  // Parameter-based methods with symmetric sampling: episodes 2k and 2k+1 use theta and
+  // its mirror image about the hyperpolicy's mean (the sampler draws them so).
+  virtual bool antithetic_sampling() const { return false; }
+  // What the next update() depends on besides parameters() (optimiser moments, the
+  // critic's fit, counters), as a flat vector for checkpoints; empty when nothing.
+  // restore(state()) makes later updates identical; a vector of the wrong size throws
+  // std::invalid_argument.
+  virtual Eigen::VectorXd state() const { return {}; }
+  virtual void restore(const Eigen::VectorXd& state);
 };
 
 // The components an algorithm works with (non-owning; the run keeps them alive).
@@ -69,6 +81,11 @@ struct AlgorithmComponents {
   // factory of further instances of `policy` for them. Either may be empty.
   WorkerPool* pool = nullptr;
   std::function<std::shared_ptr<ActionPolicy>()> make_policy;
+  // Baselines: the critic (null where the algorithm has no [value_function] slot), the
+  // run's discount and seed (the algorithm's own random draws derive from it).
+  ValueFunction* value_function = nullptr;
+  double gamma = 1.0;
+  std::uint64_t seed = 1;
 };
 
 // A slot of the manifest an algorithm fills with a component.
@@ -78,6 +95,13 @@ struct SlotInfo {
   std::string default_plugin;  // empty: the manifest must name the component
   std::string default_component;
   std::string description;
+  // A distribution family the component must belong to (the host evaluates its
+  // densities), or empty for any. Divergences must always match the family of the
+  // algorithm's behavioural distribution (policy or hyperpolicy).
+  std::string family = {};
+  // The algorithm may run without it (the host fills the slot anyway): P-POIS's and
+  // PGPE's controller serves the sampler only, reinforce's critic baseline = "value" only.
+  bool optional = false;
 };
 
 struct AlgorithmInfo {
@@ -93,5 +117,18 @@ struct AlgorithmInfo {
 // Every algorithm the host implements.
 const std::vector<AlgorithmInfo>& algorithm_catalogue();
 const AlgorithmInfo* find_algorithm(std::string_view name);
+
+// A component that does not fit the slot the catalogue declares for it: `slot` names the
+// manifest table.
+struct SlotMismatch : std::invalid_argument {
+  SlotMismatch(std::string slot_name, const std::string& message)
+      : std::invalid_argument(message), slot(std::move(slot_name)) {}
+  std::string slot;
+};
+
+// The one check of the components against `info`'s slot declarations: every declared
+// slot is filled with a component of a declared kind, families match (a slot's declared
+// family; each divergence the behavioural distribution's family). Throws SlotMismatch.
+void validate_components(const AlgorithmInfo& info, const AlgorithmComponents& components);
 
 }  // namespace pois

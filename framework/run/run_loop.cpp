@@ -122,6 +122,11 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
                                         : control.resume_path);
     const Checkpoint& c = resumed.checkpoint;
     experiment.algorithm().set_parameters(c.parameters);
+    try {
+      experiment.algorithm().restore(c.algorithm_state);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({(dir.path() / "checkpoints").string(), 0, 0}, e.what());
+    }
     first = c.iteration;
     outcome.episodes = c.episodes;
     outcome.timesteps = c.timesteps;
@@ -172,6 +177,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     c.wall_s = saved_wall;
     c.rng_seed = run.seed;
     c.parameters = experiment.algorithm().parameters();
+    c.algorithm_state = experiment.algorithm().state();
     outcome.checkpoint = dir.save_checkpoint(c);
     emit(measured, wall(), "checkpoint", outcome.checkpoint.filename().string());
   };
