@@ -11,8 +11,8 @@ std::vector<double> per_dimension(const Params& p, const char* name, std::size_t
   const std::vector<double>& v = p.real_list(name);
   if (v.size() == 1) return std::vector<double>(n, v[0]);
   if (v.size() == n) return v;
-  throw std::invalid_argument(std::string("lqg: '") + name + "' needs 1 or dimension = " + std::to_string(n) +
-                              " values, got " + std::to_string(v.size()));
+  throw ParamError(
+      name, "needs 1 or dimension = " + std::to_string(n) + " values, got " + std::to_string(v.size()));
 }
 
 Eigen::MatrixXd diagonal(const std::vector<double>& v) {

@@ -35,8 +35,7 @@ MountainCarContinuous::MountainCarContinuous(const Params& p)
                          Eigen::Vector2d(max_position, max_speed_)},
       action_space_(Box::symmetric(1, 1.0)) {
   if (goal_position_ <= -0.4)
-    throw std::invalid_argument(
-        "mountain-car-continuous: goal_position must lie right of the start region (> -0.4)");
+    throw ParamError("goal_position", "must lie right of the start region (> -0.4)");
 }
 
 void MountainCarContinuous::reset(Rng& rng, double* observation) {

@@ -44,13 +44,13 @@ Activation parse_activation(std::string_view name) {
                               "' (expected tanh, relu or identity)");
 }
 
-std::vector<std::size_t> Mlp::parse_hidden(const std::vector<double>& hidden, const std::string& who) {
+std::vector<std::size_t> Mlp::parse_hidden(const std::vector<double>& hidden, const std::string& /*who*/) {
   std::vector<std::size_t> sizes;
   for (std::size_t i = 0; i < hidden.size(); ++i) {
     const double h = hidden[i];
     if (!(h >= 1.0) || h != std::floor(h) || h > 1e6)
-      throw std::invalid_argument(who + ": hidden[" + std::to_string(i) +
-                                  "] must be a positive integer, got " + format_real(h));
+      throw ParamError("hidden", "element " + std::to_string(i) +
+                                     " must be a positive integer of at most 1e6, got " + format_real(h));
     sizes.push_back(static_cast<std::size_t>(h));
   }
   return sizes;

@@ -8,7 +8,7 @@ namespace pois::gaussian_plugin {
 ParamSchema MlpController::schema() {
   return ParamSchema()
       .real_list("hidden", {100.0, 50.0, 25.0}, "hidden layer sizes (positive integers), input to output")
-      .at_least(1.0)
+      .range(1.0, 1e5)
       .choice("activation", "tanh", {"tanh", "relu", "identity"}, "activation of the hidden layers")
       .real("clip", 0.0, "clip observations to [-clip, clip] first (0: no clipping)")
       .at_least(0.0);

@@ -9,7 +9,7 @@ namespace pois::gaussian_plugin {
 ParamSchema MlpPolicy::schema() {
   return ParamSchema()
       .real_list("hidden", {100.0, 50.0, 25.0}, "hidden layer sizes (positive integers), input to output")
-      .at_least(1.0)
+      .range(1.0, 1e5)
       .choice("activation", "tanh", {"tanh", "relu", "identity"}, "activation of the hidden layers")
       .real("clip", 5.0, "observations are clipped to [-clip, clip] before the network")
       .greater_than(0.0)

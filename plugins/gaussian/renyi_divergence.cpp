@@ -25,9 +25,9 @@ RenyiDivergence::RenyiDivergence(const Params& params, const Context& /*context*
     : RenyiDivergence(params.real("alpha")) {}
 
 RenyiDivergence::RenyiDivergence(double alpha) : alpha_(alpha) {
-  if (!(alpha > 0.0)) throw std::invalid_argument("renyi: alpha must be > 0");
+  if (!(alpha > 0.0) || !std::isfinite(alpha)) throw ParamError("alpha", "must be finite and > 0");
   if (alpha == 1.0)
-    throw std::invalid_argument("renyi: alpha = 1 is the KL divergence; use the 'kl' divergence instead");
+    throw ParamError("alpha", "must not be 1: that is the KL divergence; use the 'kl' divergence");
 }
 
 std::string_view RenyiDivergence::family() const {

@@ -64,12 +64,15 @@ inline std::string format_param_value(const ParamValue& v) {
 }
 
 // One declared parameter. Bounds apply to integers, reals and every element of a list.
+// Reals are finite unless `allow_infinite`: an open-ended range says "no bound", not
+// "inf is a value"; a component for which inf means something declares it.
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::real;
   std::optional<ParamValue> default_value;  // empty: the manifest must give it
   std::optional<double> min, max;
   bool min_exclusive = false, max_exclusive = false;
+  bool allow_infinite = false;               // reals and list elements: inf and -inf accepted
   std::vector<std::string> choices;          // strings only; empty: any string
   std::optional<std::size_t> min_length;     // lists only
   std::string description;
@@ -80,16 +83,21 @@ struct ParamSpec {
     if (param_value_type(v) != type)
       return std::string("expects a ") + param_type_name(type) + ", got a " +
              param_type_name(param_value_type(v));
-    auto bounded = [&](double x) -> std::string {
+    auto bounded = [&](double x, const std::string& got) -> std::string {
       if (std::isnan(x)) return "must be a number, got nan";
+      if (std::isinf(x) && !allow_infinite) return "must be finite, got " + format_real(x);
       bool lo_ok = !min || (min_exclusive ? x > *min : x >= *min);
       bool hi_ok = !max || (max_exclusive ? x < *max : x <= *max);
       if (lo_ok && hi_ok) return {};
-      return "must be " + range_text() + ", got " + format_real(x);
+      return "must be " + range_text() + ", got " + got;
     };
     switch (type) {
-      case ParamType::integer: return bounded(static_cast<double>(std::get<std::int64_t>(v)));
-      case ParamType::real: return bounded(std::get<double>(v));
+      case ParamType::integer: {
+        const std::int64_t i = std::get<std::int64_t>(v);
+        return bounded(static_cast<double>(i), std::to_string(i));
+      }
+      case ParamType::real:
+        return bounded(std::get<double>(v), format_real(std::get<double>(v)));
       case ParamType::string: {
         if (choices.empty()) return {};
         for (const auto& c : choices)
@@ -102,7 +110,7 @@ struct ParamSpec {
           return "needs at least " + std::to_string(*min_length) + " elements, got " +
                  std::to_string(l.size());
         for (std::size_t i = 0; i < l.size(); ++i) {
-          auto e = bounded(l[i]);
+          auto e = bounded(l[i], format_real(l[i]));
           if (!e.empty()) return "element " + std::to_string(i) + " " + e;
         }
         return {};
@@ -116,17 +124,24 @@ struct ParamSpec {
   std::string range_text() const {
     std::ostringstream os;
     if (min && max)
-      os << "in " << (min_exclusive ? '(' : '[') << format_real(*min) << ", " << format_real(*max)
+      os << "in " << (min_exclusive ? '(' : '[') << bound_text(*min) << ", " << bound_text(*max)
          << (max_exclusive ? ')' : ']');
     else if (min)
-      os << (min_exclusive ? "> " : ">= ") << format_real(*min);
+      os << (min_exclusive ? "> " : ">= ") << bound_text(*min);
     else if (max)
-      os << (max_exclusive ? "< " : "<= ") << format_real(*max);
+      os << (max_exclusive ? "< " : "<= ") << bound_text(*max);
     else if (!choices.empty())
       os << "one of " << choices_text();
     else
       os << "any";
     return os.str();
+  }
+
+  // Whole bounds as integers ("10000000", not "1e+07").
+  static std::string bound_text(double x) {
+    if (x == std::floor(x) && std::abs(x) < 9007199254740992.0)
+      return std::to_string(static_cast<std::int64_t>(x));
+    return format_real(x);
   }
 
   std::string choices_text() const {
@@ -178,6 +193,11 @@ class ParamSchema {
   ParamSchema& greater_than(double lo) { last().min = lo; last().min_exclusive = true; return *this; }
   ParamSchema& at_most(double hi) { last().max = hi; last().max_exclusive = false; return *this; }
   ParamSchema& min_length(std::size_t n) { last().min_length = n; return *this; }
+  // The last declared real (or list) also accepts inf and -inf, within its range.
+  ParamSchema& allow_infinite() {
+    last().allow_infinite = true;
+    return *this;
+  }
 
   const std::vector<ParamSpec>& specs() const { return specs_; }
   const ParamSpec* find(std::string_view name) const {
@@ -203,6 +223,25 @@ class ParamSchema {
     return specs_.back();
   }
   std::vector<ParamSpec> specs_;
+};
+
+// Thrown by a component's constructor to refuse one of its parameters, so that the host
+// can point at that key in the manifest: what() reads "parameter 'NAME': MESSAGE" (the
+// text survives the plugin boundary, where the exception's type does not).
+class ParamError : public std::invalid_argument {
+ public:
+  ParamError(const std::string& name, const std::string& message)
+      : std::invalid_argument("parameter '" + name + "': " + message) {}
+
+  // The parameter name and message of a ParamError's what(), if `text` is one.
+  static std::optional<std::pair<std::string, std::string>> parse(std::string_view text) {
+    constexpr std::string_view head = "parameter '";
+    if (text.substr(0, head.size()) != head) return std::nullopt;
+    const std::size_t end = text.find("': ", head.size());
+    if (end == std::string_view::npos || end == head.size()) return std::nullopt;
+    return std::pair<std::string, std::string>(std::string(text.substr(head.size(), end - head.size())),
+                                               std::string(text.substr(end + 3)));
+  }
 };
 
 // Validated parameter values as a component receives them: every declared parameter is
