@@ -29,7 +29,7 @@ const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c)
   if (needs_d2 && c.divergence->order() != 2.0)
     throw std::invalid_argument("a-pois: bound '" + std::string(bound_name(s.bound)) +
                                 "' needs a Renyi divergence of order 2 (d2), the divergence has order " +
-                                std::to_string(c.divergence->order()));
+                                format_real(c.divergence->order()));
   return s;
 }
 }  // namespace
@@ -205,10 +205,10 @@ void APoisSurrogate::direction(const Eigen::VectorXd& x, const Eigen::VectorXd& 
   }
 }
 
-APois::APois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes)
-    : APois(read_pois_settings(settings, a_pois_defaults()), components, episodes) {}
+APois::APois(const Params& settings, const AlgorithmComponents& components)
+    : APois(read_pois_settings(settings, a_pois_defaults()), components) {}
 
-APois::APois(const PoisSettings& settings, const AlgorithmComponents& components, std::size_t /*episodes*/)
+APois::APois(const PoisSettings& settings, const AlgorithmComponents& components)
     : settings_(checked(settings, components)),
       components_(components),
       surrogate_(*components.policy, *components.divergence, settings_, components.make_policy,
@@ -230,8 +230,8 @@ IterationReport APois::update(const Batch& batch) {
     return report;
   }
   surrogate_.prepare(theta_, batch);
-  const OfflineLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
-                             settings_.improvement_tolerance};
+  const PhaseLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
+                           settings_.improvement_tolerance};
   theta_ =
       run_offline_phase(surrogate_, components_.step_rule, components_.optimizer, theta_, limits, report);
   if (surrogate_.natural_fallbacks() > 0)

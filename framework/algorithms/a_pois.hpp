@@ -68,8 +68,8 @@ class APoisSurrogate final : public BoundSurrogate {
 // Spec section 5 on pois::Algorithm. Options: see pois_settings.hpp.
 class APois final : public Algorithm {
  public:
-  APois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes);
-  APois(const PoisSettings& settings, const AlgorithmComponents& components, std::size_t episodes);
+  APois(const Params& settings, const AlgorithmComponents& components);
+  APois(const PoisSettings& settings, const AlgorithmComponents& components);
 
   Behaviour behaviour() const override { return Behaviour::action_based; }
   const Eigen::VectorXd& parameters() const override { return theta_; }

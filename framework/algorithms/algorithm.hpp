@@ -86,8 +86,7 @@ struct AlgorithmInfo {
   Behaviour behaviour;
   ParamSchema schema;           // the [algorithm] table's other keys
   std::vector<SlotInfo> slots;  // besides [environment], which every algorithm has
-  std::unique_ptr<Algorithm> (*create)(const Params& settings, const AlgorithmComponents& components,
-                                       std::size_t episodes);
+  std::unique_ptr<Algorithm> (*create)(const Params& settings, const AlgorithmComponents& components);
 };
 
 // Every algorithm the host implements.

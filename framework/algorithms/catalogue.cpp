@@ -10,17 +10,14 @@
 namespace pois {
 
 namespace {
-std::unique_ptr<Algorithm> make_p_pois(const Params& settings, const AlgorithmComponents& components,
-                                       std::size_t episodes) {
-  return std::make_unique<PPois>(settings, components, episodes);
+std::unique_ptr<Algorithm> make_p_pois(const Params& settings, const AlgorithmComponents& components) {
+  return std::make_unique<PPois>(settings, components);
 }
-std::unique_ptr<Algorithm> make_n_pois(const Params& settings, const AlgorithmComponents& components,
-                                       std::size_t episodes) {
-  return std::make_unique<NPois>(settings, components, episodes);
+std::unique_ptr<Algorithm> make_n_pois(const Params& settings, const AlgorithmComponents& components) {
+  return std::make_unique<NPois>(settings, components);
 }
-std::unique_ptr<Algorithm> make_a_pois(const Params& settings, const AlgorithmComponents& components,
-                                       std::size_t episodes) {
-  return std::make_unique<APois>(settings, components, episodes);
+std::unique_ptr<Algorithm> make_a_pois(const Params& settings, const AlgorithmComponents& components) {
+  return std::make_unique<APois>(settings, components);
 }
 
 std::vector<AlgorithmInfo> build_catalogue() {

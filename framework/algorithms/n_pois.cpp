@@ -32,7 +32,7 @@ const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c)
   if (needs_d2 && c.divergence->order() != 2.0)
     throw std::invalid_argument("n-pois: bound '" + std::string(bound_name(s.bound)) +
                                 "' needs a Renyi divergence of order 2 (d2), the divergence has order " +
-                                std::to_string(c.divergence->order()));
+                                format_real(c.divergence->order()));
   return s;
 }
 
@@ -44,13 +44,12 @@ std::string joined(const std::vector<std::string>& names) {
 
 }  // namespace
 
-NPois::NPois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes)
+NPois::NPois(const Params& settings, const AlgorithmComponents& components)
     : NPois(read_pois_settings(settings, n_pois_defaults()),
-            settings.contains("grouping") ? settings.string("grouping") : std::string("neuron"), components,
-            episodes) {}
+            settings.contains("grouping") ? settings.string("grouping") : std::string("neuron"), components) {
+}
 
-NPois::NPois(const PoisSettings& settings, const std::string& grouping, const AlgorithmComponents& components,
-             std::size_t /*episodes*/)
+NPois::NPois(const PoisSettings& settings, const std::string& grouping, const AlgorithmComponents& components)
     : settings_(checked(settings, components)), components_(components) {
   ParameterDistribution& full = *components.hyperpolicy;
   const std::size_t d = full.dimension();
@@ -119,8 +118,8 @@ IterationReport NPois::update(const Batch& batch) {
   if (batch.parameters.rows() != static_cast<Eigen::Index>(components_.hyperpolicy->dimension()) ||
       batch.parameters.cols() != n)
     throw std::invalid_argument("n-pois: the batch's parameters must be parameter_dim x N");
-  const OfflineLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
-                             settings_.improvement_tolerance};
+  const PhaseLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
+                           settings_.improvement_tolerance};
   next_ = rho_;
   const double groups = static_cast<double>(groups_.size());
   double bound = 0.0, bound_start = 0.0, estimate = 0.0, divergence = 0.0, step = 0.0, norm2 = 0.0;

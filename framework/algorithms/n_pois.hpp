@@ -29,9 +29,8 @@ namespace pois {
 // group count; evaluations and rollbacks sums.
 class NPois final : public Algorithm {
  public:
-  NPois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes);
-  NPois(const PoisSettings& settings, const std::string& grouping, const AlgorithmComponents& components,
-        std::size_t episodes);
+  NPois(const Params& settings, const AlgorithmComponents& components);
+  NPois(const PoisSettings& settings, const std::string& grouping, const AlgorithmComponents& components);
 
   Behaviour behaviour() const override { return Behaviour::parameter_based; }
   const Eigen::VectorXd& parameters() const override { return rho_; }

@@ -22,7 +22,7 @@ void describe_accepted_point(BoundSurrogate& f, const Eigen::VectorXd& x, Iterat
 }  // namespace
 
 Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimizer* optimizer,
-                                  const Eigen::VectorXd& x0, const OfflineLimits& limits,
+                                  const Eigen::VectorXd& x0, const PhaseLimits& limits,
                                   IterationReport& report) {
   if ((step_rule == nullptr) == (optimizer == nullptr))
     throw std::invalid_argument("offline phase: exactly one of a step rule and an optimizer is needed");
@@ -47,8 +47,7 @@ Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimi
   report.gradient_norm = std::sqrt(std::max(slope, 0.0));
 
   if (optimizer) {
-    PhaseLimits phase{limits.max_iterations, limits.gradient_tolerance, limits.improvement_tolerance};
-    PhaseResult result = optimizer->optimize(f, x0, phase);
+    PhaseResult result = optimizer->optimize(f, x0, limits);
     report.offline_iterations = result.iterations;
     for (auto& w : result.warnings) report.events.push_back(std::move(w));
     if (!result.status.empty()) report.events.push_back("optimizer: " + result.status);

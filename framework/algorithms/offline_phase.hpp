@@ -9,19 +9,13 @@
 
 namespace pois {
 
-struct OfflineLimits {
-  int max_iterations = 100;
-  double gradient_tolerance = 1e-4;
-  double improvement_tolerance = 1e-4;
-};
-
 // From x0, either repeat { g at x; n = G^-1 g; stop if sqrt(g^T n) < tol; step rule with
 // slope b = g^T n; stop if the bound improved by < tol } (step_rule), or hand the whole
 // phase to `optimizer`. A candidate whose bound or gradient is NaN/inf is never accepted:
 // the phase rolls back to the last good point. Returns the accepted point (x0 when nothing
 // better was found) and fills every field of `report`.
 Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimizer* optimizer,
-                                  const Eigen::VectorXd& x0, const OfflineLimits& limits,
+                                  const Eigen::VectorXd& x0, const PhaseLimits& limits,
                                   IterationReport& report);
 
 }  // namespace pois

@@ -24,7 +24,7 @@ const PoisSettings& checked(const PoisSettings& s, const AlgorithmComponents& c)
   if (needs_d2 && c.divergence->order() != 2.0)
     throw std::invalid_argument("p-pois: bound '" + std::string(bound_name(s.bound)) +
                                 "' needs a Renyi divergence of order 2 (d2), the divergence has order " +
-                                std::to_string(c.divergence->order()));
+                                format_real(c.divergence->order()));
   return s;
 }
 }  // namespace
@@ -116,10 +116,10 @@ void PPoisSurrogate::direction(const Eigen::VectorXd& x, const Eigen::VectorXd& 
   out = g;
 }
 
-PPois::PPois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes)
-    : PPois(read_pois_settings(settings, p_pois_defaults()), components, episodes) {}
+PPois::PPois(const Params& settings, const AlgorithmComponents& components)
+    : PPois(read_pois_settings(settings, p_pois_defaults()), components) {}
 
-PPois::PPois(const PoisSettings& settings, const AlgorithmComponents& components, std::size_t /*episodes*/)
+PPois::PPois(const PoisSettings& settings, const AlgorithmComponents& components)
     : settings_(checked(settings, components)),
       components_(components),
       surrogate_(*components.hyperpolicy, *components.divergence, settings_) {
@@ -140,8 +140,8 @@ IterationReport PPois::update(const Batch& batch) {
     return report;
   }
   surrogate_.prepare(rho_, batch.parameters, batch.returns);
-  const OfflineLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
-                             settings_.improvement_tolerance};
+  const PhaseLimits limits{settings_.max_offline_iterations, settings_.gradient_tolerance,
+                           settings_.improvement_tolerance};
   rho_ = run_offline_phase(surrogate_, components_.step_rule, components_.optimizer, rho_, limits, report);
   if (surrogate_.natural_fallback())
     report.events.push_back("hyperpolicy has no closed-form Fisher; the plain gradient was used");

@@ -51,8 +51,8 @@ class PPoisSurrogate final : public BoundSurrogate {
 // Spec section 6 on pois::Algorithm. Options: see pois_settings.hpp.
 class PPois final : public Algorithm {
  public:
-  PPois(const Params& settings, const AlgorithmComponents& components, std::size_t episodes);
-  PPois(const PoisSettings& settings, const AlgorithmComponents& components, std::size_t episodes);
+  PPois(const Params& settings, const AlgorithmComponents& components);
+  PPois(const PoisSettings& settings, const AlgorithmComponents& components);
 
   Behaviour behaviour() const override { return Behaviour::parameter_based; }
   const Eigen::VectorXd& parameters() const override { return rho_; }

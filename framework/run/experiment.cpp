@@ -114,7 +114,7 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
                          " is " + family);
 
   try {
-    algorithm_ = algorithm.create(m.algorithm_settings, parts, static_cast<std::size_t>(m.run.episodes));
+    algorithm_ = algorithm.create(m.algorithm_settings, parts);
   } catch (const std::invalid_argument& e) {
     throw InputError(m.algorithm_where, algorithm.name + ": " + e.what());
   }

@@ -78,7 +78,7 @@ TEST(AlgorithmCatalogue, CreatesWorkingAlgorithms) {
   const auto* info = pois::find_algorithm("p-pois");
   pois::Params settings = pois::Params::defaults(info->schema);
   settings.set("bound", std::string("std-ess"));
-  auto alg = info->create(settings, c, 20);
+  auto alg = info->create(settings, c);
   ASSERT_NE(alg, nullptr);
   EXPECT_EQ(alg->behaviour(), pois::Behaviour::parameter_based);
   EXPECT_EQ(alg->parameters(), c.initial_parameters);
@@ -91,7 +91,7 @@ TEST(AlgorithmCatalogue, CreatesWorkingAlgorithms) {
   ca.step_rule = &ls;
   ca.initial_parameters = Eigen::VectorXd::Zero(3);
   const auto* ainfo = pois::find_algorithm("a-pois");
-  auto a = ainfo->create(pois::Params::defaults(ainfo->schema), ca, 20);
+  auto a = ainfo->create(pois::Params::defaults(ainfo->schema), ca);
   EXPECT_EQ(a->behaviour(), pois::Behaviour::action_based);
   EXPECT_EQ(a->parameters().size(), 3);
 }

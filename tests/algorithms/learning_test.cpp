@@ -29,7 +29,7 @@ void learn_quadratic(pois::BoundKind bound, pois::estimators::Estimator estimato
   pois::PoisSettings settings = pois::p_pois_defaults();
   settings.bound = bound;
   settings.estimator = estimator;
-  pois::PPois alg(settings, c, 100);
+  pois::PPois alg(settings, c);
   pois::Rng rng(61);
   for (int it = 0; it < 40; ++it) {
     const pois::Batch batch = pois::testing::parameter_batch(nu, alg.parameters(), 100, reward, 0.1, rng);
@@ -71,7 +71,7 @@ void learn_linear_gain(bool natural_gradient, pois::BoundKind bound) {
   pois::PoisSettings settings = pois::a_pois_defaults();
   settings.natural_gradient = natural_gradient;
   settings.bound = bound;
-  pois::APois alg(settings, c, 100);
+  pois::APois alg(settings, c);
   for (int it = 0; it < 40; ++it) {
     const pois::Batch batch = pois::testing::action_batch(policy, alg.parameters(), gain, 100, 3, rng);
     const pois::IterationReport r = alg.update(batch);

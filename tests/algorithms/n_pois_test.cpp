@@ -72,8 +72,8 @@ TEST(NPois, OneGroupIsPPois) {
     pois::PoisSettings s = pois::n_pois_defaults();
     s.bound = bound;
     s.max_offline_iterations = 20;
-    pois::NPois grouped(s, "all", f.components(false), 60);
-    pois::PPois plain(s, f.components(false), 60);
+    pois::NPois grouped(s, "all", f.components(false));
+    pois::PPois plain(s, f.components(false));
     ASSERT_EQ(grouped.groups(), 1u);
     for (int it = 0; it < 3; ++it) {
       const pois::Batch b = f.batch(plain.parameters(), 60);
@@ -94,7 +94,7 @@ TEST(NPois, OneGroupIsPPois) {
 TEST(NPois, AllGroupDivergenceAndBoundEqualPPoisSurrogate) {
   Fixture f;
   const pois::PoisSettings s = pois::n_pois_defaults();
-  pois::NPois grouped(s, "all", f.components(false), 50);
+  pois::NPois grouped(s, "all", f.components(false));
   const Eigen::VectorXd rho = grouped.parameters();
   const pois::Batch b = f.batch(rho, 50);
   grouped.update(b);  // prepares the group surrogate at rho on b
@@ -120,7 +120,7 @@ TEST(NPois, NeuronGroupSurrogateIsTheFullSurrogateWithOnlyTheGroupMoving) {
   Fixture f;
   pois::PoisSettings s = pois::n_pois_defaults();
   s.bound = pois::BoundKind::max_d2;
-  pois::NPois grouped(s, "neuron", f.components(true), 40);
+  pois::NPois grouped(s, "neuron", f.components(true));
   ASSERT_EQ(grouped.groups(), 4u + 3 + 2);
   const Eigen::VectorXd rho = grouped.parameters();
   const pois::Batch b = f.batch(rho, 40);
@@ -152,7 +152,7 @@ TEST(NPois, NeuronGroupSurrogateIsTheFullSurrogateWithOnlyTheGroupMoving) {
 TEST(NPois, GroupsLearnAConcaveQuadraticOnTheSameBatches) {
   for (const char* grouping : {"neuron", "layer"}) {
     Fixture f;
-    pois::NPois alg(pois::n_pois_defaults(), grouping, f.components(true), 100);
+    pois::NPois alg(pois::n_pois_defaults(), grouping, f.components(true));
     const auto d = static_cast<Eigen::Index>(f.d);
     const double start = (alg.parameters().head(d) - f.opt).norm();
     for (int it = 0; it < 30; ++it) {
@@ -178,17 +178,17 @@ TEST(NPois, RefusesGroupingsTheControllerDoesNotDeclare) {
   c.initial_parameters =
       nu->initial_parameters(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(linear.parameter_count())));
   try {
-    pois::NPois alg(pois::n_pois_defaults(), "neuron", c, 10);
+    pois::NPois alg(pois::n_pois_defaults(), "neuron", c);
     ADD_FAILURE() << "accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("offers \"all\""), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW(pois::NPois(pois::n_pois_defaults(), "all", c, 10));
+  EXPECT_NO_THROW(pois::NPois(pois::n_pois_defaults(), "all", c));
   c.controller = nullptr;
-  EXPECT_THROW(pois::NPois(pois::n_pois_defaults(), "all", c, 10), std::invalid_argument);
+  EXPECT_THROW(pois::NPois(pois::n_pois_defaults(), "all", c), std::invalid_argument);
   // Several groups need the factory.
   auto c2 = f.components(false);
-  EXPECT_THROW(pois::NPois(pois::n_pois_defaults(), "layer", c2, 10), std::invalid_argument);
+  EXPECT_THROW(pois::NPois(pois::n_pois_defaults(), "layer", c2), std::invalid_argument);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST(OfflinePhase, ReportIsFilledAndTheBoundImproves) {
   PProblem pb(51);
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   pois::linesearch_plugin::ParabolicLineSearch ls(2.0, 1e-4, 30);
-  pois::PPois alg(pois::p_pois_defaults(), pb.components(d2, &ls), 50);
+  pois::PPois alg(pois::p_pois_defaults(), pb.components(d2, &ls));
   const pois::IterationReport r = alg.update(pb.batch);
   EXPECT_TRUE(std::isfinite(r.bound_start));
   EXPECT_GT(r.bound, r.bound_start);
@@ -118,7 +118,7 @@ TEST(OfflinePhase, NanEverywhereRollsBackToTheBehaviouralPoint) {
   PProblem pb(52);
   NanBeyondRadius nan_div(0.0);
   pois::linesearch_plugin::ParabolicLineSearch ls(2.0, 1e-4, 30);
-  pois::PPois alg(pois::p_pois_defaults(), pb.components(nan_div, &ls), 50);
+  pois::PPois alg(pois::p_pois_defaults(), pb.components(nan_div, &ls));
   const pois::IterationReport r = alg.update(pb.batch);
   EXPECT_EQ(alg.parameters(), pb.rho0);
   EXPECT_GT(r.rollbacks, 0);
@@ -133,7 +133,7 @@ TEST(OfflinePhase, NanBeyondARadiusStopsAtTheLastGoodPoint) {
   pois::linesearch_plugin::FixedStep step(0.01, true);
   pois::PoisSettings s = pois::p_pois_defaults();
   s.improvement_tolerance = 0.0;
-  pois::PPois alg(s, pb.components(nan_div, &step), 50);
+  pois::PPois alg(s, pb.components(nan_div, &step));
   const pois::IterationReport r = alg.update(pb.batch);
   EXPECT_GT(r.rollbacks, 0);
   EXPECT_TRUE(alg.parameters().allFinite());
@@ -146,14 +146,14 @@ TEST(OfflinePhase, OptimizerPathAcceptsBetterAndRefusesWorse) {
   PProblem pb(54);
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   AscentOptimizer good(0.02);
-  pois::PPois alg(pois::p_pois_defaults(), pb.components(d2, nullptr, &good), 50);
+  pois::PPois alg(pois::p_pois_defaults(), pb.components(d2, nullptr, &good));
   const pois::IterationReport r = alg.update(pb.batch);
   EXPECT_GT(r.bound, r.bound_start);
   EXPECT_GE(r.offline_iterations, 1);
   EXPECT_NE(alg.parameters(), pb.rho0);
 
   AscentOptimizer bad(0.02, true);
-  pois::PPois alg2(pois::p_pois_defaults(), pb.components(d2, nullptr, &bad), 50);
+  pois::PPois alg2(pois::p_pois_defaults(), pb.components(d2, nullptr, &bad));
   const pois::IterationReport r2 = alg2.update(pb.batch);
   EXPECT_EQ(alg2.parameters(), pb.rho0);
   EXPECT_EQ(r2.bound, r2.bound_start);
@@ -165,11 +165,11 @@ TEST(OfflinePhase, D2BoundsRefuseOtherOrders) {
   pois::gaussian_plugin::KlDivergence kl;
   pois::linesearch_plugin::ParabolicLineSearch ls(2.0, 1e-4, 30);
   pois::PoisSettings s = pois::p_pois_defaults();
-  EXPECT_THROW(pois::PPois(s, pb.components(kl, &ls), 50), std::invalid_argument);
+  EXPECT_THROW(pois::PPois(s, pb.components(kl, &ls)), std::invalid_argument);
   s.bound = pois::BoundKind::std_d2;
-  EXPECT_THROW(pois::PPois(s, pb.components(kl, &ls), 50), std::invalid_argument);
+  EXPECT_THROW(pois::PPois(s, pb.components(kl, &ls)), std::invalid_argument);
   s.bound = pois::BoundKind::max_ess;
-  EXPECT_NO_THROW(pois::PPois(s, pb.components(kl, &ls), 50));
+  EXPECT_NO_THROW(pois::PPois(s, pb.components(kl, &ls)));
 
   auto policy = pois::testing::make_policy(2, 1);
   pois::AlgorithmComponents c;
@@ -177,11 +177,11 @@ TEST(OfflinePhase, D2BoundsRefuseOtherOrders) {
   c.divergence = &kl;
   c.step_rule = &ls;
   c.initial_parameters = Eigen::VectorXd::Zero(3);
-  EXPECT_THROW(pois::APois(pois::a_pois_defaults(), c, 10), std::invalid_argument);
+  EXPECT_THROW(pois::APois(pois::a_pois_defaults(), c), std::invalid_argument);
   // Both a step rule and an optimizer: refused.
   pois::gaussian_plugin::RenyiDivergence d2(2.0);
   AscentOptimizer opt(0.1);
-  EXPECT_THROW(pois::PPois(pois::p_pois_defaults(), pb.components(d2, &ls, &opt), 50), std::invalid_argument);
+  EXPECT_THROW(pois::PPois(pois::p_pois_defaults(), pb.components(d2, &ls, &opt)), std::invalid_argument);
 }
 
 }  // namespace
