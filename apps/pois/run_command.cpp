@@ -29,7 +29,8 @@ std::unique_ptr<Loaded> load_experiment(const std::string& manifest, const std::
                              : ManifestDocument::parse_file(manifest);
   l->name = manifest.empty() ? default_manifest_name : fs::path(manifest).stem().string();
   for (const auto& o : overrides) doc.apply_override(o);
-  l->manifest = resolve_manifest(doc, l->registry);
+  l->registry = std::make_unique<Registry>(plugin_directories(doc));
+  l->manifest = resolve_manifest(doc, *l->registry);
   l->experiment = std::make_unique<Experiment>(l->manifest);
   return l;
 }

@@ -17,6 +17,7 @@
 
 #include "algorithms/bound.hpp"
 #include "estimators/importance_sampling.hpp"
+#include "manifest/settings_schema.hpp"
 
 namespace pois {
 
@@ -37,11 +38,15 @@ struct PoisSettings {
 PoisSettings p_pois_defaults();
 PoisSettings a_pois_defaults();
 
-// The schema declaring every option with `defaults`; the Fisher-estimate options only
+// Every option bound to its field, with `defaults`; the Fisher-estimate options only
 // when `estimated_fisher` (A-POIS).
+SettingsSchema<PoisSettings> pois_settings_schema(const PoisSettings& defaults, bool estimated_fisher);
+
+// The declared parameters of pois_settings_schema() (validation, docs).
 ParamSchema pois_schema(const PoisSettings& defaults, bool estimated_fisher);
 
-// Reads validated values; options the schema lacks keep the defaults given.
+// Reads validated values; options `params` lacks keep the defaults given. Throws
+// ParamError for a value whose derived quantities overflow (delta near 0).
 PoisSettings read_pois_settings(const Params& params, const PoisSettings& defaults);
 
 }  // namespace pois

@@ -39,11 +39,14 @@ class InputError : public std::runtime_error {
 class ComponentError : public std::runtime_error {
  public:
   ComponentError(const std::string& origin, const std::string& message)
-      : std::runtime_error("component " + origin + ": " + message), origin_(origin) {}
+      : std::runtime_error("component " + origin + ": " + message), origin_(origin), message_(message) {}
   const std::string& origin() const { return origin_; }
+  // The component's own text, without "component ORIGIN: ".
+  const std::string& message() const { return message_; }
 
  private:
   std::string origin_;
+  std::string message_;
 };
 
 }  // namespace pois

@@ -43,7 +43,7 @@ std::string join_names(const std::vector<std::string>& names) {
 // Reads the keys of `table` (except `reserved`) as the parameters `schema` declares.
 Params read_params(const ManifestDocument& doc, const toml::table& table, const std::string& path,
                    const ParamSchema& schema, const std::set<std::string>& reserved, const std::string& owner,
-                   const SourceLocation& table_where) {
+                   const SourceLocation& table_where, KeyLocations& keys) {
   Params params = Params::defaults(schema);
   for (const auto& [key, node] : table) {
     const std::string k(key.str());
@@ -108,6 +108,7 @@ Params read_params(const ManifestDocument& doc, const toml::table& table, const 
     }
     if (std::string err = spec->check(value); !err.empty()) throw InputError(where, "\"" + kp + "\" " + err);
     params.set(k, std::move(value));
+    keys[k] = where;
   }
   for (const auto& s : schema.specs())
     if (!params.contains(s.name))
@@ -137,6 +138,41 @@ std::string string_key(const ManifestDocument& doc, const toml::table& t, const 
   std::string v = n->as_string()->get();
   if (v.empty()) throw InputError(doc.location(*n, path + "." + key), "\"" + path + "." + key + "\" is empty");
   return v;
+}
+
+// [plugins] paths = [...]: each directory as searched and as the manifest copy writes it.
+struct PluginDirectory {
+  fs::path searched;    // relative paths against the manifest's directory
+  std::string written;  // canonical
+};
+
+std::vector<PluginDirectory> read_plugins_table(const ManifestDocument& doc) {
+  std::vector<PluginDirectory> dirs;
+  const toml::table* plugins = child_table(doc, "plugins");
+  if (!plugins) return dirs;
+  for (const auto& [key, node] : *plugins) {
+    const std::string k(key.str());
+    if (k != "paths")
+      throw InputError(doc.location(node, "plugins." + k),
+                       "unknown key \"" + k + "\" in [plugins] (it accepts: paths)");
+    if (!node.is_array())
+      throw InputError(
+          doc.location(node, "plugins.paths"),
+          "\"plugins.paths\" expects a list of directories, got a " + std::string(node_type_name(node)));
+    for (const auto& e : *node.as_array()) {
+      if (!e.is_string())
+        throw InputError(doc.location(e, "plugins.paths"), "\"plugins.paths\" entries must be strings");
+      std::string d = e.as_string()->get();
+      fs::path p(d);
+      if (p.is_relative()) p = doc.base_directory() / p;
+      std::error_code ec;
+      if (!fs::is_directory(p, ec))
+        throw InputError(doc.location(e, "plugins.paths"),
+                         "plugin directory " + p.string() + " does not exist");
+      dirs.push_back({p, fs::weakly_canonical(p, ec).string()});
+    }
+  }
+  return dirs;
 }
 
 std::string kinds_text(const std::vector<Kind>& kinds) {
@@ -192,26 +228,54 @@ ComponentChoice resolve_slot(const ManifestDocument& doc, Registry& registry, co
                                           "; [" + slot.name + "] of " + algorithm_name + " takes " +
                                           kinds_text(slot.kinds));
   c.params = read_params(doc, table, slot.name, c.info->schema, {"plugin", "component"},
-                         c.plugin + "/" + c.component, where);
+                         c.plugin + "/" + c.component, where, c.keys);
   return c;
 }
 
 }  // namespace
 
-const ParamSchema& run_schema() {
-  static const ParamSchema schema = ParamSchema()
-      .integer("seed", 1, "random seed; every draw derives from (seed, iteration, episode)").at_least(0)
-      .integer("iterations", 50, "iterations (batches) of the algorithm").at_least(1)
-      .integer("episodes", 100, "episodes N per iteration").at_least(1)
-      .integer("horizon", 500, "maximum steps H per episode").at_least(1)
-      .real("gamma", 1.0, "discount factor of the returns the algorithm optimises").range(0, 1)
-      .integer("threads", 0, "threads for sampling and the A-POIS offline phase; 0 uses every core").at_least(0)
-      .integer("lanes", 16, "environment copies stepped together per thread (speed only; results do not depend on it)")
-      .range(1, 4096)
-      .integer("checkpoint_every", 10, "write a checkpoint every this many iterations (0: only at the end or on interruption)")
-      .at_least(0)
-      .string("output", "", "run directory; --out overrides it; empty: runs/<manifest name>-<date-time>");
+const SettingsSchema<RunSettings>& run_settings_schema() {
+  using R = RunSettings;
+  static const SettingsSchema<RunSettings> schema = [] {
+    SettingsSchema<RunSettings> s;
+    s.integer("seed", &R::seed, "random seed; every draw derives from (seed, iteration, episode)")
+        .integer("iterations", &R::iterations, "iterations (batches) of the algorithm")
+        .at_least(1)
+        .results_neutral()
+        .integer("episodes", &R::episodes, "episodes N per iteration (a batch must fit in memory)")
+        .range(1, 1e7)
+        .integer("horizon", &R::horizon, "maximum steps H per episode (a batch must fit in memory)")
+        .range(1, 1e8)
+        .real("gamma", &R::gamma, "discount factor of the returns the algorithm optimises")
+        .range(0, 1)
+        .integer("threads", &R::threads,
+                 "threads for sampling and the A-POIS offline phase; 0 uses every core")
+        .range(0, 1024)
+        .results_neutral()
+        .integer("lanes", &R::lanes,
+                 "environment copies stepped together per thread (speed only; results do not depend on it)")
+        .range(1, 4096)
+        .results_neutral()
+        .integer("checkpoint_every", &R::checkpoint_every,
+                 "write a checkpoint every this many iterations (0: only at the end or on interruption)")
+        .at_least(0)
+        .results_neutral()
+        .string("output", &R::output,
+                "run directory; --out overrides it; empty: runs/<manifest name>-<date-time>")
+        .results_neutral();
+    return s;
+  }();
   return schema;
+}
+
+const ParamSchema& run_schema() {
+  return run_settings_schema().params();
+}
+
+std::vector<fs::path> plugin_directories(const ManifestDocument& doc) {
+  std::vector<fs::path> dirs;
+  for (const auto& d : read_plugins_table(doc)) dirs.push_back(d.searched);
+  return dirs;
 }
 
 const ComponentChoice* ResolvedManifest::find(std::string_view slot) const {
@@ -220,7 +284,7 @@ const ComponentChoice* ResolvedManifest::find(std::string_view slot) const {
   return nullptr;
 }
 
-ResolvedManifest resolve_manifest(const ManifestDocument& doc, std::unique_ptr<Registry>& registry) {
+ResolvedManifest resolve_manifest(const ManifestDocument& doc, Registry& registry) {
   ResolvedManifest m;
   m.source_name = doc.source_name();
 
@@ -247,53 +311,23 @@ ResolvedManifest resolve_manifest(const ManifestDocument& doc, std::unique_ptr<R
                                                   " for " + name + " (expected: " + join_names(names) + ")");
     }
   }
-  m.algorithm_settings = read_params(doc, *alg, "algorithm", m.algorithm->schema, {"name"}, name, m.algorithm_where);
+  m.algorithm_settings = read_params(doc, *alg, "algorithm", m.algorithm->schema, {"name"}, name,
+                                     m.algorithm_where, m.algorithm_keys);
 
   // [run]
   static const toml::table empty;
   const toml::table* run = child_table(doc, "run");
-  const SourceLocation run_where = run ? doc.location(*run, "run") : doc.start();
-  Params rp = read_params(doc, run ? *run : empty, "run", run_schema(), {}, "[run]", run_where);
-  m.run.seed = static_cast<std::uint64_t>(rp.integer("seed"));
-  m.run.iterations = rp.integer("iterations");
-  m.run.episodes = rp.integer("episodes");
-  m.run.horizon = rp.integer("horizon");
-  m.run.gamma = rp.real("gamma");
-  m.run.threads = rp.integer("threads");
-  m.run.lanes = rp.integer("lanes");
-  m.run.checkpoint_every = rp.integer("checkpoint_every");
-  m.run.output = rp.string("output");
+  m.run_where = run ? doc.location(*run, "run") : doc.start();
+  const Params rp =
+      read_params(doc, run ? *run : empty, "run", run_schema(), {}, "[run]", m.run_where, m.run_keys);
+  m.run = run_settings_schema().read(rp);
 
-  // [plugins] paths = [...], searched before the standard directories.
-  std::vector<fs::path> dirs;
-  if (const toml::table* plugins = child_table(doc, "plugins")) {
-    for (const auto& [key, node] : *plugins) {
-      const std::string k(key.str());
-      if (k != "paths")
-        throw InputError(doc.location(node, "plugins." + k), "unknown key \"" + k + "\" in [plugins] (it accepts: paths)");
-      if (!node.is_array())
-        throw InputError(doc.location(node, "plugins.paths"),
-                         "\"plugins.paths\" expects a list of directories, got a " + std::string(node_type_name(node)));
-      for (const auto& e : *node.as_array()) {
-        if (!e.is_string())
-          throw InputError(doc.location(e, "plugins.paths"), "\"plugins.paths\" entries must be strings");
-        std::string d = e.as_string()->get();
-        fs::path p(d);
-        if (p.is_relative()) p = doc.base_directory() / p;
-        std::error_code ec;
-        if (!fs::is_directory(p, ec))
-          throw InputError(doc.location(e, "plugins.paths"), "plugin directory " + p.string() + " does not exist");
-        m.plugin_paths.push_back(fs::weakly_canonical(p, ec).string());
-        dirs.push_back(p);
-      }
-    }
-  }
-  registry = std::make_unique<Registry>(dirs);
+  for (const auto& d : read_plugins_table(doc)) m.plugin_paths.push_back(d.written);
 
   SlotInfo environment{"environment", {Kind::environment}, "", "", "the task"};
-  m.components.push_back(resolve_slot(doc, *registry, environment, m.algorithm_where, name));
+  m.components.push_back(resolve_slot(doc, registry, environment, m.algorithm_where, name));
   for (const auto& slot : m.algorithm->slots)
-    m.components.push_back(resolve_slot(doc, *registry, slot, m.algorithm_where, name));
+    m.components.push_back(resolve_slot(doc, registry, slot, m.algorithm_where, name));
   return m;
 }
 
@@ -348,21 +382,15 @@ void write_params(std::ostringstream& os, const Params& p) {
   for (const auto& [k, v] : p.values()) os << k << " = " << toml_value(v) << "\n";
 }
 
-}  // namespace
-
-std::string to_toml(const ResolvedManifest& m) {
+std::string manifest_toml(const ResolvedManifest& m, bool results_only) {
   std::ostringstream os;
-  os << "# Resolved from " << m.source_name << ": every value of the run, defaults included.\n\n";
-  os << "[run]\n"
-     << "seed = " << m.run.seed << "\n"
-     << "iterations = " << m.run.iterations << "\n"
-     << "episodes = " << m.run.episodes << "\n"
-     << "horizon = " << m.run.horizon << "\n"
-     << "gamma = " << toml_real(m.run.gamma) << "\n"
-     << "threads = " << m.run.threads << "\n"
-     << "lanes = " << m.run.lanes << "\n"
-     << "checkpoint_every = " << m.run.checkpoint_every << "\n"
-     << "output = " << toml_string(m.run.output) << "\n";
+  if (!results_only)
+    os << "# Resolved from " << m.source_name << ": every value of the run, defaults included.\n\n";
+  os << "[run]\n";
+  const auto& run = run_settings_schema();
+  for (const auto& field : run.fields())
+    if (field.affects_results || !results_only)
+      os << field.name << " = " << toml_value(field.value(m.run)) << "\n";
   if (!m.plugin_paths.empty()) {
     os << "\n[plugins]\npaths = [";
     for (std::size_t i = 0; i < m.plugin_paths.size(); ++i) os << (i ? ", " : "") << toml_string(m.plugin_paths[i]);
@@ -377,6 +405,45 @@ std::string to_toml(const ResolvedManifest& m) {
     write_params(os, c.params);
   }
   return os.str();
+}
+
+// `message` without a leading "<name>: " or "<name> " it may already carry.
+bool names_itself(const std::string& message, const std::string& name) {
+  return message.size() > name.size() && message.compare(0, name.size(), name) == 0 &&
+         (message[name.size()] == ':' || message[name.size()] == ' ');
+}
+
+}  // namespace
+
+std::string to_toml(const ResolvedManifest& m) {
+  return manifest_toml(m, false);
+}
+
+std::string results_toml(const ResolvedManifest& m) {
+  return manifest_toml(m, true);
+}
+
+InputError component_refusal(const ComponentChoice& choice, const std::string& message) {
+  const std::string origin = choice.library->name() + "/" + choice.info->name;
+  if (const auto named = ParamError::parse(message)) {
+    const auto& [key, why] = *named;
+    if (auto it = choice.keys.find(key); it != choice.keys.end())
+      return InputError(it->second, "\"" + choice.slot + "." + key + "\" " + why + " (" + origin + ")");
+    if (choice.info->schema.find(key))  // a default the component refuses in this context
+      return InputError(choice.where,
+                        "[" + choice.slot + "] " + origin + " refuses its default \"" + key + "\": " + why);
+  }
+  return InputError(choice.where, "[" + choice.slot + "] " + origin + " refused its parameters: " + message);
+}
+
+InputError algorithm_refusal(const ResolvedManifest& m, const std::string& message) {
+  const std::string& name = m.algorithm->name;
+  if (const auto named = ParamError::parse(message)) {
+    const auto& [key, why] = *named;
+    if (auto it = m.algorithm_keys.find(key); it != m.algorithm_keys.end())
+      return InputError(it->second, "\"algorithm." + key + "\" " + why);
+  }
+  return InputError(m.algorithm_where, names_itself(message, name) ? message : name + ": " + message);
 }
 
 }  // namespace pois

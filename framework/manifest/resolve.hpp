@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "algorithms/algorithm.hpp"
 #include "core/errors.hpp"
 #include "manifest/document.hpp"
+#include "manifest/settings_schema.hpp"
 #include "pois/params.hpp"
 #include "registry/plugin_library.hpp"
 #include "registry/registry.hpp"
@@ -30,8 +32,15 @@ struct RunSettings {
   std::string output;  // run directory ("" : chosen by the app)
 };
 
-// The [run] table's declaration (shared by validation, `pois plugins --verbose` and docs).
+// The [run] table, each key bound to its RunSettings field: validation, defaults, the
+// manifest copy, `pois plugins --verbose`, docs and the settings a resume may change.
+const SettingsSchema<RunSettings>& run_settings_schema();
+// Its declared parameters.
 const ParamSchema& run_schema();
+
+// Where each key of a table was given: "name" -> FILE:LINE:COL of its value (or the
+// --set flag). Keys left to their defaults are absent.
+using KeyLocations = std::map<std::string, SourceLocation, std::less<>>;
 
 // A slot filled with a component.
 struct ComponentChoice {
@@ -42,6 +51,7 @@ struct ComponentChoice {
   const ComponentInfo* info = nullptr;  // owned by library
   Params params;          // validated, defaults filled
   SourceLocation where;   // the slot's table
+  KeyLocations keys;      // where each parameter given was written
   bool defaulted = false; // the manifest did not name it; the algorithm's default was used
 };
 
@@ -52,17 +62,34 @@ struct ResolvedManifest {
   const AlgorithmInfo* algorithm = nullptr;
   Params algorithm_settings;
   SourceLocation algorithm_where;
+  KeyLocations algorithm_keys;
+  SourceLocation run_where;  // the [run] table (or the document start)
+  KeyLocations run_keys;
   std::vector<ComponentChoice> components;  // environment first, then the algorithm's slots
 
   const ComponentChoice* find(std::string_view slot) const;
 };
 
+// The manifest's [plugins] paths (relative ones against its directory), to be searched
+// before the standard directories: build the Registry from them. Throws InputError.
+std::vector<std::filesystem::path> plugin_directories(const ManifestDocument& doc);
+
 // Throws InputError naming the file position (or the --set flag) of the first problem.
-// `registry` is extended with the manifest's [plugins] paths.
-ResolvedManifest resolve_manifest(const ManifestDocument& doc, std::unique_ptr<Registry>& registry);
+// `registry` should search plugin_directories(doc) first; it loads the libraries named.
+ResolvedManifest resolve_manifest(const ManifestDocument& doc, Registry& registry);
 
 // The fully resolved manifest as TOML: every default written out, so the run directory's
 // copy reproduces the run on its own.
 std::string to_toml(const ResolvedManifest& m);
+// The same without what does not change a run's numbers (the source name and the
+// results-neutral [run] settings): equal texts, equal results. For the run fingerprint.
+std::string results_toml(const ResolvedManifest& m);
+
+// A component's factory refused `message` (a ComponentError's message): the InputError
+// points at the parameter a ParamError names, else at the slot's table.
+InputError component_refusal(const ComponentChoice& choice, const std::string& message);
+// The algorithm refused its settings or components: at the [algorithm] key a ParamError
+// names, else at the table; the message is prefixed with the algorithm's name once.
+InputError algorithm_refusal(const ResolvedManifest& m, const std::string& message);
 
 }  // namespace pois

@@ -1,1 +1,1 @@
-target_sources(pois_framework PRIVATE experiment.cpp run_loop.cpp)
+target_sources(pois_framework PRIVATE batch_budget.cpp experiment.cpp run_loop.cpp)

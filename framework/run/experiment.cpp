@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "registry/guarded.hpp"
+#include "run/batch_budget.hpp"
 
 namespace pois {
 
@@ -27,9 +28,7 @@ std::shared_ptr<Component> Experiment::create(const ComponentChoice& choice, con
     return guard_component(choice.info->kind, choice.library->create(*choice.info, choice.params, context),
                            origin);
   } catch (const ComponentError& e) {
-    throw InputError(choice.where,
-                     "[" + choice.slot + "] " + origin + " refused its parameters: " +
-                         std::string(e.what()).substr(std::string("component " + origin + ": ").size()));
+    throw component_refusal(choice, e.message());
   }
 }
 
@@ -60,6 +59,7 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   parts.pool = pool_.get();
   Rng init_rng = Rng::derive(m.run.seed, 0, 0, Rng::initialization);
   policy_ = create(*policy_choice, policy_context);
+  check_batch_budget(m, policy_context, *policy_);
   divergence_ = create(*divergence_choice, Context{});
   auto* divergence = static_cast<Divergence*>(divergence_.get());
   parts.divergence = divergence;
@@ -116,7 +116,7 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   try {
     algorithm_ = algorithm.create(m.algorithm_settings, parts);
   } catch (const std::invalid_argument& e) {
-    throw InputError(m.algorithm_where, algorithm.name + ": " + e.what());
+    throw algorithm_refusal(m, e.what());
   }
 
   SamplerSettings s;

@@ -97,14 +97,7 @@ const std::vector<std::string>& progress_columns() {
 }
 
 std::uint64_t manifest_fingerprint(const ResolvedManifest& manifest) {
-  ResolvedManifest m = manifest;
-  m.source_name.clear();
-  m.run.iterations = 1;
-  m.run.threads = 0;
-  m.run.lanes = 1;
-  m.run.output.clear();
-  m.run.checkpoint_every = 0;
-  return fnv1a64(to_toml(m));
+  return fnv1a64(results_toml(manifest));
 }
 
 namespace {

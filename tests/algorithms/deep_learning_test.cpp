@@ -37,7 +37,7 @@ class Recorder final : public pois::RunObserver {
 
 std::vector<double> run(const std::string& manifest, const std::string& name) {
   auto doc = pois::ManifestDocument::parse_string(manifest, name + ".toml", ".");
-  std::unique_ptr<pois::Registry> registry;
+  pois::Registry registry(pois::plugin_directories(doc));
   const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
   const fs::path dir = fs::temp_directory_path() / ("pois-deep-" + name + "-" + std::to_string(::getpid()));
@@ -92,7 +92,7 @@ TEST(DeepLearning, NPoisBuildsItsGroupsFromThePluginComponents) {
                           grouping + "\"\n\n[policy]\nplugin = \"gaussian\"\ncomponent = \"" + controller +
                           "\"\n";
     auto doc = pois::ManifestDocument::parse_string(m, "npois.toml", ".");
-    std::unique_ptr<pois::Registry> registry;
+    pois::Registry registry(pois::plugin_directories(doc));
     const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
     pois::Experiment experiment(resolved);
     return experiment.algorithm().parameters().size();

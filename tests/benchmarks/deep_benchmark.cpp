@@ -165,7 +165,7 @@ void BM_DeepAPoisIteration(benchmark::State& state) {
     doc.apply_override("environment.x_limit=100.0");
     doc.apply_override("environment.angle_limit=3.14159");
   }
-  std::unique_ptr<pois::Registry> registry;
+  pois::Registry registry(pois::plugin_directories(doc));
   const pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
   pois::Batch& batch = experiment.batch();

@@ -47,7 +47,7 @@ Measured framework(std::uint64_t seed, int iterations, int lanes) {
   doc.apply_override("run.seed=" + std::to_string(seed));
   doc.apply_override("run.iterations=" + std::to_string(iterations));
   doc.apply_override("run.lanes=" + std::to_string(lanes));
-  std::unique_ptr<pois::Registry> registry;
+  pois::Registry registry(pois::plugin_directories(doc));
   auto resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
   const fs::path dir = fs::temp_directory_path() / ("pois-overhead-bench-" + std::to_string(::getpid()));

@@ -23,7 +23,7 @@ std::string manifest(const std::string& algorithm, const std::string& policy) {
 // Allocations during the third batch of a run at fixed parameters.
 long allocations_per_batch(const std::string& text, std::size_t& steps) {
   auto doc = pois::ManifestDocument::parse_string(text, "hot-path.toml", ".");
-  std::unique_ptr<pois::Registry> registry;
+  pois::Registry registry(pois::plugin_directories(doc));
   auto resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
   const Eigen::VectorXd x = experiment.algorithm().parameters();

@@ -75,7 +75,8 @@ inline std::unique_ptr<BuiltManifest> build_manifest(const std::filesystem::path
   auto built = std::make_unique<BuiltManifest>();
   ManifestDocument doc = ManifestDocument::parse_file(path);
   for (const auto& o : overrides) doc.apply_override(o);
-  built->manifest = resolve_manifest(doc, built->registry);
+  built->registry = std::make_unique<Registry>(plugin_directories(doc));
+  built->manifest = resolve_manifest(doc, *built->registry);
   built->experiment = std::make_unique<Experiment>(built->manifest);
   return built;
 }

@@ -45,7 +45,7 @@ SeedResult run_seed(const fs::path& manifest, std::uint64_t seed, const fs::path
   pois::ManifestDocument doc = pois::ManifestDocument::parse_file(manifest);
   doc.apply_override("run.seed=" + std::to_string(seed));
   doc.apply_override("run.threads=2");
-  std::unique_ptr<pois::Registry> registry;  // outlives everything made from its libraries
+  pois::Registry registry(pois::plugin_directories(doc));  // outlives everything made from its libraries
   pois::ResolvedManifest resolved = pois::resolve_manifest(doc, registry);
   pois::Experiment experiment(resolved);
   experiment.set_output_directory(out.string());

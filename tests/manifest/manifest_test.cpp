@@ -77,7 +77,8 @@ class ManifestTest : public ::testing::Test {
   void build(const std::string& text, const std::vector<std::string>& overrides = {}) {
     auto doc = ManifestDocument::parse_file(write(text));
     for (const auto& o : overrides) doc.apply_override(o);
-    resolved_ = std::make_unique<ResolvedManifest>(resolve_manifest(doc, registry_));
+    registry_ = std::make_unique<Registry>(plugin_directories(doc));
+    resolved_ = std::make_unique<ResolvedManifest>(resolve_manifest(doc, *registry_));
     experiment_ = std::make_unique<Experiment>(*resolved_);
   }
   void expect_at(const InputError& e, int line, const std::string& fragment) {
@@ -118,7 +119,7 @@ TEST_F(ManifestTest, ResolvedCopyReadsBackToTheSameRun) {
   build(base_manifest(), {"run.seed=11"});
   const std::string copy = to_toml(*resolved_);
   auto doc = ManifestDocument::parse_string(copy, "copy.toml", ".");
-  std::unique_ptr<Registry> reg;
+  Registry reg(plugin_directories(doc));
   ResolvedManifest again = resolve_manifest(doc, reg);
   const std::string again_text = to_toml(again);
   EXPECT_EQ(again_text.substr(again_text.find('\n')), copy.substr(copy.find('\n')));
@@ -242,4 +243,51 @@ TEST_F(ManifestTest, OverrideErrorsNameTheFlag) {
   EXPECT_NE(std::string(tbl.what()).find("is a table"), std::string::npos) << tbl.what();
   auto val = refusal(base_manifest(), {"run.seed=[1,"});
   EXPECT_NE(std::string(val.what()).find("not a valid TOML value"), std::string::npos) << val.what();
+}
+
+TEST_F(ManifestTest, RefusesWhatAFactoryRefusesAtTheKeyItNames) {
+  std::string t =
+      base_manifest() + "\n[divergence]\nplugin = \"gaussian\"\ncomponent = \"renyi\"\nalpha = 1.0\n";
+  auto e = refusal(t);
+  expect_at(e, line_of(t, "alpha = 1.0"), "\"divergence.alpha\" must not be 1");
+  EXPECT_EQ(e.where().column, 9u) << e.what();  // the value, not the key or the table
+  EXPECT_NE(std::string(e.what()).find("(gaussian/renyi)"), std::string::npos) << e.what();
+}
+
+TEST_F(ManifestTest, RefusesADerivedOverflowAtTheAlgorithmKey) {
+  std::string t = replace(base_manifest(), "delta = 0.4", "delta = 1e-320");
+  auto e = refusal(t);
+  expect_at(e, line_of(t, "delta = 1e-320"), "\"algorithm.delta\" makes the penalty weight");
+  auto o = refusal(base_manifest(), {"algorithm.delta=1e-320"});
+  EXPECT_EQ(o.where().file, "--set algorithm.delta=1e-320") << o.what();
+}
+
+TEST_F(ManifestTest, RefusesNonFiniteValuesAtTheirPosition) {
+  std::string t = replace(base_manifest(), "start = 0.5", "start = inf");
+  expect_at(refusal(t), line_of(t, "start = inf"), "\"environment.start\" must be finite, got inf");
+  auto o = refusal(base_manifest(), {"hyperpolicy.initial_std=nan"});
+  EXPECT_EQ(o.where().file, "--set hyperpolicy.initial_std=nan") << o.what();
+}
+
+TEST_F(ManifestTest, AlgorithmRefusalsNameTheAlgorithmOnce) {
+  std::string t =
+      base_manifest() + "\n[divergence]\nplugin = \"gaussian\"\ncomponent = \"renyi\"\nalpha = 1e-320\n";
+  auto e = refusal(t);
+  expect_at(e, line_of(t, "[algorithm]"), "p-pois: bound 'max-d2' needs a Renyi divergence of order 2");
+  EXPECT_NE(std::string(e.what()).find("has order 1e-320"), std::string::npos) << e.what();
+  EXPECT_EQ(std::string(e.what()).find("p-pois: p-pois"), std::string::npos) << e.what();
+}
+
+TEST_F(ManifestTest, TheResultsTextLeavesOutOnlyWhatDoesNotChangeResults) {
+  build(base_manifest());
+  const std::string base = results_toml(*resolved_);
+  EXPECT_EQ(base.find("threads"), std::string::npos) << base;
+  EXPECT_EQ(base.find("# Resolved"), std::string::npos) << base;
+  build(base_manifest(), {"run.threads=2", "run.lanes=3", "run.iterations=9", "run.checkpoint_every=1",
+                          "run.output=\"elsewhere\""});
+  EXPECT_EQ(results_toml(*resolved_), base);
+  build(base_manifest(), {"run.episodes=5"});
+  EXPECT_NE(results_toml(*resolved_), base);
+  build(base_manifest(), {"run.seed=4"});
+  EXPECT_NE(results_toml(*resolved_), base);
 }
