@@ -41,7 +41,7 @@ class ComponentError : public std::runtime_error {
   ComponentError(const std::string& origin, const std::string& message)
       : std::runtime_error("component " + origin + ": " + message), origin_(origin), message_(message) {}
   const std::string& origin() const { return origin_; }
-  // The text without the "component <origin>: " prefix.
+  // The component's own text, without "component ORIGIN: ".
   const std::string& message() const { return message_; }
 
  private:

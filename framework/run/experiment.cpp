@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "registry/guarded.hpp"
+#include "run/batch_budget.hpp"
 
 namespace pois {
 
@@ -27,8 +28,7 @@ std::shared_ptr<Component> Experiment::create(const ComponentChoice& choice, con
     return guard_component(choice.info->kind, choice.library->create(*choice.info, choice.params, context),
                            origin);
   } catch (const ComponentError& e) {
-    throw InputError(choice.where,
-                     "[" + choice.slot + "] " + origin + " refused its parameters: " + e.message());
+    throw component_refusal(choice, e.message());
   }
 }
 
@@ -69,6 +69,8 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
       context.parameter_dim = parts.controller->parameter_count();
     }
     std::shared_ptr<Component> component = create(*choice, context);
+    // Before anything of batch size is allocated: the estimate needs the policy's size.
+    if (kind == Kind::action_policy || kind == Kind::controller) check_batch_budget(m, policy_context, *component);
     components_.push_back(component);
     Component* c = component.get();
     switch (kind) {
@@ -138,9 +140,9 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   }
 
   try {
-    algorithm_ = algorithm.create(m.algorithm_settings, parts, static_cast<std::size_t>(m.run.episodes));
+    algorithm_ = algorithm.create(m.algorithm_settings, parts);
   } catch (const std::invalid_argument& e) {
-    throw InputError(m.algorithm_where, algorithm.name + ": " + e.what());
+    throw algorithm_refusal(m, e.what());
   }
 
   SamplerSettings s;
