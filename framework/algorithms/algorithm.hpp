@@ -86,6 +86,8 @@ struct AlgorithmComponents {
   ValueFunction* value_function = nullptr;
   double gamma = 1.0;
   std::uint64_t seed = 1;
+  // Episodes per batch (run.episodes): symmetric PGPE needs them in pairs.
+  std::size_t episodes = 0;
 };
 
 // A slot of the manifest an algorithm fills with a component.

@@ -23,20 +23,16 @@ std::unique_ptr<Algorithm> make_n_pois(const Params& settings, const AlgorithmCo
 std::unique_ptr<Algorithm> make_a_pois(const Params& settings, const AlgorithmComponents& components) {
   return std::make_unique<APois>(settings, components);
 }
-std::unique_ptr<Algorithm> make_reinforce(const Params& settings, const AlgorithmComponents& components,
-                                          std::size_t /*episodes*/) {
+std::unique_ptr<Algorithm> make_reinforce(const Params& settings, const AlgorithmComponents& components) {
   return std::make_unique<Reinforce>(read_reinforce_settings(settings), components);
 }
-std::unique_ptr<Algorithm> make_pgpe(const Params& settings, const AlgorithmComponents& components,
-                                     std::size_t episodes) {
-  return std::make_unique<Pgpe>(read_pgpe_settings(settings), components, episodes);
+std::unique_ptr<Algorithm> make_pgpe(const Params& settings, const AlgorithmComponents& components) {
+  return std::make_unique<Pgpe>(read_pgpe_settings(settings), components);
 }
-std::unique_ptr<Algorithm> make_trpo(const Params& settings, const AlgorithmComponents& components,
-                                     std::size_t /*episodes*/) {
+std::unique_ptr<Algorithm> make_trpo(const Params& settings, const AlgorithmComponents& components) {
   return std::make_unique<Trpo>(read_trpo_settings(settings), components);
 }
-std::unique_ptr<Algorithm> make_ppo(const Params& settings, const AlgorithmComponents& components,
-                                    std::size_t /*episodes*/) {
+std::unique_ptr<Algorithm> make_ppo(const Params& settings, const AlgorithmComponents& components) {
   return std::make_unique<Ppo>(read_ppo_settings(settings), components);
 }
 

@@ -52,6 +52,7 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
   parts.pool = pool_.get();
   parts.gamma = m.run.gamma;
   parts.seed = m.run.seed;
+  parts.episodes = static_cast<std::size_t>(m.run.episodes);
 
   // One component per slot the catalogue declares, in its order (a hyperpolicy is over
   // the controller of an earlier slot); the kind decides where it goes.

@@ -21,8 +21,8 @@ namespace {
 constexpr int horizon = 10;
 constexpr double gamma_ = 0.99;
 
-pois::analytic::LqgModel model() {
-  pois::analytic::LqgModel m;
+pois::analytic_plugin::LqgModel model() {
+  pois::analytic_plugin::LqgModel m;
   m.A = Eigen::MatrixXd::Constant(1, 1, 1.0);
   m.B = Eigen::MatrixXd::Constant(1, 1, 1.0);
   m.Q = Eigen::MatrixXd::Constant(1, 1, 0.9);
@@ -33,7 +33,7 @@ pois::analytic::LqgModel model() {
 }
 
 double expected_return(double k, double sigma) {
-  return pois::analytic::lqg_expected_return(model(), Eigen::MatrixXd::Constant(1, 1, k),
+  return pois::analytic_plugin::lqg_expected_return(model(), Eigen::MatrixXd::Constant(1, 1, k),
                                              Eigen::MatrixXd::Constant(1, 1, sigma * sigma), horizon, gamma_);
 }
 

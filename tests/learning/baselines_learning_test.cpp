@@ -66,18 +66,18 @@ TEST(BaselinesLearning, PpoBalancesTheClassicCartPole) {
     const pois::testing::ManifestRun run = pois::testing::run_manifest(
         pois::testing::manifest_path("baselines/lqg-" + algorithm + ".toml"), seed_overrides(seed));
     EXPECT_EQ(run.outcome.status, "complete") << run.outcome.error;
-    const pois::analytic::Lqg task(run.manifest.find("environment")->params);
-    const pois::analytic::LqgModel model = task.model();
+    const pois::analytic_plugin::Lqg task(run.manifest.find("environment")->params);
+    const pois::analytic_plugin::LqgModel model = task.model();
     const Eigen::Index n = model.A.rows(), m = model.B.cols();
     const int horizon = static_cast<int>(run.manifest.run.horizon);
     const double gamma = run.manifest.run.gamma;
     const Eigen::MatrixXd none = Eigen::MatrixXd::Zero(m, m);
     const double j0 =
-        pois::analytic::lqg_expected_return(model, gain(run.initial_parameters, m, n), none, horizon, gamma);
+        pois::analytic_plugin::lqg_expected_return(model, gain(run.initial_parameters, m, n), none, horizon, gamma);
     const double j =
-        pois::analytic::lqg_expected_return(model, gain(run.final_parameters, m, n), none, horizon, gamma);
-    const double jstar = pois::analytic::lqg_expected_return(
-        model, pois::analytic::lqg_optimal_gain(model, gamma), none, horizon, gamma);
+        pois::analytic_plugin::lqg_expected_return(model, gain(run.final_parameters, m, n), none, horizon, gamma);
+    const double jstar = pois::analytic_plugin::lqg_expected_return(
+        model, pois::analytic_plugin::lqg_optimal_gain(model, gamma), none, horizon, gamma);
     EXPECT_GT(jstar - j0, 1.0) << "nothing to learn";
     shares.push_back((j - j0) / (jstar - j0));
     std::printf("%s seed %d: J0 %.3f J %.3f J* %.3f gap closed %.4f\n", algorithm.c_str(), seed, j0, j, jstar,

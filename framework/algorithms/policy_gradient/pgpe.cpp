@@ -42,9 +42,10 @@ void pgpe_gradient(const ParameterDistribution& hyperpolicy, const PgpeSettings&
   g /= static_cast<double>(n);
 }
 
-Pgpe::Pgpe(const PgpeSettings& settings, const AlgorithmComponents& components, std::size_t episodes)
+Pgpe::Pgpe(const PgpeSettings& settings, const AlgorithmComponents& components)
     : settings_(settings), components_(components) {
   validate_components(*find_algorithm("pgpe"), components);
+  const std::size_t episodes = components.episodes;
   if (settings.symmetric && episodes % 2 != 0)
     throw std::invalid_argument("pgpe: symmetric sampling needs an even number of episodes (run.episodes = " +
                                 std::to_string(episodes) + ")");

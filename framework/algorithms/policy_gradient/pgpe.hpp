@@ -32,7 +32,7 @@ void pgpe_gradient(const ParameterDistribution& hyperpolicy, const PgpeSettings&
 
 class Pgpe final : public Algorithm {
  public:
-  Pgpe(const PgpeSettings& settings, const AlgorithmComponents& components, std::size_t episodes);
+  Pgpe(const PgpeSettings& settings, const AlgorithmComponents& components);
 
   Behaviour behaviour() const override { return Behaviour::parameter_based; }
   const Eigen::VectorXd& parameters() const override { return rho_; }
