@@ -14,6 +14,20 @@ endif()
 option(POIS_WERROR "Treat warnings as errors" OFF)
 option(POIS_BUILD_TESTS "Build the test suite" ON)
 option(POIS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(POIS_NATIVE "Build for this machine's instruction set (-march=native); OFF for a portable build" ON)
+
+# Code-generation flags of every target in the tree; exported with the package so that
+# pois_add_plugin() gives out-of-tree plugins the same ones. -march changes Eigen's vector
+# width and alignment, which the ABI tag records (sdk/include/pois/version.hpp), so a
+# plugin built with other flags is refused. -ffp-contract=off: g++ fuses a*b+c into an FMA
+# by default (even with -std=c++20) wherever the target has FMA; off, scalar code rounds as
+# written whatever -march says, and only explicit FMA (Eigen's packet products, the MLP
+# kernel) uses it. No -ffast-math: results stay reproducible for a given build.
+set(POIS_CODEGEN_FLAGS -ffp-contract=off)
+if(POIS_NATIVE)
+  list(PREPEND POIS_CODEGEN_FLAGS -march=native)
+endif()
+add_compile_options(${POIS_CODEGEN_FLAGS})
 
 include(GNUInstallDirs)
 # Fixed (not CMAKE_INSTALL_LIBDIR) so the app finds plugins at <prefix>/lib/pois on every layout.
@@ -29,6 +43,12 @@ find_package(Threads REQUIRED)
 # Warnings for our own targets only (never exported to plugin authors).
 add_library(pois_warnings INTERFACE)
 target_compile_options(pois_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${POIS_WERROR}>:-Werror>)
+# g++ 12 reports the deliberately undefined operand of its own AVX-512 intrinsics
+# (_mm512_undefined_pd) as uninitialised wherever Eigen's AVX-512 code inlines (GCC bug
+# 105593, fixed in g++ 13). The portable build keeps both warnings.
+if(POIS_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(pois_warnings INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
+endif()
 
 # Adds every immediate subfolder of the current source folder that has a CMakeLists.txt,
 # so a new plugin or test folder needs no edit elsewhere.

@@ -22,15 +22,22 @@ Activation parse_activation(std::string_view name);
 //   b_l   n_{l+1}
 // Hidden layers apply the activation, the output layer is linear.
 //
-// Bit stability: forward() computes every output coefficient as the sequential sum
-// z_i = (((W(i,0) a_0) + W(i,1) a_1) + ...) + b_i, in increasing k, by the same
-// expression whatever the column's position in the call and however many columns the
-// call has (blocks of 4 columns and the remainder run the same template). No blocked
-// matrix-matrix kernel is used there, because those change the summation order at the
-// edges of their blocks. A column's output therefore depends only on that column and
-// the parameters, which the sampler's determinism across thread counts relies on.
-// backward() uses Eigen matrix-matrix products on chunks of 32 columns (its sums run
-// over the batch; chunks keep Eigen's packing buffers on the stack).
+// Forward kernel (mlp.cpp): activations are kept batch-major (one row per unit, the batch
+// along the row, padded to a multiple of the SIMD packet width), and a register-blocked
+// kernel computes blocks of up to 6 units x 4 packets of columns, GEMM-like, with one
+// accumulator per output coefficient:
+//   z_i = fma(W(i,n-1), a_{n-1}, ... fma(W(i,1), a_1, W(i,0) a_0)) + b_i,
+// in increasing k, then the activation (vector_tanh.hpp) on the registers. Each column is
+// one SIMD lane and every lane runs the same instructions, so a column's output depends
+// only on that column and the parameters, bit for bit, whatever its position in the call,
+// the call's width or the blocking (which the sampler's determinism across thread counts
+// relies on). Whether "fma" is fused follows Eigen's pmadd: fused where the build targets
+// FMA (-march=native on this machine), multiply-then-add otherwise.
+// backward() runs on chunks of 256 columns, so that a chunk's deltas stay in cache: the
+// deltas of the layer below come from the same kernel (W^T delta, times the activation's
+// derivative), and the weight gradient sum_t delta_t a_t^T from a register-blocked kernel
+// that sums each chunk lane-wise in column order. Its sums run over the batch, in an order
+// fixed by the columns' positions in the call.
 class Mlp {
  public:
   Mlp() = default;
@@ -70,18 +77,21 @@ class Mlp {
   static std::vector<std::size_t> parse_hidden(const std::vector<double>& hidden, const std::string& who);
 
  private:
-  static constexpr Eigen::Index backward_chunk = 32;
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  static constexpr Eigen::Index backward_chunk = 256;  // a multiple of every packet width
 
   void ensure_width(Eigen::Index width);
-  void activate(Eigen::Ref<Eigen::MatrixXd> z) const;
+  // Runs the network on `columns` batch-major columns of buffers_[0] (stride ld), writing
+  // buffers_[l + 1] (the last is the output).
+  void run_layers(const double* theta, std::vector<RowMatrix>& buffers, Eigen::Index columns) const;
 
   std::vector<std::size_t> sizes_, offsets_;
   std::size_t parameter_count_ = 0;
   Activation activation_ = Activation::tanh;
-  Eigen::Index width_ = 0;                    // columns of the last forward()
-  std::vector<Eigen::MatrixXd> activations_;  // layer l's output (hidden layers), grow-only
-  Eigen::MatrixXd delta_, delta_next_;        // backward scratch
-  Eigen::VectorXd column_a_, column_b_;       // forward_column scratch
+  Eigen::Index width_ = 0;          // columns of the last forward()
+  std::vector<RowMatrix> buffers_;  // per layer boundary l: n_l x padded width, batch-major, grow-only
+  std::vector<RowMatrix> column_;   // the same for forward_column (one packet of columns)
+  RowMatrix delta_, delta_next_;    // backward scratch, widest x backward_chunk, batch-major
 };
 
 }  // namespace pois::gaussian_plugin

@@ -2,6 +2,9 @@
 #
 # Builds the plugin library `pois-<name>.so`, which a manifest names as plugin = "<name>".
 # Used in the pois tree and, from the installed package, by out-of-tree projects.
+# The plugin gets pois's code-generation flags (POIS_CODEGEN_FLAGS, e.g. -march=native:
+# they change Eigen's memory layout, which the host checks through the ABI tag) and, when
+# the project sets no build type, Release optimisation.
 function(pois_add_plugin)
   cmake_parse_arguments(ARG "NO_INSTALL" "NAME" "SOURCES;LINK" ${ARGN})
   if(NOT ARG_NAME)
@@ -23,6 +26,11 @@ function(pois_add_plugin)
     CXX_STANDARD_REQUIRED ON
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
+  target_compile_options(${target} PRIVATE ${POIS_CODEGEN_FLAGS})
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    separate_arguments(release_flags UNIX_COMMAND "${CMAKE_CXX_FLAGS_RELEASE}")
+    target_compile_options(${target} PRIVATE ${release_flags})
+  endif()
   # Missing symbols fail at link time, not when a user's run loads the plugin.
   target_link_options(${target} PRIVATE "LINKER:--no-undefined")
   if(DEFINED POIS_PLUGIN_BUILD_DIR)

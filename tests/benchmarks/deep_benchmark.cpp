@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <ctime>
 #include <memory>
 #include <pois/component.hpp>
 #include <pois/rng.hpp>
@@ -18,6 +20,7 @@
 #include "mlp_policy.hpp"
 #include "registry/registry.hpp"
 #include "run/experiment.hpp"
+#include "vector_tanh.hpp"
 
 namespace {
 
@@ -146,11 +149,50 @@ void BM_MlpPolicyForwardLanes(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 16);
 }
 
+// The forward pass's tanh calls at T = 50000 (175 hidden units x 50000 states): std::tanh
+// one by one against the network's vectorised tanh (vector_tanh.hpp), same inputs.
+std::vector<double> tanh_inputs() {
+  pois::Rng rng(3);
+  std::vector<double> x(175 * 50000);
+  for (double& v : x) v = 2.0 * rng.normal();
+  return x;
+}
+
+void BM_StdTanh(benchmark::State& state) {
+  std::vector<double> x = tanh_inputs(), y(x.size());
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < x.size(); ++i) y[i] = std::tanh(x[i]);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(x.size()));
+}
+
+void BM_VectorTanh(benchmark::State& state) {
+  using Packet = Eigen::internal::packet_traits<double>::type;
+  constexpr std::size_t lanes = Eigen::internal::packet_traits<double>::size;
+  std::vector<double> x = tanh_inputs(), y(x.size());
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < x.size(); i += lanes)
+      Eigen::internal::pstoreu(&y[i],
+                               pois::gaussian_plugin::vector_tanh(Eigen::internal::ploadu<Packet>(&x[i])));
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(x.size()));
+}
+
+BENCHMARK(BM_StdTanh)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VectorTanh)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainEigenForward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MlpPolicyForward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PlainEigenForwardBackward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MlpPolicyForwardBackward)->Arg(500)->Arg(50000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MlpPolicyForwardLanes)->Unit(benchmark::kMicrosecond);
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // One deep A-POIS iteration of apps/manifests/paper/cartpole-apois-deep.toml (Box2D
 // cart-pole, N = 100, H = 500), on 1 or 2 threads: sampling and the offline phase (20
@@ -170,21 +212,27 @@ void BM_DeepAPoisIteration(benchmark::State& state) {
   pois::Experiment experiment(resolved);
   pois::Batch& batch = experiment.batch();
   std::uint64_t iteration = 0;
-  double sample_s = 0, offline_s = 0, steps = 0, evaluations = 0;
+  double sample_s = 0, offline_s = 0, offline_cpu_s = 0, steps = 0, evaluations = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     experiment.sampler().collect(iteration++, experiment.algorithm().parameters(), batch);
     const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_seconds();
     const pois::IterationReport r = experiment.algorithm().update(batch);
+    const double c2 = thread_cpu_seconds();
     const auto t2 = std::chrono::steady_clock::now();
     sample_s += std::chrono::duration<double>(t1 - t0).count();
     offline_s += std::chrono::duration<double>(t2 - t1).count();
+    offline_cpu_s += c2 - c1;
     steps += static_cast<double>(batch.timesteps());
     evaluations += r.evaluations;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["sample_s"] = sample_s / n;
   state.counters["offline_s"] = offline_s / n;
+  // The calling thread's CPU time: the whole offline phase with one thread (what a loaded
+  // machine inflates least), the calling worker's share with more.
+  state.counters["offline_cpu_s"] = offline_cpu_s / n;
   state.counters["timesteps"] = steps / n;
   state.counters["evaluations"] = evaluations / n;
 }

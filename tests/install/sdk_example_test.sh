@@ -18,9 +18,16 @@ if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt'; then
   exit 1
 fi
 
-echo "== build the example against the installed package only"
-cmake -S "$example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >"$work/configure.log"
+echo "== build the example against the installed package only (no build type: Release by default)"
+cmake -S "$example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >"$work/configure.log"
 cmake --build "$work/example-build" >"$work/build.log"
+config=$(find "$prefix" -name poisConfig.cmake | head -n 1)
+flags=$(sed -n 's/^set(POIS_CODEGEN_FLAGS "\(.*\)")$/\1/p' "$config")
+test -n "$flags" || { echo "FAIL: $config records no POIS_CODEGEN_FLAGS" >&2; exit 1; }
+command=$(grep '"command"' "$work/example-build/compile_commands.json" | grep point_mass.cpp)
+for flag in -O3 -DNDEBUG ${flags//;/ }; do
+  [[ " $command " == *" $flag "* ]] || { echo "FAIL: the plugin is not compiled with $flag: $command" >&2; exit 1; }
+done
 cmake --install "$work/example-build" --prefix "$prefix" >>"$work/install.log"
 test -f "$prefix/lib/pois/pois-point-mass.so"
 

@@ -12,6 +12,12 @@ set_target_properties(pois-test-other-abi PROPERTIES PREFIX "" OUTPUT_NAME "pois
   LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
 
 
+# The testkit built with other code-generation flags: Eigen without vectorisation, so
+# another vector width and alignment. The host must refuse it by its ABI tag.
+pois_add_plugin(NAME otherflags SOURCES testkit/testkit.cpp NO_INSTALL)
+target_compile_definitions(pois-plugin-otherflags PRIVATE EIGEN_DONT_VECTORIZE)
+set_target_properties(pois-plugin-otherflags PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
+
 pois_add_test(NAME registry_tests SOURCES plugin_library_test.cpp LINK pois_framework)
 target_compile_definitions(registry_tests PRIVATE POIS_TEST_PLUGIN_DIR="${POIS_TEST_PLUGIN_DIR}")
-add_dependencies(registry_tests pois-plugin-testkit pois-test-foreign pois-test-other-abi)
+add_dependencies(registry_tests pois-plugin-testkit pois-plugin-otherflags pois-test-foreign pois-test-other-abi)

@@ -78,6 +78,25 @@ TEST(PluginLibrary, AbiMismatchNamesTheDifferingFields) {
   EXPECT_NE(msg.find("sdk: plugin 999, host " POIS_STRINGIFY(POIS_SDK_ABI)), std::string::npos) << msg;
 }
 
+// The same testkit source built with Eigen's vectorisation off (another packet width and
+// alignment, as a plugin built without the host's -march would have): refused by name.
+TEST(PluginLibrary, PluginBuiltWithOtherCodegenFlagsIsRefused) {
+  const std::string host = abi_tag();
+  const auto simd = host.find(";eigen-simd=");
+  ASSERT_NE(simd, std::string::npos) << host;
+  auto msg = error_of([] { PluginLibrary::load(dir / "pois-otherflags.so"); });
+  EXPECT_NE(msg.find("ABI mismatch"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("pois-otherflags.so"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("eigen-simd: plugin none, host " +
+                     host.substr(simd + 12, host.find(';', simd + 1) - simd - 12)),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("eigen-align: plugin 0/0, host " + std::to_string(EIGEN_MAX_ALIGN_BYTES) + "/" +
+                     std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES)),
+            std::string::npos)
+      << msg;
+}
+
 TEST(PluginLibrary, FactoryExceptionBecomesAComponentError) {
   auto lib = PluginLibrary::load(testkit);
   try {

@@ -38,6 +38,21 @@ inline std::string abi_tag() {
   tag += ";eigen-align=" + std::to_string(EIGEN_MAX_ALIGN_BYTES) + "/" +
          std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES);
   tag += ";eigen-index=" + std::to_string(sizeof(Eigen::Index));
+  // The vector instruction set Eigen uses (set by -march / -m flags): it fixes the packet
+  // width, hence the alignment and layout of fixed-size vectorizable types.
+#if defined(EIGEN_DONT_VECTORIZE) || !defined(EIGEN_VECTORIZE)
+  tag += ";eigen-simd=none";
+#elif defined(EIGEN_VECTORIZE_AVX512)
+  tag += ";eigen-simd=avx512";
+#elif defined(EIGEN_VECTORIZE_AVX)
+  tag += ";eigen-simd=avx";
+#elif defined(EIGEN_VECTORIZE_SSE2)
+  tag += ";eigen-simd=sse2";
+#elif defined(EIGEN_VECTORIZE_NEON)
+  tag += ";eigen-simd=neon";
+#else
+  tag += ";eigen-simd=other";
+#endif
   return tag;
 }
 

@@ -3,7 +3,7 @@ pois_add_test(NAME gaussian_plugin_test
   LINK pois_gaussian_components)
 target_include_directories(gaussian_plugin_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/algorithms)
 
-pois_add_test(NAME gaussian_mlp_test SOURCES mlp_test.cpp LINK pois_gaussian_components)
+pois_add_test(NAME gaussian_mlp_test SOURCES mlp_test.cpp vector_tanh_test.cpp LINK pois_gaussian_components)
 target_include_directories(gaussian_mlp_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/algorithms)
 pois_add_test(NAME gaussian_mlp_allocation_test SOURCES mlp_allocation_test.cpp LINK pois_gaussian_components pois_test_allocation_counter)
 target_include_directories(gaussian_mlp_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/algorithms)
