@@ -12,7 +12,10 @@ the machine may be shared.
 
     python3 tests/benchmarks/deep_pytorch_benchmark.py build/tests/benchmarks/deep_benchmark [--rounds 3]
 
-Needs PyTorch (Debian: python3-torch); exits with 77 ("skipped") without it.
+Needs PyTorch (Debian: python3-torch, for Debian's /usr/bin/python3); exits with 77
+("skipped") without it. Debian's python3-torch alone links the reference BLAS; with
+libopenblas0-pthread installed, LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/openblas-pthread
+selects OpenBLAS for this run (the BLAS in use is printed).
 """
 import argparse
 import json
@@ -76,6 +79,13 @@ def pois_times(benchmark):
     return result
 
 
+def blas_library():
+    """The BLAS this process loaded (Debian's python3-torch links libblas.so.3, whichever provides it)."""
+    with open("/proc/self/maps") as maps:
+        paths = {line.split()[-1] for line in maps if "blas" in line and "/" in line}
+    return ", ".join(sorted(paths)) or "unknown"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("deep_benchmark", help="path to build/tests/benchmarks/deep_benchmark")
@@ -90,6 +100,7 @@ def main():
     torch.set_num_threads(1)
     torch.set_num_interop_threads(1)
     print(f"PyTorch {torch.__version__}, one thread; T = {T}, network {'-'.join(map(str, SIZES))} tanh; CPU time")
+    print(f"BLAS: {blas_library()}")
 
     rows = []
     for r in range(args.rounds):
