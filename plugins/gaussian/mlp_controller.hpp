@@ -10,7 +10,8 @@ namespace pois::gaussian_plugin {
 
 // Theta layout: the network's parameters (see Mlp). clip > 0 clips observations first.
 // act() evaluates each lane with its own parameter column through Mlp::forward_column,
-// one matrix-vector pass per layer, so a lane's action never depends on the other lanes.
+// as lane 0 of a one-packet batch of the network's kernel, so a lane's action never depends
+// on the other lanes.
 // Parameter groups (for N-POIS): "neuron", "layer", "all" (see Mlp::parameter_groups).
 class MlpController final : public Controller {
  public:
