@@ -28,6 +28,12 @@ pois_add_other_abi_plugin(pois-test-other-abi pois-otherabi)
 pois_add_other_abi_plugin(pois-test-empty-abi pois-emptyabi "")
 pois_add_other_abi_plugin(pois-test-malformed-abi pois-malformedabi "not-a-tag")
 
+# The testkit built with other code-generation flags: Eigen without vectorisation, so
+# another vector width and alignment. The host must refuse it by its ABI tag.
+pois_add_plugin(NAME otherflags SOURCES testkit/testkit.cpp NO_INSTALL)
+target_compile_definitions(pois-plugin-otherflags PRIVATE EIGEN_DONT_VECTORIZE)
+set_target_properties(pois-plugin-otherflags PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
+
 # Loading and listing plugins; damaged and odd plugin files (each in a child process, so a
 # crash fails the test).
 pois_add_test(NAME registry_tests SOURCES plugin_library_test.cpp plugin_file_test.cpp LINK pois_framework)
@@ -40,6 +46,6 @@ foreach(t registry_tests registry_fuzz_tests)
     POIS_EXECUTABLE="$<TARGET_FILE:pois>" POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests"
     POIS_STRIP="${CMAKE_STRIP}")
 endforeach()
-add_dependencies(registry_tests pois pois-plugin-testkit pois-test-foreign pois-test-other-abi pois-test-empty-abi
+add_dependencies(registry_tests pois pois-plugin-testkit pois-plugin-otherflags pois-test-foreign pois-test-other-abi pois-test-empty-abi
   pois-test-malformed-abi pois-plugin-linesearch pois-plugin-analytic pois-plugin-gaussian)
 add_dependencies(registry_fuzz_tests pois-plugin-linesearch)
