@@ -35,15 +35,18 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
-// An exception escaped a plugin component; `origin` is "plugin/component".
+// An exception escaped a plugin component; `origin` is "plugin/component". `parameter`
+// names the parameter a pois::ParamError refused, or is empty.
 class ComponentError : public std::runtime_error {
  public:
-  ComponentError(const std::string& origin, const std::string& message)
-      : std::runtime_error("component " + origin + ": " + message), origin_(origin) {}
+  ComponentError(const std::string& origin, const std::string& message, std::string parameter = {})
+      : std::runtime_error("component " + origin + ": " + message), origin_(origin), parameter_(std::move(parameter)) {}
   const std::string& origin() const { return origin_; }
+  const std::string& parameter() const { return parameter_; }
 
  private:
   std::string origin_;
+  std::string parameter_;
 };
 
 }  // namespace pois

@@ -43,7 +43,8 @@ std::string join_names(const std::vector<std::string>& names) {
 // Reads the keys of `table` (except `reserved`) as the parameters `schema` declares.
 Params read_params(const ManifestDocument& doc, const toml::table& table, const std::string& path,
                    const ParamSchema& schema, const std::set<std::string>& reserved, const std::string& owner,
-                   const SourceLocation& table_where) {
+                   const SourceLocation& table_where,
+                   std::map<std::string, SourceLocation, std::less<>>* value_locations = nullptr) {
   Params params = Params::defaults(schema);
   for (const auto& [key, node] : table) {
     const std::string k(key.str());
@@ -108,6 +109,7 @@ Params read_params(const ManifestDocument& doc, const toml::table& table, const 
     }
     if (std::string err = spec->check(value); !err.empty()) throw InputError(where, "\"" + kp + "\" " + err);
     params.set(k, std::move(value));
+    if (value_locations) (*value_locations)[k] = where;
   }
   for (const auto& s : schema.specs())
     if (!params.contains(s.name))
@@ -192,7 +194,7 @@ ComponentChoice resolve_slot(const ManifestDocument& doc, Registry& registry, co
                                           "; [" + slot.name + "] of " + algorithm_name + " takes " +
                                           kinds_text(slot.kinds));
   c.params = read_params(doc, table, slot.name, c.info->schema, {"plugin", "component"},
-                         c.plugin + "/" + c.component, where);
+                         c.plugin + "/" + c.component, where, &c.param_where);
   return c;
 }
 

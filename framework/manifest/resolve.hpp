@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,7 @@ struct ComponentChoice {
   const ComponentInfo* info = nullptr;  // owned by library
   Params params;          // validated, defaults filled
   SourceLocation where;   // the slot's table
+  std::map<std::string, SourceLocation, std::less<>> param_where;  // each parameter the manifest sets
   bool defaulted = false; // the manifest did not name it; the algorithm's default was used
 };
 

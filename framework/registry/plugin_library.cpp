@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "pois/param_error.hpp"
 #include "pois/plugin.hpp"
 #include "pois/version.hpp"
 
@@ -190,6 +191,8 @@ std::shared_ptr<Component> PluginLibrary::create(const ComponentInfo& component,
   Component* raw = nullptr;
   try {
     raw = record->create(params, context);
+  } catch (const ParamError& e) {
+    throw ComponentError(name_ + "/" + component.name, e.what(), e.param());
   } catch (const std::exception& e) {
     throw ComponentError(name_ + "/" + component.name, e.what());
   } catch (...) {

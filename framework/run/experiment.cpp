@@ -27,9 +27,11 @@ std::shared_ptr<Component> Experiment::create(const ComponentChoice& choice, con
     return guard_component(choice.info->kind, choice.library->create(*choice.info, choice.params, context),
                            origin);
   } catch (const ComponentError& e) {
-    throw InputError(choice.where,
-                     "[" + choice.slot + "] " + origin + " refused its parameters: " +
-                         std::string(e.what()).substr(std::string("component " + origin + ": ").size()));
+    const std::string message = std::string(e.what()).substr(std::string("component " + origin + ": ").size());
+    // A refusal of one parameter's value points at that key when the manifest sets it.
+    if (const auto it = choice.param_where.find(e.parameter()); !e.parameter().empty() && it != choice.param_where.end())
+      throw InputError(it->second, "\"" + choice.slot + "." + e.parameter() + "\" refused by " + origin + ": " + message);
+    throw InputError(choice.where, "[" + choice.slot + "] " + origin + " refused its parameters: " + message);
   }
 }
 

@@ -8,6 +8,7 @@
 #include "pois/gaussian.hpp"
 #include "pois/optimization.hpp"
 #include "pois/params.hpp"
+#include "pois/param_error.hpp"
 #include "pois/plugin.hpp"
 #include "pois/policy.hpp"
 #include "pois/rng.hpp"
