@@ -50,3 +50,18 @@ if(POIS_BUILD_BENCHMARKS)
   target_compile_definitions(deep_benchmark PRIVATE
     POIS_DEEP_APOIS_MANIFEST="${PROJECT_SOURCE_DIR}/apps/manifests/paper/cartpole-apois-deep.toml")
 endif()
+
+# MuJoCo tasks end to end: a Swimmer plugin step against a raw mj_step loop, every task's
+# step cost, and Swimmer sampling thread scaling (docs/performance.md, "MuJoCo tasks").
+if(POIS_BUILD_BENCHMARKS AND TARGET pois-plugin-mujoco)
+  add_executable(mujoco_plugin_step_benchmark mujoco_plugin_step_benchmark.cpp)
+  target_link_libraries(mujoco_plugin_step_benchmark PRIVATE pois_plugin_benchmark_main benchmark::benchmark
+    pois_framework pois_mujoco_library pois_warnings)
+  add_dependencies(mujoco_plugin_step_benchmark pois-plugin-mujoco)
+  add_executable(mujoco_sampling_benchmark mujoco_sampling_benchmark.cpp)
+  target_link_libraries(mujoco_sampling_benchmark PRIVATE pois_plugin_benchmark_main benchmark::benchmark
+    pois_framework pois_warnings)
+  target_compile_definitions(mujoco_sampling_benchmark PRIVATE
+    POIS_PAPER_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests/paper")
+  add_dependencies(mujoco_sampling_benchmark pois-plugin-mujoco pois-plugin-gaussian pois-plugin-linesearch)
+endif()

@@ -1,6 +1,7 @@
 # Installs pois to a temporary prefix, builds sdk/examples/point-mass against the
 # installed package only, installs it there, and runs its manifest with the installed
-# pois. Also checks that the installed app links neither Box2D nor NLopt.
+# pois. Also checks that the installed app links neither Box2D, NLopt nor MuJoCo, and that
+# the installed mujoco plugin runs a Swimmer manifest from the models installed beside it.
 add_test(NAME install.sdk_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_test.sh
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/sdk/examples/point-mass ${CMAKE_CURRENT_BINARY_DIR}/work)

@@ -12,8 +12,8 @@ test -x "$prefix/bin/pois"
 test -f "$prefix/lib/cmake/pois/poisConfig.cmake" || test -n "$(find "$prefix" -name poisConfig.cmake)"
 test -f "$prefix/include/pois/pois.hpp"
 
-echo "== the installed app links neither Box2D nor NLopt"
-if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt'; then
+echo "== the installed app links neither Box2D, NLopt nor MuJoCo"
+if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt|mujoco'; then
   echo "FAIL: pois links a physics or optimisation library" >&2
   exit 1
 fi
@@ -33,4 +33,11 @@ test "$rows" -eq 15 || { echo "FAIL: expected 15 progress rows, got $rows" >&2; 
 grep -q '"status": "complete"' "$work/run/summary.json"
 # The controller learns: the last batch does better than the first.
 awk -F, 'NR==2{first=$4} END{last=$4; if (!(last > first)) {print "FAIL: no improvement " first " -> " last; exit 1}; print "mean return " first " -> " last}' "$work/run/progress.csv"
+echo "== the installed mujoco plugin finds the models installed beside it"
+test -f "$prefix/lib/pois/mujoco/swimmer.xml"
+"$prefix/bin/pois" plugins --verbose >"$work/plugins-verbose.txt"
+grep -q "inverted-double-pendulum" "$work/plugins-verbose.txt"
+"$prefix/bin/pois" run "$example/../../../apps/manifests/paper/swimmer-ppois.toml" --out "$work/swimmer" --quiet \
+  --set run.iterations=1 --set run.episodes=2 --set run.horizon=5
+grep -q '"status": "complete"' "$work/swimmer/summary.json"
 echo "install.sdk_example: ok"
