@@ -12,12 +12,12 @@ test -x "$prefix/bin/pois"
 test -f "$prefix/lib/cmake/pois/poisConfig.cmake" || test -n "$(find "$prefix" -name poisConfig.cmake)"
 test -f "$prefix/include/pois/pois.hpp"
 test -f "$prefix/include/pois/value_function.hpp"
-for plugin in analytic box2d critics gaussian linesearch nlopt; do
+for plugin in analytic box2d critics gaussian linesearch mujoco nlopt; do
   test -f "$prefix/lib/pois/pois-$plugin.so" || { echo "FAIL: plugin $plugin not installed" >&2; exit 1; }
 done
 
-echo "== the installed app links neither Box2D nor NLopt"
-if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt'; then
+echo "== the installed app links neither Box2D, NLopt nor MuJoCo"
+if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt|mujoco'; then
   echo "FAIL: pois links a physics or optimisation library" >&2
   exit 1
 fi
@@ -56,4 +56,11 @@ cmake --build "$work/testkit-build" >"$work/testkit-build.log"
 "$prefix/bin/pois" plugins --verbose --path "$work/testkit-lib" >"$work/testkit-plugins.txt" 2>&1 || true
 grep -q "mean-value  \[value-function\]" "$work/testkit-plugins.txt" ||
   { echo "FAIL: the out-of-tree value function is not listed" >&2; cat "$work/testkit-plugins.txt" >&2; exit 1; }
+echo "== the installed mujoco plugin finds the models installed beside it"
+test -f "$prefix/lib/pois/mujoco/swimmer.xml"
+"$prefix/bin/pois" plugins --verbose >"$work/plugins-verbose.txt"
+grep -q "inverted-double-pendulum" "$work/plugins-verbose.txt"
+"$prefix/bin/pois" run "$example/../../../apps/manifests/paper/swimmer-ppois.toml" --out "$work/swimmer" --quiet \
+  --set run.iterations=1 --set run.episodes=2 --set run.horizon=5
+grep -q '"status": "complete"' "$work/swimmer/summary.json"
 echo "install.sdk_example: ok"
