@@ -7,7 +7,7 @@
 
 #include "pois/params.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 namespace {
 double clip10(double v) { return std::clamp(v, -10.0, 10.0); }
@@ -88,4 +88,4 @@ void InvertedDoublePendulum::observe(double* o) const {
   for (int i = 0; i < 3; ++i) o[8 + i] = clip10(d.qfrc_constraint[i]);
 }
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

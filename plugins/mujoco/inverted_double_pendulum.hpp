@@ -10,7 +10,7 @@
 #include "lane.hpp"
 #include "pois/environment.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 class InvertedDoublePendulum {
  public:
@@ -38,4 +38,4 @@ class InvertedDoublePendulum {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

@@ -7,7 +7,7 @@
 
 #include "model_file.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 class Lane {
  public:
@@ -56,4 +56,4 @@ inline bool any_nan(const double* action, int n) {
   return false;
 }
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

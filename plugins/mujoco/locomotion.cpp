@@ -6,7 +6,7 @@
 
 #include "pois/params.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 namespace {
 
@@ -167,4 +167,4 @@ void Locomotion::observe(double* o) const {
   for (int i = 0; i < m.nv; ++i) *o++ = std::clamp(d.qvel[i], -velocity_clip_, velocity_clip_);
 }
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

@@ -16,7 +16,7 @@
 #include "lane.hpp"
 #include "pois/environment.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 class Locomotion {
  public:
@@ -59,4 +59,4 @@ POIS_MUJOCO_LOCOMOTION(HalfCheetah, Kind::half_cheetah)
 POIS_MUJOCO_LOCOMOTION(Ant, Kind::ant)
 #undef POIS_MUJOCO_LOCOMOTION
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

@@ -5,7 +5,7 @@
 
 #include "pois/params.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 namespace {
 
@@ -139,4 +139,4 @@ void MjcfModel::observe(double* o) const {
   for (int i = 0; i < lane_.model().nv; ++i) *o++ = d.qvel[i];
 }
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

@@ -11,7 +11,7 @@
 #include "lane.hpp"
 #include "pois/environment.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 class MjcfModel {
  public:
@@ -37,4 +37,4 @@ class MjcfModel {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

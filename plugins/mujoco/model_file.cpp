@@ -7,7 +7,7 @@
 
 #include "pois/params.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 namespace {
 
@@ -60,4 +60,4 @@ int object_id(const mjModel& m, mjtObj type, const std::string& name, const std:
   return id;
 }
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

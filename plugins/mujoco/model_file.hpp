@@ -10,7 +10,7 @@
 
 #include "pois/params.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 // One per component instance, shared read-only by its lanes.
 using ModelPtr = std::shared_ptr<const mjModel>;
@@ -40,4 +40,4 @@ inline std::shared_ptr<mjModel> load_model_file(const Params& params) {
 // The id of a named object of `type`, or ParamError naming `param` when the model has none.
 int object_id(const mjModel& m, mjtObj type, const std::string& name, const std::string& param);
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

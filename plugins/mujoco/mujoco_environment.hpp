@@ -15,7 +15,7 @@
 #include "model_file.hpp"
 #include "pois/environment.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 template <class T>
 class MujocoEnvironment final : public Environment {
@@ -54,4 +54,4 @@ class MujocoEnvironment final : public Environment {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

@@ -13,7 +13,7 @@
 #include "svg_render.hpp"
 #include "swimmer.hpp"
 
-using namespace pois::mujoco;
+using namespace pois::mujoco_plugin;
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 namespace {
 
@@ -177,4 +177,4 @@ std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
   return os.str();
 }
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 // A task feature that is no geom: a horizontal line at a height (side view) or a point.
 struct SvgMark {
@@ -28,4 +28,4 @@ struct SvgView {
 // ground line, hinge joints as rings, sites as dots, on a 0.5 m grid fitted to the model.
 std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view);
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

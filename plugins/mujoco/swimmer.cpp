@@ -4,7 +4,7 @@
 
 #include "pois/params.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 ParamSchema Swimmer::schema() {
   ParamSchema s;
@@ -84,4 +84,4 @@ void Swimmer::observe(double* o) const {
   for (int i = 0; i < 3; ++i) *o++ = d.subtree_com[3 * torso_ + i];
 }
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

@@ -8,7 +8,7 @@
 #include "lane.hpp"
 #include "pois/environment.hpp"
 
-namespace pois::mujoco {
+namespace pois::mujoco_plugin {
 
 class Swimmer {
  public:
@@ -33,4 +33,4 @@ class Swimmer {
   Box observation_space_, action_space_;
 };
 
-}  // namespace pois::mujoco
+}  // namespace pois::mujoco_plugin

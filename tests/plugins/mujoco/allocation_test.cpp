@@ -13,7 +13,7 @@
 #include "mujoco_test_helpers.hpp"
 #include "swimmer.hpp"
 
-using namespace pois::mujoco;
+using namespace pois::mujoco_plugin;
 
 namespace {
 

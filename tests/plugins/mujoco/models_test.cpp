@@ -11,7 +11,7 @@
 
 #include "model_file.hpp"
 
-using pois::mujoco::load_model;
+using pois::mujoco_plugin::load_model;
 
 namespace {
 

@@ -46,14 +46,14 @@ double random_return(Env& env) {
 
 template <class T>
 double mujoco_random_return() {
-  pois::mujoco::MujocoEnvironment<T> env(pois::Params::defaults(T::schema()), pois::Context{});
+  pois::mujoco_plugin::MujocoEnvironment<T> env(pois::Params::defaults(T::schema()), pois::Context{});
   return random_return(env);
 }
 
 using State = Eigen::Matrix<double, 6, 1>;  // x, q1, q2, xdot, q1dot, q2dot
 
 // One environment step of the MuJoCo pendulum from state s with action a.
-State mujoco_step(pois::mujoco::InvertedDoublePendulum& p, const State& s, double a) {
+State mujoco_step(pois::mujoco_plugin::InvertedDoublePendulum& p, const State& s, double a) {
   double obs[11];
   p.set_state(s[0], s[1], s[2], obs);
   mjData& d = p.lane().data();
@@ -66,8 +66,8 @@ State mujoco_step(pois::mujoco::InvertedDoublePendulum& p, const State& s, doubl
 }
 
 Eigen::Matrix<double, 1, 6> lqr_gain() {
-  pois::mujoco::MujocoEnvironment<pois::mujoco::InvertedDoublePendulum> env(
-      pois::Params::defaults(pois::mujoco::InvertedDoublePendulum::schema()), pois::Context{});
+  pois::mujoco_plugin::MujocoEnvironment<pois::mujoco_plugin::InvertedDoublePendulum> env(
+      pois::Params::defaults(pois::mujoco_plugin::InvertedDoublePendulum::schema()), pois::Context{});
   auto& p = env.task(0);
   Eigen::Matrix<double, 6, 6> A;
   Eigen::Matrix<double, 6, 1> B;
@@ -94,7 +94,7 @@ Eigen::Matrix<double, 1, 6> lqr_gain() {
 }  // namespace
 
 int main() {
-  using namespace pois::mujoco;
+  using namespace pois::mujoco_plugin;
   std::printf("random-policy return (100 episodes, H = 500, a ~ U[-1, 1]):\n");
   std::printf("  mujoco/swimmer                   %9.1f\n", mujoco_random_return<Swimmer>());
   std::printf("  mujoco/inverted-double-pendulum  %9.1f\n", mujoco_random_return<InvertedDoublePendulum>());

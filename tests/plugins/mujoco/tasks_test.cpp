@@ -16,7 +16,7 @@
 #include "pois/params.hpp"
 #include "swimmer.hpp"
 
-using namespace pois::mujoco;
+using namespace pois::mujoco_plugin;
 using mujoco_test::make;
 
 namespace {
