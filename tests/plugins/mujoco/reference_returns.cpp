@@ -103,8 +103,8 @@ int main() {
   std::printf("  mujoco/half-cheetah              %9.1f\n", mujoco_random_return<HalfCheetah>());
   std::printf("  mujoco/ant                       %9.1f\n", mujoco_random_return<Ant>());
   {
-    pois::TaskEnvironment<pois::box2d::DoubleInvertedPendulum> box(
-        pois::Params::defaults(pois::box2d::DoubleInvertedPendulum::schema()), pois::Context{});
+    pois::TaskEnvironment<pois::box2d_plugin::DoubleInvertedPendulum> box(
+        pois::Params::defaults(pois::box2d_plugin::DoubleInvertedPendulum::schema()), pois::Context{});
     std::printf("  box2d/double-inverted-pendulum   %9.1f\n", random_return(box));
   }
 
@@ -114,11 +114,11 @@ int main() {
   std::printf("\nfrom q1 = 10 deg at rest; columns: step, then x, q1, q2 (deg), reward for MuJoCo | Box2D\n");
   MujocoEnvironment<InvertedDoublePendulum> mj(pois::Params::defaults(InvertedDoublePendulum::schema()),
                                                 pois::Context{});
-  pois::box2d::DoubleInvertedPendulum bx(pois::Params::defaults(pois::box2d::DoubleInvertedPendulum::schema()));
+  pois::box2d_plugin::DoubleInvertedPendulum bx(pois::Params::defaults(pois::box2d_plugin::DoubleInvertedPendulum::schema()));
   const double q0 = 10.0 / 180.0 * std::numbers::pi, deg = 180.0 / std::numbers::pi;
   double om[11], ob[11];
   mj.task(0).set_state(0.0, q0, 0.0, om);
-  pois::box2d::DoublePendulumState s0;
+  pois::box2d_plugin::DoublePendulumState s0;
   s0.q1 = q0;
   bx.set_state(s0, ob);
   pois::Rng rng(1);
