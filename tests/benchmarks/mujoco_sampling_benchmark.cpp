@@ -35,7 +35,8 @@ std::unique_ptr<Run> build(std::int64_t threads) {
   auto r = std::make_unique<Run>();
   auto doc = pois::ManifestDocument::parse_file(std::string(POIS_PAPER_MANIFEST_DIR) + "/swimmer-ppois.toml");
   doc.apply_override("run.threads=" + std::to_string(threads));
-  r->manifest = pois::resolve_manifest(doc, r->registry);
+  r->registry = std::make_unique<pois::Registry>(pois::plugin_directories(doc));
+  r->manifest = pois::resolve_manifest(doc, *r->registry);
   r->experiment = std::make_unique<pois::Experiment>(r->manifest);
   return r;
 }

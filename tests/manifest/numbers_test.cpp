@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "algorithms/pois_settings.hpp"
+#include "algorithms/pois/pois_settings.hpp"
 #include "manifest/resolve.hpp"
 #include "manifest/settings_schema.hpp"
 #include "pois/params.hpp"

@@ -78,7 +78,8 @@ std::string refusal(const std::string& component, const std::string& model) {
   try {
     create(component, p);
   } catch (const pois::ComponentError& e) {
-    EXPECT_EQ(e.parameter(), "model");
+    const auto named = pois::ParamError::parse(e.message());
+    EXPECT_TRUE(named && named->first == "model") << e.what();
     return e.what();
   }
   return "";
