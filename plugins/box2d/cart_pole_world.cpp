@@ -12,7 +12,9 @@ void CartPoleWorld::declare(ParamSchema& schema) {
       .real("pole_length", 1.0, "pole length from the hinge to its tip (m)")
       .range(0.0, 20.0, true, false)
       .real("force_limit", 10.0, "largest horizontal force on the cart (N); force = clip(limit * a)")
-      .range(0.0, 1e4, true, false);
+      .range(0.0, 1e4, true, false)
+      .boolean("wrap_angle", true,
+               "observe the pole angle wrapped to (-pi, pi]; false: Box2D's accumulating angle, as rllab");
   declare_solver_params(schema, 0.05, 8, 3, 1, 10.0);
 }
 
@@ -22,6 +24,7 @@ CartPoleWorld::CartPoleWorld(const Params& p)
       pole_length_(p.real("pole_length")),
       force_limit_(p.real("force_limit")),
       gravity_(p.real("gravity")),
+      wrap_angle_(p.boolean("wrap_angle")),
       solver_(solver_settings(p)) {
   build(CartPoleState{});
 }
@@ -64,7 +67,8 @@ void CartPoleWorld::advance(double force) {
 }
 
 CartPoleState CartPoleWorld::state() const {
-  return {cart_->GetPosition().x, cart_->GetLinearVelocity().x, wrap_angle(pole_->GetAngle()),
+  const double theta = pole_->GetAngle();
+  return {cart_->GetPosition().x, cart_->GetLinearVelocity().x, wrap_angle_ ? wrap_angle(theta) : theta,
           pole_->GetAngularVelocity()};
 }
 

@@ -34,7 +34,7 @@ class CartPoleWorld {
   static constexpr double cart_height = 0.8660254037844386;
   static constexpr double pole_width = 0.1;
 
-  // Declares cart_mass, pole_mass, pole_length, force_limit and the solver settings.
+  // Declares cart_mass, pole_mass, pole_length, force_limit, wrap_angle and the solver settings.
   static void declare(ParamSchema& schema);
   explicit CartPoleWorld(const Params& params);
 
@@ -43,7 +43,8 @@ class CartPoleWorld {
   // Applies `force` (N, already clipped) horizontally at the cart centre for one
   // environment step.
   void advance(double force);
-  // Current state, theta wrapped to (-pi, pi].
+  // Current state; theta wrapped to (-pi, pi] unless `wrap_angle` is false (then the
+  // body's angle, which accumulates whole turns, as rllab observes it).
   CartPoleState state() const;
 
   double force_limit() const { return force_limit_; }
@@ -53,6 +54,7 @@ class CartPoleWorld {
 
  private:
   double cart_mass_, pole_mass_, pole_length_, force_limit_, gravity_;
+  bool wrap_angle_;
   SolverSettings solver_;
   std::unique_ptr<b2World> world_;
   b2Body* cart_ = nullptr;

@@ -2,6 +2,7 @@
 // zero action make the motion uniform, so the post-step state is known in closed form.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -93,6 +94,30 @@ TEST(Box2dInvertedPendulumReward, CosineOfTheWrappedAngle) {
   task.set_state(CartPoleState{0.0, 0.0, 3.1, 1.0}, obs);  // 3.15 wraps to 3.15 - 2 pi
   task.step(zero_action, rng, obs);
   EXPECT_NEAR(obs[2], 3.15 - 2.0 * std::numbers::pi, 1e-4);  // the free cart recoils slightly
+}
+
+// rllab observes Box2D's accumulating body angle; `wrap_angle = false` reproduces it. Over
+// two whole turns the raw angle passes 4 pi while the wrapped one stays in (-pi, pi], and
+// the reward (a cosine) is the same either way.
+TEST(Box2dInvertedPendulumReward, RawAngleAccumulatesWholeTurns) {
+  auto raw = make<InvertedPendulum>({{"gravity", 0.0}, {"wrap_angle", false}});
+  auto wrapped = make<InvertedPendulum>({{"gravity", 0.0}});
+  pois::Rng rng(1);
+  double obs_raw[4], obs_wrapped[4];
+  const CartPoleState spinning{0.0, 0.0, 3.1, 20.0};  // the free cart takes some of the spin
+  raw.set_state(spinning, obs_raw);
+  wrapped.set_state(spinning, obs_wrapped);
+  double largest = 0.0;
+  for (int t = 0; t < 40; ++t) {
+    const auto a = raw.step(zero_action, rng, obs_raw);
+    const auto b = wrapped.step(zero_action, rng, obs_wrapped);
+    EXPECT_NEAR(a.reward, b.reward, 1e-9);
+    EXPECT_NEAR(std::remainder(obs_raw[2] - obs_wrapped[2], 2.0 * std::numbers::pi), 0.0, 1e-9);
+    EXPECT_GT(obs_wrapped[2], -std::numbers::pi);
+    EXPECT_LE(obs_wrapped[2], std::numbers::pi);
+    largest = std::max(largest, obs_raw[2]);
+  }
+  EXPECT_GT(largest, 4.0 * std::numbers::pi);
 }
 
 TEST(Box2dInvertedPendulumReward, MinusHundredWhenTheCartLeaves) {
