@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <exception>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,16 @@ struct SweepOptions {
   bool quiet = false;
 };
 
+struct StudyOptions {
+  std::string file;                               // the study file (.toml)
+  std::string out;                                // the study directory
+  std::int64_t jobs = 0;                          // runs at once; 0: one per core
+  std::optional<std::int64_t> seeds, iterations;  // for every curve, instead of the file's
+  std::vector<std::string> overrides;             // --set for every run, after the file's
+  std::vector<std::string> figures;               // only these (empty: all)
+  bool png = true;
+};
+
 struct PlotOptions {
   std::vector<std::string> inputs;  // run or sweep directories
   std::string out;                  // .svg
@@ -65,5 +76,8 @@ int reference_command(const std::vector<std::string>& paths);
 int eval_command(const EvalOptions& options);
 int sweep_command(const SweepOptions& options);
 int plot_command(const PlotOptions& options);
+int study_command(const StudyOptions& options);
+// `pois plot STUDY_DIR -o FIGURE_DIR`: every figure of a finished study.
+int plot_study(const std::filesystem::path& study, const std::filesystem::path& figures, bool png);
 
 }  // namespace pois::app

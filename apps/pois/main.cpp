@@ -52,11 +52,33 @@ int main(int argc, char** argv) {
       ->take_all()
       ->allow_extra_args(false);
 
+  StudyOptions study;
+  bool study_no_png = false;
+  auto* study_cmd = app.add_subcommand(
+      "study", "Run a study file (figures x curves x seeds) resumably on all cores, then draw its figures");
+  study_cmd->add_option("file", study.file, "Study file (.toml), e.g. apps/studies/paper-linear.toml")
+      ->required();
+  study_cmd->add_option("--out,-o", study.out, "Study directory (FIGURE/CURVE/seed-<s>/, figures, final.csv)")
+      ->required();
+  study_cmd->add_option("--jobs,-j", study.jobs, "Runs at once (default: one per core)");
+  study_cmd->add_option("--seeds", study.seeds, "Seeds per curve, instead of the study file's");
+  study_cmd->add_option("--iterations", study.iterations,
+                        "Budget of every curve in iterations, instead of the file's");
+  study_cmd->add_option("--figure", study.figures, "Only this figure (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+  study_cmd->add_option("--set", study.overrides, "Override a manifest value in every run: key.path=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  study_cmd->add_flag("--no-png", study_no_png, "Do not convert the figures to PNG");
+
   PlotOptions plot;
   bool no_png = false;
   auto* plot_cmd = app.add_subcommand("plot", "Draw learning curves of runs and sweeps as SVG (and PNG)");
   plot_cmd->add_option("inputs", plot.inputs, "Run or sweep directories, one series each")->required();
-  plot_cmd->add_option("-o,--out", plot.out, "Figure file (.svg)")->required();
+  plot_cmd
+      ->add_option("-o,--out", plot.out, "Figure file (.svg); for a study directory, a directory of figures")
+      ->required();
   plot_cmd->add_option("--x", plot.x, "x axis: trajectories (default), iterations or timesteps");
   plot_cmd->add_option("--label", plot.labels, "Legend entry per input, in order (repeatable)")
       ->take_all()
@@ -96,6 +118,10 @@ int main(int argc, char** argv) {
   if (*resume_cmd) return resume_command(resume);
   if (*eval_cmd) return eval_command(eval);
   if (*sweep_cmd) return sweep_command(sweep);
+  if (*study_cmd) {
+    study.png = !study_no_png;
+    return study_command(study);
+  }
   if (*plot_cmd) {
     plot.png = !no_png;
     return plot_command(plot);

@@ -3,35 +3,27 @@
 // Processes keep seeds apart (a crash loses one seed) and get signals like any run: on
 // Ctrl-C each child checkpoints; the same sweep command later resumes them and keeps the
 // complete ones.
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include "checkpoint/checkpoint.hpp"
+#include "child_runs.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
-#include "csv_table.hpp"
 #include "loading.hpp"
 #include "run/run_lock.hpp"
-#include "statistics.hpp"
 #include "stop_signals.hpp"
-
-extern char** environ;
 
 namespace pois::app {
 
@@ -41,88 +33,6 @@ namespace {
 
 // run.seed is a TOML integer: at most 2^63 - 1.
 constexpr std::uint64_t largest_seed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-
-std::string csv_number(double v) {
-  if (std::isnan(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-// A seed directory whose run finished with `iterations` rows (a sweep run again keeps it).
-bool is_complete(const fs::path& run, std::size_t iterations) {
-  std::ifstream in(run / "summary.json");
-  std::stringstream s;
-  s << in.rdbuf();
-  if (s.str().find("\"status\": \"complete\"") == std::string::npos) return false;
-  try {
-    return CsvTable::read(run / "progress.csv").rows.size() == iterations;
-  } catch (const InputError&) {
-    return false;
-  }
-}
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool append) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
-                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
-fs::path seed_directory(const fs::path& out, std::uint64_t seed) {
-  return out / ("seed-" + std::to_string(seed));
-}
-
-// Per iteration: the mean over seeds of the seeds' mean returns and its 95% Student-t
-// interval (K - 1 degrees of freedom). Two passes over the seeds' progress.csv files keep
-// one table in memory, whatever the number of seeds.
-void write_aggregate(const fs::path& out, std::uint64_t first_seed, std::uint64_t seeds) {
-  std::size_t rows = std::numeric_limits<std::size_t>::max();
-  std::vector<double> sum, episodes, timesteps, squares;
-  auto each_seed = [&](const auto& visit) {
-    for (std::uint64_t k = 0; k < seeds; ++k) {
-      const fs::path path = seed_directory(out, first_seed + k) / "progress.csv";
-      const CsvTable t = CsvTable::read(path);
-      rows = std::min(rows, t.rows.size());
-      const std::size_t r = t.column("return_mean", path.string());
-      const std::size_t e = t.column("episodes", path.string());
-      const std::size_t s = t.column("timesteps", path.string());
-      for (std::size_t i = 0; i < rows; ++i) visit(i, t.rows[i][r], t.rows[i][e], t.rows[i][s]);
-    }
-  };
-  sum.resize(CsvTable::read(seed_directory(out, first_seed) / "progress.csv").rows.size());
-  episodes = timesteps = squares = sum;
-  each_seed([&](std::size_t i, double ret, double eps, double steps) {
-    sum[i] += ret;
-    episodes[i] += eps;
-    timesteps[i] += steps;
-  });
-  const double k = static_cast<double>(seeds);
-  each_seed([&](std::size_t i, double ret, double, double) {
-    const double d = ret - sum[i] / k;
-    squares[i] += d * d;
-  });
-  std::ostringstream os;
-  os << "iteration,seeds,episodes,timesteps,return_mean,return_sd,return_ci_low,return_ci_high\n";
-  for (std::size_t i = 0; i < rows; ++i) {
-    const MeanInterval m = mean_interval(static_cast<std::size_t>(seeds), sum[i] / k, squares[i]);
-    os << i + 1 << "," << seeds << "," << csv_number(episodes[i] / k) << "," << csv_number(timesteps[i] / k)
-       << "," << csv_number(m.mean) << "," << csv_number(m.sd) << "," << csv_number(m.mean - m.half_width)
-       << "," << csv_number(m.mean + m.half_width) << "\n";
-  }
-  std::ofstream file(out / "aggregate.csv", std::ios::binary | std::ios::trunc);
-  file << os.str();
-  if (!file.flush()) throw std::runtime_error("cannot write " + (out / "aggregate.csv").string());
-}
 
 }  // namespace
 
@@ -201,7 +111,7 @@ int sweep_command(const SweepOptions& o) {
           args.insert(args.end(), {"--set", "run.seed=" + std::to_string(s)});
         }
         if (!user_threads) args.insert(args.end(), {"--set", "run.threads=" + std::to_string(threads)});
-        running[spawn(args, dir / "pois.log", append)] = s;
+        running[spawn_child(args, dir / "pois.log", append)] = s;
         std::printf("seed %llu: %s\n", static_cast<unsigned long long>(s), append ? "resumed" : "started");
         std::fflush(stdout);
       }
@@ -250,7 +160,9 @@ int sweep_command(const SweepOptions& o) {
     return exit_failure;
   }
   try {
-    write_aggregate(out, base_seed, seeds);
+    std::vector<fs::path> runs;
+    for (std::uint64_t k = 0; k < seeds; ++k) runs.push_back(seed_dir(base_seed + k));
+    write_aggregate(out / "aggregate.csv", runs, static_cast<std::size_t>(std::stoll(iterations)));
   } catch (const std::exception& e) {
     std::cerr << "pois: " << e.what() << "\n";
     return exit_failure;

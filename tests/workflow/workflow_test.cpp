@@ -364,35 +364,6 @@ TEST_F(Workflow, InterruptedSweepContinuesToTheSameAggregate) {
               progress_without_timing(fresh / ("seed-" + std::to_string(s))));
 }
 
-// Well-formed XML: every tag closed in order, attributes quoted; returns the root's name.
-std::string check_xml(const std::string& text, std::map<std::string, int>& classes) {
-  std::vector<std::string> stack;
-  std::string root;
-  std::size_t i = 0;
-  while ((i = text.find('<', i)) != std::string::npos) {
-    const std::size_t j = text.find('>', i);
-    if (j == std::string::npos) return "unterminated tag";
-    const std::string tag = text.substr(i + 1, j - i - 1);
-    i = j + 1;
-    if (tag.rfind("?xml", 0) == 0) continue;
-    if (tag.front() == '/') {
-      if (stack.empty() || stack.back() != tag.substr(1)) return "mismatched </" + tag.substr(1) + ">";
-      stack.pop_back();
-      continue;
-    }
-    const std::string name = tag.substr(0, tag.find_first_of(" /"));
-    std::size_t quotes = 0;
-    for (char c : tag) quotes += c == '"';
-    if (quotes % 2) return "unbalanced quotes in <" + name + ">";
-    const auto cls = tag.find("class=\"");
-    if (cls != std::string::npos) ++classes[tag.substr(cls + 7, tag.find('"', cls + 7) - cls - 7)];
-    if (root.empty()) root = name;
-    if (tag.back() != '/') stack.push_back(name);
-  }
-  if (!stack.empty()) return "unclosed <" + stack.back() + ">";
-  return root;
-}
-
 TEST_F(Workflow, PlotDrawsOneSeriesPerInput) {
   const fs::path a = small_run("p-pois", 3);
   const fs::path b = small_run("a-pois", 3, apois_manifest);

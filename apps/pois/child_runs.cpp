@@ -1,0 +1,110 @@
+#include "child_runs.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/errors.hpp"
+#include "csv_table.hpp"
+#include "statistics.hpp"
+
+extern char** environ;
+
+namespace pois::app {
+
+namespace fs = std::filesystem;
+
+fs::path seed_directory(const fs::path& dir, std::uint64_t seed) {
+  return dir / ("seed-" + std::to_string(seed));
+}
+
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+bool is_complete(const fs::path& run, std::size_t iterations) {
+  std::ifstream in(run / "summary.json");
+  std::stringstream s;
+  s << in.rdbuf();
+  if (s.str().find("\"status\": \"complete\"") == std::string::npos) return false;
+  try {
+    return CsvTable::read(run / "progress.csv").rows.size() >= iterations;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+pid_t spawn_child(const std::vector<std::string>& args, const fs::path& log, bool append) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
+                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+void write_aggregate(const fs::path& file, const std::vector<fs::path>& runs, std::size_t most_rows) {
+  std::size_t rows = most_rows;
+  std::vector<double> sum, episodes, timesteps, squares;
+  auto each_run = [&](const auto& visit) {
+    for (const auto& run : runs) {
+      const fs::path path = run / "progress.csv";
+      const CsvTable t = CsvTable::read(path);
+      rows = std::min(rows, t.rows.size());
+      const std::size_t r = t.column("return_mean", path.string());
+      const std::size_t e = t.column("episodes", path.string());
+      const std::size_t s = t.column("timesteps", path.string());
+      for (std::size_t i = 0; i < rows; ++i) visit(i, t.rows[i][r], t.rows[i][e], t.rows[i][s]);
+    }
+  };
+  sum.resize(std::min(most_rows, CsvTable::read(runs.front() / "progress.csv").rows.size()));
+  episodes = timesteps = squares = sum;
+  each_run([&](std::size_t i, double ret, double eps, double steps) {
+    sum[i] += ret;
+    episodes[i] += eps;
+    timesteps[i] += steps;
+  });
+  const double k = static_cast<double>(runs.size());
+  each_run([&](std::size_t i, double ret, double, double) {
+    const double d = ret - sum[i] / k;
+    squares[i] += d * d;
+  });
+  std::ostringstream os;
+  os << "iteration,seeds,episodes,timesteps,return_mean,return_sd,return_ci_low,return_ci_high\n";
+  for (std::size_t i = 0; i < rows; ++i) {
+    const MeanInterval m = mean_interval(runs.size(), sum[i] / k, squares[i]);
+    os << i + 1 << "," << runs.size() << "," << csv_number(episodes[i] / k) << ","
+       << csv_number(timesteps[i] / k) << "," << csv_number(m.mean) << "," << csv_number(m.sd) << ","
+       << csv_number(m.mean - m.half_width) << "," << csv_number(m.mean + m.half_width) << "\n";
+  }
+  // Whole or not at all: a reader never sees half an aggregate.
+  const fs::path partial = fs::path(file).concat(".partial");
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out << os.str();
+    if (!out.flush()) throw std::runtime_error("cannot write " + partial.string());
+  }
+  std::error_code ec;
+  fs::rename(partial, file, ec);
+  if (ec) throw std::runtime_error("cannot write " + file.string() + ": " + ec.message());
+}
+
+}  // namespace pois::app

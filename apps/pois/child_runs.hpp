@@ -1,0 +1,32 @@
+// What `pois sweep` and `pois study` share: `pois run` / `pois resume` child processes,
+// one per seed directory, and the aggregate of finished seeds.
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pois::app {
+
+// DIR/seed-<s>.
+std::filesystem::path seed_directory(const std::filesystem::path& dir, std::uint64_t seed);
+
+// A run that finished (status "complete") with at least `iterations` rows.
+bool is_complete(const std::filesystem::path& run, std::size_t iterations);
+
+// Starts `args` (args[0] an absolute path) with stdout and stderr into `log`.
+pid_t spawn_child(const std::vector<std::string>& args, const std::filesystem::path& log, bool append);
+
+// Per iteration up to `most_rows`: the mean over the runs of their mean returns and its 95%
+// Student-t interval (K - 1 degrees of freedom), written to `file`. Two passes over the
+// runs' progress.csv files keep one table in memory, whatever the number of runs.
+void write_aggregate(const std::filesystem::path& file, const std::vector<std::filesystem::path>& runs,
+                     std::size_t most_rows);
+
+// A number as a CSV cell: %.10g, empty for NaN.
+std::string csv_number(double v);
+
+}  // namespace pois::app

@@ -1,0 +1,55 @@
+// A study file: figures, each a set of learning curves, each curve a manifest run over
+// several seeds for a budget of iterations. `pois study` runs it; `pois plot` draws it.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/errors.hpp"
+
+namespace pois::app {
+
+struct StudyCurve {
+  std::string label;                   // legend entry, e.g. "A-POIS"
+  std::string directory;               // slug of the label: FIGURE/DIRECTORY/seed-<s>/
+  std::filesystem::path manifest;      // absolute
+  std::vector<std::string> overrides;  // the study's `set`, then the curve's
+  std::uint64_t first_seed = 1;
+  std::int64_t seeds = 0;
+  std::int64_t iterations = 0;
+  std::optional<double> paper;  // the paper's final value, marked on the figure
+  SourceLocation where;         // the [[figure.curve]] table, for messages
+};
+
+struct StudyFigure {
+  std::string name;  // directory and file name
+  std::string title;
+  std::vector<StudyCurve> curves;
+};
+
+struct Study {
+  std::filesystem::path file;
+  std::string description;
+  std::vector<StudyFigure> figures;
+};
+
+// Command-line changes applied to every curve (a short version of a study).
+struct StudyOverrides {
+  std::optional<std::int64_t> seeds, iterations;
+  std::vector<std::string> set;      // appended to every curve's overrides
+  std::vector<std::string> figures;  // only these figures (empty: all)
+};
+
+// Reads and checks a study file; every refusal is an InputError at FILE:LINE:COL (or the
+// flag, for `overrides`). `manifests_must_exist` false reads a finished study's plan for
+// drawing, where only labels, budgets and reference values matter.
+Study read_study(const std::filesystem::path& file, const StudyOverrides& overrides = {},
+                 bool manifests_must_exist = true);
+
+// "A-POIS (deep)" -> "a-pois-deep": a curve's directory name.
+std::string slug(const std::string& label);
+
+}  // namespace pois::app
