@@ -230,17 +230,25 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
     o << "\"/>\n</g>\n";
   }
 
-  // Reference values: dashed across the plot, labelled at the right end.
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    if (!series[k].reference) continue;
+  // Reference values: dashed across the plot, labelled at the right end; labels closer
+  // than a text line are pushed apart so each stays readable.
+  std::vector<std::pair<double, std::size_t>> labels;
+  for (std::size_t k = 0; k < series.size(); ++k)
+    if (series[k].reference) labels.emplace_back(py(*series[k].reference) - 5, k);
+  std::sort(labels.begin(), labels.end());
+  for (std::size_t i = 1; i < labels.size(); ++i)
+    labels[i].first = std::max(labels[i].first, labels[i - 1].first + 14);
+  for (const auto& [label_y, k] : labels) {
     const double y = py(*series[k].reference);
     char value[32];
     std::snprintf(value, sizeof value, "%g", *series[k].reference);
     o << "<g class=\"reference\" data-label=\"" << escape(series[k].label) << "\">\n<line x1=\"" << left
       << "\" x2=\"" << left + pw << "\" y1=\"" << y << "\" y2=\"" << y << "\" stroke=\"" << palette[k % 10]
       << "\" stroke-width=\"1.4\" stroke-dasharray=\"7 5\"/>\n<text x=\"" << left + pw - 6 << "\" y=\""
-      << y - 5 << "\" text-anchor=\"end\" font-size=\"12\" fill=\"" << palette[k % 10] << "\">"
-      << escape(series[k].reference_label) << ": " << value << "</text>\n</g>\n";
+      << label_y
+      << "\" text-anchor=\"end\" font-size=\"12\" paint-order=\"stroke\" stroke=\"white\" stroke-width=\"3\" "
+         "fill=\""
+      << palette[k % 10] << "\">" << escape(series[k].reference_label) << ": " << value << "</text>\n</g>\n";
   }
 
   // Legend in the corner the curves cross least.
