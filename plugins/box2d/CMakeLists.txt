@@ -4,6 +4,7 @@ find_package(box2d REQUIRED)
 
 add_library(pois_box2d_components STATIC
   world_building.cpp
+  world_memory.cpp
   cart_pole_world.cpp
   cartpole.cpp
   inverted_pendulum.cpp

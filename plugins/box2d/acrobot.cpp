@@ -39,7 +39,7 @@ void Acrobot::reset(Rng& rng, double* observation) {
 }
 
 void Acrobot::set_state(const AcrobotState& s, double* observation) {
-  world_ = make_world(gravity_);
+  const WorldMemory::Building building = world_.rebuild(gravity_);
   b2World& w = *world_;
   const float L = static_cast<float>(link_length_);
   const FixtureStyle style{static_cast<float>(link_mass_ / (link_width * link_length_)), 0.2f, -1};

@@ -8,6 +8,7 @@
 
 #include "pois/environment.hpp"
 #include "world_building.hpp"
+#include "world_memory.hpp"
 
 namespace pois::box2d_plugin {
 
@@ -41,7 +42,7 @@ class Acrobot {
   void observe(double* observation) const;
   double link_length_, link_mass_, torque_limit_, gravity_;
   SolverSettings solver_;
-  std::unique_ptr<b2World> world_;
+  WorldMemory world_;
   b2Body* link1_ = nullptr;
   b2Body* link2_ = nullptr;
   b2RevoluteJoint* elbow_ = nullptr;

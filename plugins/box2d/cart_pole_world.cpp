@@ -30,7 +30,7 @@ CartPoleWorld::CartPoleWorld(const Params& p)
 }
 
 void CartPoleWorld::build(const CartPoleState& s) {
-  world_ = make_world(gravity_);
+  const WorldMemory::Building building = world_.rebuild(gravity_);
   b2World& w = *world_;
   const float ch = static_cast<float>(cart_height), cw = static_cast<float>(cart_width);
   const float pl = static_cast<float>(pole_length_), pw = static_cast<float>(pole_width);

@@ -9,6 +9,7 @@
 
 #include "pois/params.hpp"
 #include "world_building.hpp"
+#include "world_memory.hpp"
 
 namespace pois::box2d_plugin {
 
@@ -56,7 +57,7 @@ class CartPoleWorld {
   double cart_mass_, pole_mass_, pole_length_, force_limit_, gravity_;
   bool wrap_angle_;
   SolverSettings solver_;
-  std::unique_ptr<b2World> world_;
+  WorldMemory world_;
   b2Body* cart_ = nullptr;
   b2Body* pole_ = nullptr;
 };

@@ -61,7 +61,7 @@ void DoubleInvertedPendulum::reset(Rng& rng, double* observation) {
 }
 
 void DoubleInvertedPendulum::set_state(const DoublePendulumState& s, double* observation) {
-  world_ = make_world(gravity_);
+  const WorldMemory::Building building = world_.rebuild(gravity_);
   b2World& w = *world_;
   const float L = static_cast<float>(pole_length_), pr = static_cast<float>(pole_radius);
   const FixtureStyle shape_only{0.0f, 0.2f, -1};  // drawing only: nothing collides (MuJoCo contype 0)

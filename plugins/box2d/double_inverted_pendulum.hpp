@@ -10,6 +10,7 @@
 
 #include "pois/environment.hpp"
 #include "world_building.hpp"
+#include "world_memory.hpp"
 
 namespace pois::box2d_plugin {
 
@@ -48,7 +49,7 @@ class DoubleInvertedPendulum {
   void observe(double* observation) const;
   double pole_length_, cart_mass_, pole_mass_, pole_inertia_, force_limit_, damping_, x_limit_, gravity_;
   SolverSettings solver_;
-  std::unique_ptr<b2World> world_;
+  WorldMemory world_;
   b2Body* cart_ = nullptr;
   b2Body* pole1_ = nullptr;
   b2Body* pole2_ = nullptr;

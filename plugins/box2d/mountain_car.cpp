@@ -51,7 +51,7 @@ void MountainCar::reset(Rng& rng, double* observation) {
 }
 
 void MountainCar::set_state(const MountainCarState& s, double* observation) {
-  world_ = make_world(gravity_);
+  const WorldMemory::Building building = world_.rebuild(gravity_);
   b2World& w = *world_;
   w.SetContinuousPhysics(continuous_physics_);
 

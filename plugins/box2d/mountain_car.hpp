@@ -9,6 +9,7 @@
 
 #include "pois/environment.hpp"
 #include "world_building.hpp"
+#include "world_memory.hpp"
 
 namespace pois::box2d_plugin {
 
@@ -44,7 +45,7 @@ class MountainCar {
   double car_mass_, car_friction_, track_friction_, force_limit_, gravity_, goal_x_;
   bool continuous_physics_;
   SolverSettings solver_;
-  std::unique_ptr<b2World> world_;
+  WorldMemory world_;
   b2Body* car_ = nullptr;
   Box observation_space_ = Box::unbounded(2), action_space_ = Box::symmetric(1, 1.0);
 };

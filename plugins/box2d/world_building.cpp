@@ -25,12 +25,6 @@ SolverSettings solver_settings(const Params& p) {
   return s;
 }
 
-std::unique_ptr<b2World> make_world(double gravity) {
-  auto world = std::make_unique<b2World>(b2Vec2(0.0f, static_cast<float>(-gravity)));
-  world->SetAllowSleeping(false);
-  return world;
-}
-
 namespace {
 b2Fixture* add_shape(b2Body* body, const b2Shape& shape, const FixtureStyle& style) {
   b2FixtureDef def;

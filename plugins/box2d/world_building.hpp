@@ -23,10 +23,6 @@ void declare_solver_params(ParamSchema& schema, double dt, int velocity_iteratio
                            int steps_per_env_step, double gravity);
 SolverSettings solver_settings(const Params& params);
 
-// A world with gravity (0, -g) and sleeping off (a resting body would otherwise freeze).
-// Warm starting and continuous physics stay on, as in rllab's worlds.
-std::unique_ptr<b2World> make_world(double gravity);
-
 // One environment step's worth of world steps; `before_each` runs before every world step
 // (Box2D clears applied forces after each step, so forces are applied each time).
 template <class F>

@@ -1,5 +1,6 @@
-// step() must not allocate: the test allocation counter (tests/support) replaces the
-// malloc family in this executable; Box2D's b2Alloc and operator new both land there.
+// step() and reset() must not allocate: the test allocation counter (tests/support)
+// replaces the malloc family in this executable; Box2D's b2Alloc and operator new both land
+// there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,7 +40,36 @@ long allocations_while_stepping() {
   return total;
 }
 
+// Every reset builds a fresh world; after two warm-up resets its memory is the arena's
+// (plugins/box2d/world_memory.hpp), so 20 more resets, each after a few steps, allocate
+// nothing.
+template <class T>
+long allocations_while_resetting() {
+  pois::TaskEnvironment<T> env(pois::Params::defaults(T::schema()), pois::Context{});
+  pois::Rng rng(5);
+  std::vector<double> obs(env.observation_space().dim());
+  const std::uint8_t active = 1;
+  const double a = 0.3;
+  double reward;
+  std::uint8_t terminal;
+  for (int k = 0; k < 2; ++k) env.reset(0, rng, obs.data());
+  long total = 0;
+  for (int k = 0; k < 20; ++k) {
+    total += pois::testing::count_allocations([&] { env.reset(0, rng, obs.data()); });
+    for (int t = 0; t < 5; ++t) env.step(&a, &active, &rng, obs.data(), &reward, &terminal);
+  }
+  return total;
+}
+
 }  // namespace
+
+TEST(Box2dAllocation, ResetDoesNotAllocate) {
+  EXPECT_EQ(allocations_while_resetting<CartPole>(), 0);
+  EXPECT_EQ(allocations_while_resetting<InvertedPendulum>(), 0);
+  EXPECT_EQ(allocations_while_resetting<MountainCar>(), 0);
+  EXPECT_EQ(allocations_while_resetting<Acrobot>(), 0);
+  EXPECT_EQ(allocations_while_resetting<DoubleInvertedPendulum>(), 0);
+}
 
 TEST(Box2dAllocation, CounterSeesAllocations) {
   std::vector<double>* v = nullptr;
