@@ -96,6 +96,10 @@ class Phase {
   // the constraint by roundoff (SLSQP ends at d2 - d_max ~ 1e-13), stay truly feasible.
   void set_margin(double margin) { margin_ = margin; }
   void set_finite_rejections(bool finite) { finite_rejections_ = finite; }
+  // NLopt's maxeval is not strict (L-BFGS may evaluate past it in a line search): the
+  // objective stops NLopt itself once `calls` objective calls are spent.
+  void set_max_objective_calls(int calls) { max_objective_calls_ = calls; }
+  bool budget_spent() const { return budget_spent_; }
 
   // Evaluates x at `level` (or reuses the cached point); returns false when the
   // surrogate reports a non-finite quantity. Throws what the surrogate throws.
@@ -138,6 +142,11 @@ class Phase {
 
   double objective(unsigned n, const double* x, double* grad) {
     if (stopping_) return fallback_objective(n, grad);
+    if (objective_calls_ >= max_objective_calls_) {
+      budget_spent_ = true;
+      halt();
+      return fallback_objective(n, grad);
+    }
     try {
       const Derivatives level =
           grad ? (mode_ == Mode::trust_region ? Derivatives::all : Derivatives::value) : Derivatives::none;
@@ -261,7 +270,8 @@ class Phase {
   double best_divergence_ = 1.0;
 
   int evaluations_ = 0, objective_calls_ = 0, rejections_ = 0, consecutive_rejections_ = 0;
-  bool stopping_ = false, non_finite_ = false;
+  bool stopping_ = false, non_finite_ = false, budget_spent_ = false;
+  int max_objective_calls_ = std::numeric_limits<int>::max();
   std::exception_ptr error_;
 };
 
@@ -440,6 +450,7 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
       opt.add_inequality_constraint(&constraint_thunk, &phase, constraint_tolerance_);
     }
     opt.set_maxeval(static_cast<int>(max_evaluations_));
+    phase.set_max_objective_calls(static_cast<int>(max_evaluations_));
     opt.set_xtol_rel(xtol_rel_);
     opt.set_ftol_rel(ftol_rel_);
     opt.set_ftol_abs(ftol_abs_);
@@ -451,7 +462,9 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
   } catch (const nlopt::roundoff_limited&) {
     failure = "roundoff limited";
   } catch (const nlopt::forced_stop&) {
-    if (phase.error() && is_roundoff(phase.error()))
+    if (phase.budget_spent() && !phase.error() && !phase.non_finite())
+      result.status = result_text(nlopt::MAXEVAL_REACHED);
+    else if (phase.error() && is_roundoff(phase.error()))
       failure = "roundoff limited";
     else if (phase.error())
       failure = "stopped: surrogate threw: " + exception_text(phase.error());
