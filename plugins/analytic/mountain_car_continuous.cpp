@@ -17,7 +17,7 @@ ParamSchema MountainCarContinuous::schema() {
       .greater_than(0)
       .at_most(10)
       .real("goal_position", 0.45, "terminates when the position reaches this")
-      .range(-1.2, 0.6)
+      .range(-0.4, 0.6, true, false)  // right of the start region [-0.6, -0.4]
       .real("goal_reward", 100.0, "reward on reaching the goal")
       .range(0, 1e6)
       .real("action_cost", 0.1, "per-step penalty is action_cost * clip(a, -1, 1)^2")

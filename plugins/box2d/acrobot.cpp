@@ -10,7 +10,7 @@ namespace pois::box2d_plugin {
 ParamSchema Acrobot::schema() {
   ParamSchema s;
   s.real("link_length", 1.0, "length of each link (m); the target is (0, 2 * link_length)")
-      .range(0.0, 20.0, true, false)
+      .range(0.01, 20.0)  // shorter links are degenerate Box2D polygons (an assertion)
       .real("link_mass", 0.5, "mass of each link (kg); the 0.1 m wide links' density follows")
       .range(0.0, 1000.0, true, false)
       .real("torque_limit", 50.0, "largest elbow motor torque (N m); torque = clip(limit * a)")

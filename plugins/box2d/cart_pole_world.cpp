@@ -10,7 +10,7 @@ void CartPoleWorld::declare(ParamSchema& schema) {
       .real("pole_mass", 0.1, "pole mass (kg)")
       .range(0.0, 1000.0, true, false)
       .real("pole_length", 1.0, "pole length from the hinge to its tip (m)")
-      .range(0.0, 20.0, true, false)
+      .range(0.01, 20.0)  // shorter poles are degenerate Box2D polygons (an assertion)
       .real("force_limit", 10.0, "largest horizontal force on the cart (N); force = clip(limit * a)")
       .range(0.0, 1e4, true, false);
   declare_solver_params(schema, 0.05, 8, 3, 1, 10.0);

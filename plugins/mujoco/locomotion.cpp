@@ -56,8 +56,11 @@ ParamSchema Locomotion::schema(Kind k) {
         .boolean("terminate_when_unhealthy", true, "an unhealthy state ends the episode");
     if (k == Kind::hopper)
       s.real_list("healthy_z_range", {0.7, inf}, "healthy while min < torso z (qpos[1]) < max")
-          .real_list("healthy_angle_range", {-0.2, 0.2}, "healthy while min < torso pitch (qpos[2]) < max (rad)")
-          .real_list("healthy_state_range", {-100.0, 100.0}, "healthy while min < every qpos[2:], qvel < max");
+          .allow_infinite()  // no upper bound, as gym's
+          .real_list("healthy_angle_range", {-0.2, 0.2},
+                     "healthy while min < torso pitch (qpos[2]) < max (rad)")
+          .real_list("healthy_state_range", {-100.0, 100.0},
+                     "healthy while min < every qpos[2:], qvel < max");
     else if (k == Kind::walker2d)
       s.real_list("healthy_z_range", {0.8, 2.0}, "healthy while min < torso z (qpos[1]) < max")
           .real_list("healthy_angle_range", {-1.0, 1.0}, "healthy while min < torso pitch (qpos[2]) < max (rad)");

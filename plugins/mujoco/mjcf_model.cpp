@@ -52,8 +52,10 @@ ParamSchema MjcfModel::schema() {
       .real("ctrl_cost", 0.0, "reward -= ctrl_cost * |a|^2 (a the policy's action clipped to [-1, 1])")
       .at_least(0.0)
       .real("alive_bonus", 0.0, "reward per step")
-      .string("height_body", "", "body whose height (world z) ends the episode when it leaves height_range (\"\": never)")
+      .string("height_body", "",
+              "body whose height (world z) ends the episode when it leaves height_range (\"\": never)")
       .real_list("height_range", {-inf, inf}, "[min, max] of height_body's z; outside it the episode ends")
+      .allow_infinite()  // the default: no bounds
       .real("reset_noise_scale", 0.01, "reset: qpos0 + U(-s, s) and qvel U(-s, s) per coordinate")
       .at_least(0.0);
   return s;

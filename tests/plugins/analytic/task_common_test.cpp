@@ -95,6 +95,7 @@ TEST(AnalyticSchemas, OutOfRangeValuesAreRefused) {
   const ParamSchema mc = MountainCarContinuous::schema();
   EXPECT_NE(check(mc, "power", 0.0), "");
   EXPECT_NE(check(mc, "goal_position", 0.7), "");
+  EXPECT_NE(check(mc, "goal_position", -0.4), "");  // the start region's right end
   EXPECT_NE(check(mc, "max_speed", -1.0), "");
   EXPECT_EQ(check(mc, "power", 0.003), "");
 
