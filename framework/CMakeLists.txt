@@ -9,8 +9,9 @@ target_compile_definitions(pois_framework PRIVATE
   POIS_BUILD_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   POIS_PLUGIN_INSTALL_SUBDIR="${POIS_PLUGIN_INSTALL_DIR}")
 
-# One folder per module; each adds its sources with target_sources(pois_framework ...).
-foreach(module core manifest registry parallel sampling estimators algorithms checkpoint run)
+# One folder per module; each adds its sources with target_sources(pois_framework ...),
+# except conformance/, its own library (pois_conformance) for `pois check-plugin`.
+foreach(module core manifest registry parallel sampling estimators algorithms checkpoint run conformance)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
