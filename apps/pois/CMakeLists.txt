@@ -6,9 +6,16 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${POIS_DEFAULT_M
 configure_file(default_manifest.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/default_manifest.hpp" @ONLY)
 
 add_executable(pois main.cpp exit_status.cpp run_command.cpp plugins_command.cpp console_progress.cpp stop_signals.cpp
-  eval_command.cpp sweep_command.cpp plot_command.cpp statistics.cpp csv_table.cpp)
+  eval_command.cpp sweep_command.cpp plot_command.cpp statistics.cpp csv_table.cpp check_plugin_command.cpp
+  $<TARGET_OBJECTS:pois_allocation_hook>)
 target_include_directories(pois PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pois PRIVATE pois_framework CLI11::CLI11 Boost::headers pois_warnings)
+target_link_libraries(pois PRIVATE pois_framework pois_conformance CLI11::CLI11 Boost::headers pois_warnings
+  ${CMAKE_DL_LIBS})
+# check-plugin counts allocations with the hook's malloc family: export it explicitly, so
+# that plugins bind to it whatever the executable otherwise exports.
+target_link_options(pois PRIVATE "LINKER:--export-dynamic-symbol=malloc,--export-dynamic-symbol=calloc"
+  "LINKER:--export-dynamic-symbol=realloc,--export-dynamic-symbol=free,--export-dynamic-symbol=memalign"
+  "LINKER:--export-dynamic-symbol=aligned_alloc,--export-dynamic-symbol=posix_memalign")
 # The build-tree binary sits in bin/ beside lib/pois/, like the installed one.
 set_target_properties(pois PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 install(TARGETS pois RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

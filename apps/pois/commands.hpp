@@ -52,6 +52,15 @@ struct PlotOptions {
   bool png = true;  // also FILE.png when a converter exists
 };
 
+struct CheckPluginOptions {
+  std::string library;              // a path to pois-NAME.so, or NAME on the plugin search path
+  std::string component;            // empty: every component of the library
+  std::vector<std::string> params;  // NAME=VALUE for the selected component
+  std::int64_t steps = 100;         // environment episodes end after this many steps
+  std::int64_t lanes = 3;           // lanes of the lane-independence check
+  std::uint64_t seed = 1;
+};
+
 // Prints an exception that stopped a command before it ran and returns the exit code:
 // bad input (InputError) 2, anything else 1.
 int report_error(std::exception_ptr error);
@@ -65,5 +74,7 @@ int reference_command(const std::vector<std::string>& paths);
 int eval_command(const EvalOptions& options);
 int sweep_command(const SweepOptions& options);
 int plot_command(const PlotOptions& options);
+// Exit 0 when every check passes, 1 when one fails, 2 for a bad library, flag or component.
+int check_plugin_command(const CheckPluginOptions& options);
 
 }  // namespace pois::app

@@ -79,6 +79,19 @@ int main(int argc, char** argv) {
   plugins_cmd->add_flag("--markdown", markdown, "Print the parameter reference as Markdown (docs/components.md)");
   plugins_cmd->add_option("--path", paths, "Also search this directory first (repeatable)");
 
+  CheckPluginOptions check;
+  auto* check_cmd =
+      app.add_subcommand("check-plugin", "Run conformance checks on a plugin library's components");
+  check_cmd->add_option("library", check.library, "pois-NAME.so file, or NAME on the plugin search path")
+      ->required();
+  check_cmd->add_option("--component", check.component, "Check only this component");
+  check_cmd->add_option("--param", check.params, "Parameter of the --component: NAME=VALUE (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+  check_cmd->add_option("--steps", check.steps, "Steps per environment episode at most (default 100)");
+  check_cmd->add_option("--lanes", check.lanes, "Lanes of the lane-independence check (default 3)");
+  check_cmd->add_option("--seed", check.seed, "Seed of every random input (default 1)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -101,6 +114,7 @@ int main(int argc, char** argv) {
     return plot_command(plot);
   }
   if (*validate_cmd) return validate_command(validate_manifest, validate_overrides);
+  if (*check_cmd) return check_plugin_command(check);
   if (*plugins_cmd) return markdown ? reference_command(paths) : plugins_command(verbose, paths);
   return exit_bad_input;
 }
