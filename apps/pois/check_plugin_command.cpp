@@ -208,6 +208,11 @@ int check_plugin_command(const CheckPluginOptions& options) {
     return exit_bad_input;
   }
 
+  if (library->components().empty()) {
+    std::printf("pois check-plugin: %s (%s) registers no components: nothing to check\n",
+                library->name().c_str(), library->path().string().c_str());
+    return exit_success;
+  }
   std::vector<const ComponentInfo*> selected;
   for (const auto& c : library->components())
     if (options.component.empty() || c.name == options.component) selected.push_back(&c);

@@ -79,3 +79,6 @@ pois_check_plugin_test(input.unknown_param ${defects} 2 ERROR "--param speed=1"
 pois_check_plugin_test(input.param_out_of_range ${defects} 2 ERROR "--param dt=5"
   ARGS --component point-mass --param dt=5)
 pois_check_plugin_test(input.steps ${defects} 2 ERROR "--steps 0" ARGS --steps 0)
+
+# The checker's instruments (finite differences, the test surrogate).
+pois_add_test(NAME conformance_tests SOURCES conformance_test.cpp LINK pois_conformance)
