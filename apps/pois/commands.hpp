@@ -63,6 +63,15 @@ struct PlotOptions {
   bool png = true;  // also FILE.png when a converter exists
 };
 
+struct CheckPluginOptions {
+  std::string library;              // a path to pois-NAME.so, or NAME on the plugin search path
+  std::string component;            // empty: every component of the library
+  std::vector<std::string> params;  // NAME=VALUE for the selected component
+  std::int64_t steps = 100;         // environment episodes end after this many steps
+  std::int64_t lanes = 3;           // lanes of the lane-independence check
+  std::uint64_t seed = 1;
+};
+
 // Prints an exception that stopped a command before it ran and returns the exit code:
 // bad input (InputError) 2, anything else 1.
 int report_error(std::exception_ptr error);
@@ -79,5 +88,7 @@ int plot_command(const PlotOptions& options);
 int study_command(const StudyOptions& options);
 // `pois plot STUDY_DIR -o FIGURE_DIR`: every figure of a finished study.
 int plot_study(const std::filesystem::path& study, const std::filesystem::path& figures, bool png);
+// Exit 0 when every check passes, 1 when one fails, 2 for a bad library, flag or component.
+int check_plugin_command(const CheckPluginOptions& options);
 
 }  // namespace pois::app
