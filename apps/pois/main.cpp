@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   auto* resume_cmd = app.add_subcommand("resume", "Continue a run from its last checkpoint");
   resume_cmd->add_option("directory", resume.directory, "Run directory")->required();
   resume_cmd->add_option("--set", resume.overrides,
-                         "Change run.iterations (or run.threads, run.lanes, run.checkpoint_every): key=value")
+                         "Change run.iterations (or run.threads, run.lanes, run.checkpoint_every, "
+                         "run.save_batches): key=value")
       ->take_all()
       ->allow_extra_args(false);
   resume_cmd->add_flag("--quiet,-q", resume.quiet, "No progress display");

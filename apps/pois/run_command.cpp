@@ -140,7 +140,8 @@ int run_command(const RunOptions& options) {
 }
 
 int resume_command(const ResumeOptions& options) {
-  static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every"};
+  static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every",
+                                  "run.save_batches"};
   std::unique_ptr<Loaded> loaded;
   Checkpoint checkpoint;
   fs::path directory, latest;
@@ -152,7 +153,8 @@ int resume_command(const ResumeOptions& options) {
       for (const char* a : allowed) ok = ok || key == a;
       if (!ok)
         throw InputError({"--set " + o, 0, 0},
-                         "resume changes only run.iterations, run.threads, run.lanes and run.checkpoint_every; "
+                         "resume changes only run.iterations, run.threads, run.lanes, run.checkpoint_every and "
+                         "run.save_batches; "
                          "start a new run to change anything else");
     }
     directory = require_run_directory(options.directory);

@@ -37,6 +37,10 @@ struct IterationReport {
   int offline_iterations = 0;
   int evaluations = 0;              // surrogate evaluations (line-search steps included)
   int rollbacks = 0;                // NaN/inf evaluations rolled back
+  // Per episode, the log importance weight of the accepted target against the behavioural
+  // distribution (POIS methods; A-POIS: the sum over the episode's steps of the log ratio
+  // of action densities). Empty where the algorithm has none (baselines, no update).
+  Eigen::VectorXd log_weights;
   std::vector<std::string> events;  // warnings worth a line in the run log
 };
 

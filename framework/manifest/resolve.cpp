@@ -262,6 +262,10 @@ const SettingsSchema<RunSettings>& run_settings_schema() {
         .results_neutral()
         .string("output", &R::output,
                 "run directory; --out overrides it; empty: runs/<manifest name>-<date-time>")
+        .results_neutral()
+        .boolean("save_batches", &R::save_batches,
+                 "write batches/iteration-NNNNNN.csv per iteration: each episode's return, sampled "
+                 "parameters and importance weight at the accepted target")
         .results_neutral();
     return s;
   }();

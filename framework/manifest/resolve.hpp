@@ -30,6 +30,7 @@ struct RunSettings {
   std::int64_t lanes = 16;
   std::int64_t checkpoint_every = 10;  // iterations between checkpoints; 0: only final/interrupted
   std::string output;  // run directory ("" : chosen by the app)
+  bool save_batches = false;  // batches/iteration-<k>.csv per iteration (run/batch_file.hpp)
 };
 
 // The [run] table, each key bound to its RunSettings field: validation, defaults, the

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -16,6 +17,7 @@
 #include "core/errors.hpp"
 #include "core/version.hpp"
 #include "pois/params.hpp"
+#include "run/batch_file.hpp"
 
 namespace pois {
 
@@ -113,8 +115,34 @@ void RunDirectory::start() {
   fs::remove_all(path() / "checkpoints", ec);
   if (ec)
     throw std::runtime_error("cannot remove " + (path() / "checkpoints").string() + ": " + ec.message());
+  remove_batches_after(0);
   open_appending(true);
   progress_->append(progress_header() + "\n");
+}
+
+void RunDirectory::remove_batches_after(std::size_t kept) {
+  const fs::path dir = path() / "batches";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    std::size_t k = 0;
+    // iteration-<k>.csv, and temporary files an interrupted write left (<name>.tmp).
+    if (name.rfind("iteration-", 0) != 0 || std::sscanf(name.c_str(), "iteration-%zu.csv", &k) != 1) continue;
+    const bool temporary = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+    if (k > kept || temporary) stale.push_back(entry.path());
+  }
+  for (const auto& p : stale)
+    if (!fs::remove(p, ec) && ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+}
+
+void RunDirectory::write_batch(const IterationRecord& record, const Batch& batch, std::string_view algorithm) {
+  const fs::path dir = path() / "batches";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  write_file_atomically(dir / batch_file_name(record.iteration), format_batch_file(record, batch, algorithm));
 }
 
 ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& latest_path) {
@@ -239,6 +267,7 @@ ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& lates
       point.repairs.push_back("events.jsonl: its last line was cut short; removed it");
     }
   }
+  remove_batches_after(k);
   open_appending(false);
   return point;
 }

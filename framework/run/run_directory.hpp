@@ -4,6 +4,7 @@
 //   progress.csv    a row per iteration (run/progress_table.hpp)
 //   events.jsonl    what is not a number per iteration
 //   checkpoints/    checkpoint/checkpoint.hpp
+//   batches/        iteration-<k>.csv with [run] save_batches (run/batch_file.hpp)
 //   summary.json    the run's status, written at the start and the end
 //   pois.reserve    disk space held while the run writes, given back so that summary.json
 //                   can still be written when the disk fills up
@@ -17,11 +18,13 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "checkpoint/checkpoint.hpp"
 #include "run/progress_table.hpp"
 #include "run/run_lock.hpp"
+#include "sampling/batch.hpp"
 
 namespace pois {
 
@@ -80,6 +83,8 @@ class RunDirectory {
   ResumePoint resume(const Checkpoint& latest, const std::filesystem::path& latest_path);
 
   void append_row(const IterationRecord& record);
+  // batches/iteration-<k>.csv (run/batch_file.hpp), replaced atomically.
+  void write_batch(const IterationRecord& record, const Batch& batch, std::string_view algorithm);
   void append_event(const RunEvent& event);
   // Returns the checkpoint's path (checkpoints/iteration-<measured>.ckpt).
   std::filesystem::path save_checkpoint(const Checkpoint& checkpoint);
@@ -93,6 +98,9 @@ class RunDirectory {
  private:
   class AppendFile;
   void open_appending(bool truncate);
+  // Removes the batch files of iterations after `kept` (all with 0): a new run's, or a
+  // resumed run's that it computes again (or, with save_batches off, no longer writes).
+  void remove_batches_after(std::size_t kept);
 
   RunLock lock_;
   std::unique_ptr<AppendFile> progress_, events_;

@@ -191,6 +191,8 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       if (update) rec.report = experiment.algorithm().update(experiment.batch());
       rec.optimize_s = seconds_since(t0);
       rec.wall_s = wall();
+      // Before its row: a row in progress.csv always has its batch file.
+      if (run.save_batches) dir.write_batch(rec, experiment.batch(), experiment.manifest().algorithm->name);
       dir.append_row(rec);
       outcome.iterations = rec.iteration;
       outcome.last_return_mean = rec.return_mean;

@@ -2,7 +2,8 @@
 // (run/run_directory.hpp): manifest.toml (resolved), progress.csv (a row per iteration,
 // written as it goes), events.jsonl, checkpoints/ (every run.checkpoint_every iterations,
 // on interruption and at the end; see checkpoint/checkpoint.hpp) and, last,
-// summary.json, whose "status" says whether the run is whole. A run resumed from a
+// summary.json, whose "status" says whether the run is whole; with run.save_batches,
+// batches/iteration-<k>.csv (run/batch_file.hpp). A run resumed from a
 // checkpoint continues bit-for-bit as if it had never stopped (all but the timing
 // columns). A batch whose returns are not finite ends the run as "failed".
 #pragma once
@@ -49,7 +50,7 @@ struct RunControl {
 };
 
 // FNV-1a of the resolved manifest without the keys that do not change results
-// (iterations, threads, lanes, output, checkpoint_every).
+// (iterations, threads, lanes, output, checkpoint_every, save_batches).
 std::uint64_t manifest_fingerprint(const ResolvedManifest& manifest);
 
 // Runs to completion, or until `stop` becomes true (checked between iterations).

@@ -37,6 +37,7 @@ class APoisSurrogate final : public BoundSurrogate {
   std::size_t dimension() const override;
   // n = g, or the CG solution of (sum_i wtilde_i g_i g_i^T + damping I) n = g.
   void direction(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::VectorXd& out) override;
+  const Eigen::VectorXd& last_log_weights() const override { return log_weights_; }
 
  protected:
   bool compute(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) override;

@@ -4,6 +4,11 @@
 
 namespace pois {
 
+const Eigen::VectorXd& BoundSurrogate::last_log_weights() const {
+  static const Eigen::VectorXd none;
+  return none;
+}
+
 bool BoundSurrogate::evaluate(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) {
   ++evaluations_;
   bool ok = compute(x, out, what) && std::isfinite(out.value) && std::isfinite(out.estimate);

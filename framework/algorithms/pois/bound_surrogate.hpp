@@ -19,6 +19,9 @@ class BoundSurrogate : public Surrogate {
   // diagnostics are on (NaN otherwise), since it costs as much as the estimate.
   double last_ess() const { return last_ess_; }
   void set_diagnostics(bool on) { diagnostics_ = on; }
+  // Per episode, the log importance weights of the last evaluation (empty when the
+  // surrogate has none).
+  virtual const Eigen::VectorXd& last_log_weights() const;
 
  protected:
   // Fills out.value, out.estimate, out.divergence and the requested gradients, and

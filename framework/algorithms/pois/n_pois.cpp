@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace pois {
 
@@ -118,6 +119,8 @@ IterationReport NPois::update(const Batch& batch) {
   double ess = std::numeric_limits<double>::infinity();
   std::map<std::string, int> events;
   int fallbacks = 0;
+  Eigen::VectorXd joint_log_weights = Eigen::VectorXd::Zero(n);
+  bool joint_complete = true;
   for (Group& g : groups_) {
     const auto rows = static_cast<Eigen::Index>(g.block.size());
     g.thetas.resize(rows, n);  // keeps the allocation for the same N
@@ -141,6 +144,11 @@ IterationReport NPois::update(const Batch& batch) {
     report.offline_iterations = std::max(report.offline_iterations, part.offline_iterations);
     report.evaluations += part.evaluations;
     report.rollbacks += part.rollbacks;
+    // The groups factorise the hyperpolicy: the joint weight is the product of theirs.
+    if (part.log_weights.size() == n)
+      joint_log_weights += part.log_weights;
+    else
+      joint_complete = false;
     for (const auto& e : part.events) ++events[e];
     if (g.surrogate->natural_fallback()) ++fallbacks;
   }
@@ -151,6 +159,7 @@ IterationReport NPois::update(const Batch& batch) {
   report.ess = std::isinf(ess) ? IterationReport::nan : ess;
   report.gradient_norm = std::sqrt(norm2);
   report.step_size = step;
+  if (joint_complete) report.log_weights = std::move(joint_log_weights);
   for (const auto& [e, k] : events)
     report.events.push_back(groups_.size() == 1 ? e
                                                 : e + " (" + std::to_string(k) + " of " +

@@ -26,7 +26,8 @@ namespace pois {
 // The iteration's report: bound, bound_start and estimate are means over groups;
 // divergence the largest group d2; ess the smallest group ESS; gradient_norm the root of
 // the sum of squared group norms; step_size the mean; offline_iterations the largest
-// group count; evaluations and rollbacks sums.
+// group count; evaluations and rollbacks sums; log_weights the joint weights (the sum of
+// the groups' log-weights at their accepted targets).
 class NPois final : public Algorithm {
  public:
   NPois(const Params& settings, const AlgorithmComponents& components);

@@ -18,6 +18,7 @@ void describe_accepted_point(BoundSurrogate& f, const Eigen::VectorXd& x, Iterat
   report.estimate = at.estimate;
   report.divergence = at.divergence;
   report.ess = f.last_ess();
+  report.log_weights = f.last_log_weights();
 }
 }  // namespace
 

@@ -28,6 +28,7 @@ class PPoisSurrogate final : public BoundSurrogate {
 
   std::size_t dimension() const override;
   void direction(const Eigen::VectorXd& x, const Eigen::VectorXd& g, Eigen::VectorXd& out) override;
+  const Eigen::VectorXd& last_log_weights() const override { return log_weights_; }
 
  protected:
   bool compute(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) override;
