@@ -6,7 +6,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${POIS_DEFAULT_M
 configure_file(default_manifest.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/default_manifest.hpp" @ONLY)
 
 add_executable(pois main.cpp exit_status.cpp run_command.cpp plugins_command.cpp console_progress.cpp stop_signals.cpp
-  eval_command.cpp sweep_command.cpp plot_command.cpp statistics.cpp csv_table.cpp)
+  eval_command.cpp episode_animation.cpp sweep_command.cpp plot_command.cpp statistics.cpp csv_table.cpp)
 target_include_directories(pois PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pois PRIVATE pois_framework CLI11::CLI11 Boost::headers pois_warnings)
 # The build-tree binary sits in bin/ beside lib/pois/, like the installed one.

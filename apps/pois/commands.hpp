@@ -32,6 +32,8 @@ struct EvalOptions {
   std::optional<std::uint64_t> seed;  // default: the run's seed
   std::string trace;                  // CSV of every step, or empty
   bool stochastic = false;            // sample actions (action-based) or controller parameters
+  std::string render;                 // animated SVG of one episode, or empty
+  std::optional<std::int64_t> episode;  // the episode --render draws (default 0)
 };
 
 struct SweepOptions {

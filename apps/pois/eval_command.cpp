@@ -2,7 +2,10 @@
 // Parameter-based runs act with the hyperpolicy's mean controller (or, with
 // --stochastic, a controller sampled per episode); action-based runs with the mean action
 // (or sampled actions). Episode e draws from Rng::derive(seed, evaluation_iteration, e,
-// stream), an iteration index no training batch uses.
+// stream), an iteration index no training batch uses. --render FILE.svg records one
+// episode (--episode K) and writes it as an animation (episode_animation.hpp).
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -12,9 +15,11 @@
 #include <limits>
 #include <optional>
 
+#include "checkpoint/atomic_file.hpp"
 #include "checkpoint/checkpoint.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
+#include "episode_animation.hpp"
 #include "loading.hpp"
 #include "run/run_lock.hpp"
 #include "run/run_loop.hpp"
@@ -73,6 +78,11 @@ int eval_command(const EvalOptions& options) {
   std::optional<RunLock> lock;
   try {
     if (options.episodes < 1) throw InputError({"--episodes", 0, 0}, "must be at least 1");
+    if (options.episode && options.render.empty())
+      throw InputError({"--episode", 0, 0}, "chooses the episode --render draws; give --render FILE.svg too");
+    if (options.episode && (*options.episode < 0 || *options.episode >= options.episodes))
+      throw InputError({"--episode", 0, 0}, "must be in [0, " + std::to_string(options.episodes - 1) +
+                                                "] (--episodes " + std::to_string(options.episodes) + ")");
     std::error_code ec;
     if (fs::is_regular_file(options.source, ec))
       read_checkpoint(options.source);  // names the file it refuses
@@ -80,6 +90,8 @@ int eval_command(const EvalOptions& options) {
     // A trace written into the run directory makes eval one of its writers.
     if (!options.trace.empty() && inside(options.trace, source.run_directory))
       lock.emplace(RunLock::acquire(source.run_directory, "eval --trace"));
+    else if (!options.render.empty() && inside(options.render, source.run_directory))
+      lock.emplace(RunLock::acquire(source.run_directory, "eval --render"));
     checkpoint = read_checkpoint(source.checkpoint);
     loaded =
         load_experiment((source.run_directory / "manifest.toml").string(), {"run.threads=1", "run.lanes=1"});
@@ -91,6 +103,13 @@ int eval_command(const EvalOptions& options) {
     if (!options.trace.empty()) {
       trace.open(options.trace, std::ios::binary | std::ios::trunc);
       if (!trace) throw InputError({"--trace", 0, 0}, "cannot write " + options.trace);
+    }
+    if (!options.render.empty()) {
+      // Refused now rather than after the episodes (the file is written atomically at the end).
+      const fs::path parent = fs::absolute(options.render).parent_path();
+      if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK) != 0 ||
+          fs::is_directory(options.render, ec))
+        throw InputError({"--render", 0, 0}, "cannot write " + options.render);
     }
   } catch (...) {
     return report_error(std::current_exception());
@@ -117,6 +136,25 @@ int eval_command(const EvalOptions& options) {
       for (Eigen::Index i = 0; i < na; ++i) trace << ",action_" << i;
       trace << ",reward,terminal\n";
     }
+    const std::int64_t rendered = options.render.empty() ? -1 : options.episode.value_or(0);
+    EpisodeRecording recording;
+    bool drawn = true;  // the task draws itself (until it says it does not)
+    const auto record = [&](double ret) {
+      if (drawn) {
+        Scene scene;
+        drawn = env.draw(0, scene);
+        if (drawn) {
+          if (!(recording.time_step > 0)) recording.time_step = scene.time_step;
+          recording.scenes.push_back(std::move(scene));
+        } else {
+          recording.scenes.clear();
+        }
+      }
+      const auto k = recording.observations.cols();
+      recording.observations.conservativeResize(no, k + 1);
+      recording.observations.col(k) = observation.col(0);
+      recording.returns.push_back(ret);
+    };
     std::vector<double> returns, discounted;
     std::size_t terminated = 0, steps = 0;
     for (std::int64_t episode = 0; episode < options.episodes; ++episode) {
@@ -127,6 +165,7 @@ int eval_command(const EvalOptions& options) {
       env.reset(0, env_rng, observation.data());
       double ret = 0, disc = 0, discount = 1;
       bool terminal = false;
+      if (episode == rendered) record(ret);
       for (std::int64_t t = 0; t < run.horizon && !terminal; ++t) {
         if (controller) {
           controller->act(theta, observation, action);
@@ -149,6 +188,7 @@ int eval_command(const EvalOptions& options) {
         terminal = done != 0;
         if (trace) trace << "," << format_real(reward) << "," << (terminal ? 1 : 0) << "\n";
         ret += reward;
+        if (episode == rendered) record(ret);
         disc += discount * reward;
         discount *= run.gamma;
         ++steps;
@@ -160,6 +200,11 @@ int eval_command(const EvalOptions& options) {
     if (trace) {
       trace.flush();
       if (!trace) throw std::runtime_error("cannot write " + options.trace);
+    }
+    if (rendered >= 0) {
+      recording.title = e.description() + ", episode " + std::to_string(rendered) + " (" +
+                        (options.stochastic ? "stochastic" : "deterministic") + ")";
+      write_file_atomically(options.render, animated_svg(recording));
     }
     const MeanInterval m = mean_interval(returns);
     const MeanInterval d = mean_interval(discounted);
@@ -179,6 +224,10 @@ int eval_command(const EvalOptions& options) {
         std::printf("mean discounted return %.6g\n", d.mean);
     }
     if (!options.trace.empty()) std::printf("trace: %s\n", options.trace.c_str());
+    if (rendered >= 0)
+      std::printf("render: %s (episode %lld, %s)\n", options.render.c_str(), static_cast<long long>(rendered),
+                  recording.scenes.empty() ? "observations against time; the task does not draw itself"
+                                           : "the task's drawing");
     return exit_success;
   } catch (const std::exception& e) {
     std::fflush(stdout);

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--episodes,-n", eval.episodes, "Episodes to roll out (default 100)");
   eval_cmd->add_option("--seed", eval.seed, "Evaluation seed (default: the run's seed)");
   eval_cmd->add_option("--trace", eval.trace, "Write every step to this CSV file");
+  eval_cmd->add_option("--render", eval.render,
+                       "Write one episode as an animated SVG (the task's drawing, or its observations)");
+  eval_cmd->add_option("--episode", eval.episode, "The episode --render draws, 0 to episodes - 1 (default 0)");
   eval_cmd->add_flag("--stochastic", eval.stochastic,
                      "Sample actions (action-based) or controller parameters (parameter-based) instead of the mean");
 

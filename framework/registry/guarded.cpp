@@ -47,6 +47,9 @@ class GuardedEnvironment final : public Environment, public Origin {
             double* rewards, std::uint8_t* terminals) override {
     forward_call(origin, [&] { e_.step(actions, active, rngs, observations, rewards, terminals); });
   }
+  bool draw(std::size_t lane, Scene& scene) override {
+    return forward_call(origin, [&] { return e_.draw(lane, scene); });
+  }
 
  private:
   std::shared_ptr<Component> keep_;

@@ -43,6 +43,9 @@ grep -Eq "linear-feature +value-function" "$work/plugins.txt"
 rows=$(($(wc -l <"$work/run/progress.csv") - 1))
 test "$rows" -eq 15 || { echo "FAIL: expected 15 progress rows, got $rows" >&2; exit 1; }
 grep -q '"status": "complete"' "$work/run/summary.json"
+# Its render hook draws an evaluation episode.
+"$prefix/bin/pois" eval "$work/run" --episodes 2 --render "$work/point-mass.svg" | grep -q "the task's drawing"
+test "$(grep -c 'class="frame"' "$work/point-mass.svg")" -gt 10
 # The controller learns: the last batch does better than the first.
 awk -F, 'NR==2{first=$4} END{last=$4; if (!(last > first)) {print "FAIL: no improvement " first " -> " last; exit 1}; print "mean return " first " -> " last}' "$work/run/progress.csv"
 echo "== an out-of-tree plugin registers a value function"

@@ -49,6 +49,18 @@ class PointMass {
     return {-distance - effort_ * (fx * fx + fy * fy), false};
   }
 
+  // Optional render hook (pois/render.hpp): `pois eval RUN --render episode.svg` asks for
+  // these shapes after reset and after every step of the episode it draws.
+  void draw(pois::Scene& scene) const {
+    const double r = 1.5 * std::max(start_radius_, 0.5);
+    scene.window(-r, r, -r, r);  // world coordinates, y up; the host fits the window to the page
+    scene.time_step = dt_;       // simulated seconds per step: the animation plays in real time
+    scene.hairline({-0.1 * r, 0.0, 0.1 * r, 0.0}, 0xc0392b);  // the target: a cross at the origin
+    scene.hairline({0.0, -0.1 * r, 0.0, 0.1 * r}, 0xc0392b);
+    scene.bar({s_[0], s_[1], s_[0] + 0.2 * s_[2], s_[1] + 0.2 * s_[3]}, 0.01 * r, 0x888888);  // velocity
+    scene.circle(s_[0], s_[1], 0.04 * r, 0x4c78a8);                                         // the point
+  }
+
  private:
   double mass_, dt_, max_force_, start_radius_, effort_;
   double s_[4] = {0, 0, 0, 0};

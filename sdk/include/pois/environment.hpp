@@ -10,6 +10,7 @@
 
 #include "pois/component.hpp"
 #include "pois/params.hpp"
+#include "pois/render.hpp"
 #include "pois/rng.hpp"
 #include "pois/space.hpp"
 
@@ -34,6 +35,9 @@ class POIS_INTERFACE Environment : public Component {
   // Must not allocate.
   virtual void step(const double* actions, const std::uint8_t* active, Rng* rngs,
                     double* observations, double* rewards, std::uint8_t* terminals) = 0;
+  // Optional (pois/render.hpp): describes lane `lane`'s current state into an empty
+  // `scene` and returns true, or returns false when the task cannot draw itself.
+  virtual bool draw(std::size_t /*lane*/, Scene& /*scene*/) { return false; }
 };
 
 // A single-instance task as plugin authors write it.
@@ -72,6 +76,15 @@ class TaskEnvironment final : public Environment {
       const Transition tr = tasks_[k].step(actions + k * na, rngs[k], observations + k * no);
       rewards[k] = tr.reward;
       terminals[k] = tr.terminal ? 1 : 0;
+    }
+  }
+  // The task's optional `draw(Scene&)` member (pois/render.hpp).
+  bool draw(std::size_t lane, Scene& scene) override {
+    if constexpr (requires(T& t, Scene& s) { t.draw(s); }) {
+      tasks_[lane].draw(scene);
+      return true;
+    } else {
+      return false;
     }
   }
   // For tests and tools that need the task itself (e.g. closed-form returns).

@@ -1,0 +1,34 @@
+// `pois eval --render`: one episode as an animated SVG that plays in a browser without
+// scripts. Each frame is a group shown for its share of the episode by a discrete SMIL
+// <animate> of `visibility` (keyTimes = the frame's start / the duration), so the file
+// is also a valid still picture of its first frame where animation is off.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <pois/render.hpp>
+
+namespace pois::app {
+
+struct EpisodeRecording {
+  std::string title;
+  // Per recorded step (0: after reset, k: after step k), as many as steps + 1.
+  std::vector<Scene> scenes;           // empty: the task does not draw itself
+  Eigen::MatrixXd observations;        // observation_dim x (steps + 1)
+  std::vector<double> returns;         // undiscounted return so far
+  double time_step = 0.0;              // simulated seconds per step (0: unknown)
+};
+
+// At most this many frames: longer episodes show every k-th step (and the last).
+inline constexpr std::size_t max_animation_frames = 500;
+// The still seconds after the last frame before the animation starts again.
+inline constexpr double animation_pause_s = 1.0;
+
+// The task's own drawing when `recording.scenes` is filled, else a plot of every
+// observation against time with a moving cursor.
+std::string animated_svg(const EpisodeRecording& recording);
+
+}  // namespace pois::app
