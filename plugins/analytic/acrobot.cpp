@@ -122,3 +122,22 @@ void Acrobot::write_observation(double* o) const {
 }
 
 }  // namespace pois::analytic_plugin
+
+namespace pois::analytic_plugin {
+
+void Acrobot::draw(Scene& scene) const {
+  // th1 = 0 hangs straight down; the tip's height is -l cos th1 - l cos(th1 + th2).
+  const double l = length_, th1 = state_[0], th2 = state_[1];
+  const double x1 = l * std::sin(th1), y1 = -l * std::cos(th1);
+  const double x2 = x1 + l * std::sin(th1 + th2), y2 = y1 - l * std::cos(th1 + th2);
+  scene.window(-2.2 * l, 2.2 * l, -2.2 * l, 2.2 * l);
+  scene.time_step = dt_;
+  scene.hairline({-2.2 * l, l, 2.2 * l, l}, 0xc0392b, true);
+  scene.label(-2.1 * l, 1.05 * l, "ends: tip height > 1", 0xc0392b);
+  scene.bar({0.0, 0.0, x1, y1}, 0.05 * l, 0x4c78a8);
+  scene.bar({x1, y1, x2, y2}, 0.05 * l, 0xf58518);
+  scene.circle(0.0, 0.0, 0.04 * l, 0xffffff);
+  scene.circle(x1, y1, 0.04 * l, 0xffffff);
+}
+
+}  // namespace pois::analytic_plugin

@@ -39,6 +39,8 @@ class Acrobot {
   double energy(const State& s) const;
   // d/dt of the state under a constant torque.
   State derivative(const State& s, double torque) const;
+  // The render hook (pois/render.hpp): both links from the pivot, the goal height.
+  void draw(Scene& scene) const;
 
   static constexpr double max_velocity_1 = 4.0 * 3.14159265358979323846;
   static constexpr double max_velocity_2 = 9.0 * 3.14159265358979323846;

@@ -1,5 +1,7 @@
 #include "cartpole_classic.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace pois::analytic_plugin {
@@ -53,6 +55,24 @@ void CartPoleClassic::reset(Rng& rng, double* observation) {
 void CartPoleClassic::set_state(const State& s, double* observation) {
   state_ = s;
   if (observation) std::copy(s.begin(), s.end(), observation);
+}
+
+}  // namespace pois::analytic_plugin
+
+namespace pois::analytic_plugin {
+
+void CartPoleClassic::draw(Scene& scene) const {
+  const double x = state_[0], theta = state_[2];
+  const double limit = std::min(x_limit_, 10.0), pole = 2.0 * half_length_;
+  scene.window(-limit - 0.6, limit + 0.6, -0.4, std::max(pole, 0.5) + 0.4);
+  scene.time_step = dt_;
+  scene.hairline({-limit - 0.6, 0.0, limit + 0.6, 0.0}, 0x888888);
+  scene.hairline({-limit, -0.4, -limit, pole + 0.4}, 0xc0392b, true);
+  scene.hairline({limit, -0.4, limit, pole + 0.4}, 0xc0392b, true);
+  scene.polygon({x - 0.25, 0.0, x + 0.25, 0.0, x + 0.25, 0.15, x - 0.25, 0.15}, 0x4c78a8);
+  // theta = 0 is upright, positive clockwise (towards +x) as in gym.
+  scene.bar({x, 0.15, x + pole * std::sin(theta), 0.15 + pole * std::cos(theta)}, 0.03, 0xf58518);
+  scene.circle(x, 0.15, 0.03, 0xffffff);
 }
 
 }  // namespace pois::analytic_plugin

@@ -58,6 +58,8 @@ class CartPoleClassic {
   // For tests and tools: the simulator state, and setting it directly.
   const State& state() const { return state_; }
   void set_state(const State& s, double* observation = nullptr);
+  // The render hook (pois/render.hpp): track, limits, cart and pole.
+  void draw(Scene& scene) const;
 
  private:
   double gravity_, pole_mass_, half_length_, pole_mass_length_, inv_total_mass_;

@@ -1,6 +1,7 @@
 #include "lqg.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -96,6 +97,25 @@ void Lqg::set_state(const std::vector<double>& s, double* observation) {
   if (s.size() != state_.size()) throw std::invalid_argument("lqg: set_state needs dimension() values");
   state_ = s;
   if (observation) std::copy(s.begin(), s.end(), observation);
+}
+
+}  // namespace pois::analytic_plugin
+
+namespace pois::analytic_plugin {
+
+void Lqg::draw(Scene& scene) const {
+  const double x = state_.empty() ? 0.0 : state_[0], y = state_.size() > 1 ? state_[1] : 0.0;
+  const double r = init_range_ > 0 ? (gaussian_init_ ? 2.0 * init_range_ : init_range_) : 1.0;
+  scene.window(-1.25 * r, 1.25 * r, -1.25 * r, 1.25 * r);
+  // The state may leave the window under an unstable gain: the window grows with it.
+  scene.x_min = std::min(scene.x_min, x - 0.1 * r), scene.x_max = std::max(scene.x_max, x + 0.1 * r);
+  scene.y_min = std::min(scene.y_min, y - 0.1 * r), scene.y_max = std::max(scene.y_max, y + 0.1 * r);
+  scene.hairline({-r, -r, r, -r, r, r, -r, r, -r, -r}, 0xb0b0b0, true);
+  scene.hairline({-0.08 * r, 0.0, 0.08 * r, 0.0}, 0xc0392b);
+  scene.hairline({0.0, -0.08 * r, 0.0, 0.08 * r}, 0xc0392b);
+  scene.label(0.1 * r, 0.1 * r, "target 0", 0xc0392b);
+  scene.circle(x, y, 0.05 * r, 0x4c78a8);
+  scene.label(x + 0.07 * r, y - 0.12 * r, state_.size() > 2 ? "s[0], s[1]" : "s", 0x4c78a8);
 }
 
 }  // namespace pois::analytic_plugin

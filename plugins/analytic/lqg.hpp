@@ -37,6 +37,9 @@ class Lqg {
   const std::vector<double>& state() const { return state_; }
   // Sets the state (size dimension()).
   void set_state(const std::vector<double>& s, double* observation = nullptr);
+  // The render hook (pois/render.hpp): the state's first two coordinates as a point (the
+  // second 0 in one dimension), the target at the origin, the initial-state box.
+  void draw(Scene& scene) const;
 
  private:
   std::vector<double> a_, b_, q_, r_, state_;

@@ -1,8 +1,10 @@
 #include "mountain_car_continuous.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace pois::analytic_plugin {
 
@@ -61,6 +63,33 @@ void MountainCarContinuous::set_state(const State& s, double* observation) {
     observation[0] = s[0];
     observation[1] = s[1];
   }
+}
+
+}  // namespace pois::analytic_plugin
+
+namespace pois::analytic_plugin {
+
+void MountainCarContinuous::draw(Scene& scene) const {
+  const auto height = [](double x) { return 0.45 * std::sin(3.0 * x) + 0.55; };
+  scene.window(min_position - 0.05, max_position + 0.05, -0.05, 1.15);
+  Shape track;
+  track.kind = Shape::polyline;
+  track.stroke = 0x555555;
+  for (int i = 0; i <= 90; ++i) {
+    const double x = min_position + (max_position - min_position) * i / 90.0;
+    track.points.push_back(x);
+    track.points.push_back(height(x));
+  }
+  scene.shapes.push_back(std::move(track));
+  const double g = goal_position_, gy = height(g);
+  scene.hairline({g, gy, g, gy + 0.15}, 0xc0392b);
+  scene.polygon({g, gy + 0.15, g + 0.06, gy + 0.13, g, gy + 0.11}, 0xe45756);
+  // The car: a box along the slope, its base on the track.
+  const double x = state_[0], y = height(x), a = std::atan(1.35 * std::cos(3.0 * x));
+  const double c = std::cos(a), s = std::sin(a), w = 0.06, h = 0.035;
+  const auto at = [&](double u, double v) { return std::array<double, 2>{x + c * u - s * v, y + s * u + c * v}; };
+  const auto p0 = at(-w, 0.01), p1 = at(w, 0.01), p2 = at(w, 0.01 + h), p3 = at(-w, 0.01 + h);
+  scene.polygon({p0[0], p0[1], p1[0], p1[1], p2[0], p2[1], p3[0], p3[1]}, 0x4c78a8);
 }
 
 }  // namespace pois::analytic_plugin

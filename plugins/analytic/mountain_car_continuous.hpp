@@ -31,6 +31,8 @@ class MountainCarContinuous {
 
   const State& state() const { return state_; }
   void set_state(const State& s, double* observation = nullptr);
+  // The render hook (pois/render.hpp): gym's track height 0.45 sin(3x) + 0.55, the car, the goal.
+  void draw(Scene& scene) const;
 
   static constexpr double min_position = -1.2, max_position = 0.6;
 

@@ -103,3 +103,15 @@ void Acrobot::observe(double* o) const {
 }
 
 }  // namespace pois::box2d_plugin
+
+namespace pois::box2d_plugin {
+
+SvgView Acrobot::view() {
+  return {-2.5, 2.5, -2.5, 2.5, 80.0, "", {{SvgMark::point, 0.0, 2.0, "target (0, 2)"}}};
+}
+
+void Acrobot::draw(Scene& scene) const {
+  draw_task(*world_, view(), time_step(solver_), scene);
+}
+
+}  // namespace pois::box2d_plugin

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "pois/environment.hpp"
+#include "svg_render.hpp"
 #include "world_building.hpp"
 
 namespace pois::box2d_plugin {
@@ -31,6 +32,10 @@ class Acrobot {
 
   // Test and tool hook: starts an episode in `s` (a fresh world) and writes its observation.
   void set_state(const AcrobotState& s, double* observation);
+  // The window and marks of the task's pictures (docs/environments.md), and the render
+  // hook (pois/render.hpp) that draws the world in them.
+  static SvgView view();
+  void draw(Scene& scene) const;
   AcrobotState state() const;
   b2Vec2 tip() const;
   const b2World& world() const { return *world_; }

@@ -47,6 +47,7 @@ class CartPoleWorld {
   CartPoleState state() const;
 
   double force_limit() const { return force_limit_; }
+  double time_step() const { return box2d_plugin::time_step(solver_); }
   const b2World& world() const { return *world_; }
   b2Body* cart() const { return cart_; }
   b2Body* pole() const { return pole_; }

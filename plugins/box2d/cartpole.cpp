@@ -50,3 +50,15 @@ Transition CartPole::step(const double* action, Rng&, double* observation) {
 }
 
 }  // namespace pois::box2d_plugin
+
+namespace pois::box2d_plugin {
+
+SvgView CartPole::view() {
+  return {-3.0, 3.0, -0.5, 2.5, 100.0, "", {{SvgMark::vertical_line, -2.4, 0.0, "x = -2.4"}, {SvgMark::vertical_line, 2.4, 0.0, "x = 2.4"}}};
+}
+
+void CartPole::draw(Scene& scene) const {
+  draw_task(world_.world(), view(), world_.time_step(), scene);
+}
+
+}  // namespace pois::box2d_plugin

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "pois/environment.hpp"
+#include "svg_render.hpp"
 #include "world_building.hpp"
 
 namespace pois::box2d_plugin {
@@ -38,6 +39,10 @@ class DoubleInvertedPendulum {
 
   // Test and tool hook: starts an episode in `s` (a fresh world) and writes its observation.
   void set_state(const DoublePendulumState& s, double* observation);
+  // The window and marks of the task's pictures (docs/environments.md), and the render
+  // hook (pois/render.hpp) that draws the world in them.
+  static SvgView view();
+  void draw(Scene& scene) const;
   DoublePendulumState state() const;
   b2Vec2 tip() const;
   const b2World& world() const { return *world_; }

@@ -49,3 +49,15 @@ Transition InvertedPendulum::step(const double* action, Rng&, double* observatio
 }
 
 }  // namespace pois::box2d_plugin
+
+namespace pois::box2d_plugin {
+
+SvgView InvertedPendulum::view() {
+  return {-3.5, 3.5, -0.5, 2.0, 100.0, "", {{SvgMark::vertical_line, -3.0, 0.0, "x = -3"}, {SvgMark::vertical_line, 3.0, 0.0, "x = 3"}}};
+}
+
+void InvertedPendulum::draw(Scene& scene) const {
+  draw_task(world_.world(), view(), world_.time_step(), scene);
+}
+
+}  // namespace pois::box2d_plugin

@@ -4,6 +4,7 @@
 
 #include "cart_pole_world.hpp"
 #include "pois/environment.hpp"
+#include "svg_render.hpp"
 
 namespace pois::box2d_plugin {
 
@@ -20,6 +21,10 @@ class InvertedPendulum {
 
   // Test and tool hook: starts an episode in `s` (a fresh world) and writes its observation.
   void set_state(const CartPoleState& s, double* observation);
+  // The window and marks of the task's pictures (docs/environments.md), and the render
+  // hook (pois/render.hpp) that draws the world in them.
+  static SvgView view();
+  void draw(Scene& scene) const;
   const CartPoleWorld& model() const { return world_; }
 
  private:

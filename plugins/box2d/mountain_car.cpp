@@ -112,3 +112,15 @@ void MountainCar::observe(double* o) const {
 }
 
 }  // namespace pois::box2d_plugin
+
+namespace pois::box2d_plugin {
+
+SvgView MountainCar::view() {
+  return {-2.2, 2.2, -0.3, 2.3, 120.0, "", {{SvgMark::vertical_line, 0.6, 0.0, "goal x = 0.6"}}};
+}
+
+void MountainCar::draw(Scene& scene) const {
+  draw_task(*world_, view(), time_step(solver_), scene);
+}
+
+}  // namespace pois::box2d_plugin

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "pois/environment.hpp"
+#include "svg_render.hpp"
 #include "world_building.hpp"
 
 namespace pois::box2d_plugin {
@@ -35,6 +36,10 @@ class MountainCar {
 
   // Test and tool hook: starts an episode in `s` (a fresh world) and writes its observation.
   void set_state(const MountainCarState& s, double* observation);
+  // The window and marks of the task's pictures (docs/environments.md), and the render
+  // hook (pois/render.hpp) that draws the world in them.
+  static SvgView view();
+  void draw(Scene& scene) const;
   MountainCarState state() const;
   const b2World& world() const { return *world_; }
   double car_mass() const { return car_->GetMass(); }

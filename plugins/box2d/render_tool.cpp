@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "acrobot.hpp"
 #include "cartpole.hpp"
@@ -24,6 +25,12 @@ T make_task() {
   return T(pois::Params::defaults(T::schema()));
 }
 
+// The task's own view (the render hook's window and marks) with a title.
+SvgView titled(SvgView view, std::string title) {
+  view.title = std::move(title);
+  return view;
+}
+
 std::map<std::string, std::function<std::string()>> renderers() {
   return {
       {"cartpole",
@@ -31,68 +38,35 @@ std::map<std::string, std::function<std::string()>> renderers() {
          double obs[16];
          auto t = make_task<CartPole>();
          t.set_state(CartPoleState{}, obs);
-         return render_svg(t.model().world(), {-3.0,
-                                               3.0,
-                                               -0.5,
-                                               2.5,
-                                               100.0,
-                                               "cartpole: upright at rest",
-                                               {{SvgMark::vertical_line, -2.4, 0.0, "x = -2.4"},
-                                                {SvgMark::vertical_line, 2.4, 0.0, "x = 2.4"}}});
+         return render_svg(t.model().world(), titled(CartPole::view(), "cartpole: upright at rest"));
        }},
       {"inverted-pendulum",
        [] {
          double obs[16];
          auto t = make_task<InvertedPendulum>();
          t.set_state(CartPoleState{0.0, 0.0, std::numbers::pi, 0.0}, obs);
-         return render_svg(t.model().world(), {-3.5,
-                                               3.5,
-                                               -0.5,
-                                               2.0,
-                                               100.0,
-                                               "inverted-pendulum: hanging at rest",
-                                               {{SvgMark::vertical_line, -3.0, 0.0, "x = -3"},
-                                                {SvgMark::vertical_line, 3.0, 0.0, "x = 3"}}});
+         return render_svg(t.model().world(), titled(InvertedPendulum::view(), "inverted-pendulum: hanging at rest"));
        }},
       {"mountain-car",
        [] {
          double obs[16];
          auto t = make_task<MountainCar>();
          t.set_state(MountainCarState{}, obs);
-         return render_svg(t.world(), {-2.2,
-                                       2.2,
-                                       -0.3,
-                                       2.3,
-                                       120.0,
-                                       "mountain-car: car at (0, 0.05)",
-                                       {{SvgMark::vertical_line, 0.6, 0.0, "goal x = 0.6"}}});
+         return render_svg(t.world(), titled(MountainCar::view(), "mountain-car: car at (0, 0.05)"));
        }},
       {"acrobot",
        [] {
          double obs[16];
          auto t = make_task<Acrobot>();
          t.set_state(AcrobotState{}, obs);
-         return render_svg(t.world(), {-2.5,
-                                       2.5,
-                                       -2.5,
-                                       2.5,
-                                       80.0,
-                                       "acrobot: hanging at rest",
-                                       {{SvgMark::point, 0.0, 2.0, "target (0, 2)"}}});
+         return render_svg(t.world(), titled(Acrobot::view(), "acrobot: hanging at rest"));
        }},
       {"double-inverted-pendulum",
        [] {
          double obs[16];
          auto t = make_task<DoubleInvertedPendulum>();
          t.set_state(DoublePendulumState{}, obs);
-         return render_svg(t.world(), {-1.5,
-                                       1.5,
-                                       -0.5,
-                                       2.3,
-                                       160.0,
-                                       "double-inverted-pendulum: upright",
-                                       {{SvgMark::point, 0.0, 2.0, "target y = 2"},
-                                        {SvgMark::horizontal_line, 0.0, 1.0, "ends: tip y <= 1"}}});
+         return render_svg(t.world(), titled(DoubleInvertedPendulum::view(), "double-inverted-pendulum: upright"));
        }},
   };
 }

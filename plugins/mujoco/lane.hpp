@@ -36,9 +36,12 @@ class Lane {
   // positions, velocities or accelerations) and reset it: the episode must end.
   bool advance(int steps) {
     const int before = instability_count();
+    steps_per_advance_ = steps;
     for (int s = 0; s < steps; ++s) mj_step(m_, d_.get());
     return instability_count() == before;
   }
+  // Simulated seconds of the last advance() (0 before the first).
+  double seconds_per_step() const { return m_->opt.timestep * steps_per_advance_; }
 
  private:
   int instability_count() const {
@@ -47,6 +50,7 @@ class Lane {
   }
   const mjModel* m_;
   DataPtr d_;
+  int steps_per_advance_ = 0;
 };
 
 // True when any action is NaN: the task ends the episode without stepping.

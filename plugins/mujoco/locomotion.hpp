@@ -15,6 +15,7 @@
 
 #include "lane.hpp"
 #include "pois/environment.hpp"
+#include "svg_render.hpp"
 
 namespace pois::mujoco_plugin {
 
@@ -58,5 +59,9 @@ POIS_MUJOCO_LOCOMOTION(Walker2d, Kind::walker2d)
 POIS_MUJOCO_LOCOMOTION(HalfCheetah, Kind::half_cheetah)
 POIS_MUJOCO_LOCOMOTION(Ant, Kind::ant)
 #undef POIS_MUJOCO_LOCOMOTION
+
+// The ant walks in the horizontal plane: it is drawn from above.
+template <>
+inline constexpr SvgView::Plane render_plane<Ant> = SvgView::top;
 
 }  // namespace pois::mujoco_plugin

@@ -14,6 +14,7 @@
 
 #include "model_file.hpp"
 #include "pois/environment.hpp"
+#include "svg_render.hpp"
 
 namespace pois::mujoco_plugin {
 
@@ -44,6 +45,14 @@ class MujocoEnvironment final : public Environment {
     }
   }
 
+  // The render hook: the lane's geoms projected as the docs' pictures are (svg_render.hpp).
+  bool draw(std::size_t lane, Scene& scene) override {
+    Lane& l = tasks_[lane].lane();
+    mj_kinematics(&l.model(), &l.data());  // positions of the current state (mj_step leaves the previous)
+    draw_model(l.model(), l.data(), render_plane<T>, scene);
+    scene.time_step = l.seconds_per_step();
+    return true;
+  }
   // For tests and tools.
   T& task(std::size_t lane) { return tasks_[lane]; }
   const mjModel& model() const { return *model_; }

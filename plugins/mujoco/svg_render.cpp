@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
+#include <utility>
 
 namespace pois::mujoco_plugin {
 
@@ -55,7 +57,83 @@ std::vector<P2> convex_hull(std::vector<P2> p) {
   return h;
 }
 
+std::uint32_t rgb(const float* rgba) {
+  const auto c = [](float v) { return static_cast<std::uint32_t>(std::lround(255 * std::clamp(v, 0.0f, 1.0f))); };
+  return c(rgba[0]) << 16 | c(rgba[1]) << 8 | c(rgba[2]);
+}
+
 }  // namespace
+
+void draw_model(const mjModel& m, const mjData& d, SvgView::Plane plane, Scene& scene) {
+  const Projection proj{plane};
+  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  bool has_plane = false;
+  double ground = 0.0;
+  for (int g = 0; g < m.ngeom; ++g) {
+    if (m.geom_type[g] == mjGEOM_PLANE) {
+      has_plane = true;
+      ground = d.geom_xpos[3 * g + 2];
+      continue;
+    }
+    const P2 c = proj.to2d(d.geom_xpos + 3 * g);
+    const double r = m.geom_rbound[g];
+    u0 = std::min(u0, c.u - r), u1 = std::max(u1, c.u + r), v0 = std::min(v0, c.v - r), v1 = std::max(v1, c.v + r);
+  }
+  if (u0 > u1) u0 = v0 = -1, u1 = v1 = 1;
+  const bool side_ground = has_plane && plane == SvgView::side;
+  if (side_ground && ground > v0 - 0.6) v0 = std::min(v0, ground);
+  scene.window(u0 - 0.3, u1 + 0.3, v0 - 0.3, v1 + 0.3);
+  if (side_ground)
+    scene.polygon({u0 - 50, ground, u1 + 50, ground, u1 + 50, ground - 50, u0 - 50, ground - 50}, 0xdfe8df).stroke =
+        0xdfe8df;
+
+  std::vector<int> order;
+  for (int g = 0; g < m.ngeom; ++g)
+    if (m.geom_type[g] != mjGEOM_PLANE && m.geom_rgba[4 * g + 3] > 0.0f) order.push_back(g);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return proj.depth(d.geom_xpos + 3 * a) > proj.depth(d.geom_xpos + 3 * b); });
+  for (int g : order) {
+    const mjtNum* c = d.geom_xpos + 3 * g;
+    const mjtNum* R = d.geom_xmat + 9 * g;
+    const mjtNum* s = m.geom_size + 3 * g;
+    const std::uint32_t fill = rgb(m.geom_rgba + 4 * g);
+    const int type = m.geom_type[g];
+    if (type == mjGEOM_CAPSULE || type == mjGEOM_CYLINDER) {
+      const mjtNum a[3] = {c[0] + R[2] * s[1], c[1] + R[5] * s[1], c[2] + R[8] * s[1]};
+      const mjtNum b[3] = {c[0] - R[2] * s[1], c[1] - R[5] * s[1], c[2] - R[8] * s[1]};
+      const P2 pa = proj.to2d(a), pb = proj.to2d(b);
+      scene.bar({pa.u, pa.v, pb.u, pb.v}, s[0], fill);
+    } else if (type == mjGEOM_SPHERE || type == mjGEOM_ELLIPSOID) {
+      const P2 p = proj.to2d(c);
+      scene.circle(p.u, p.v, type == mjGEOM_SPHERE ? s[0] : std::max({s[0], s[1], s[2]}), fill);
+    } else if (type == mjGEOM_BOX) {
+      std::vector<P2> corners;
+      for (int i = 0; i < 8; ++i) {
+        const double sx = (i & 1 ? 1 : -1) * s[0], sy = (i & 2 ? 1 : -1) * s[1], sz = (i & 4 ? 1 : -1) * s[2];
+        const mjtNum w[3] = {c[0] + R[0] * sx + R[1] * sy + R[2] * sz, c[1] + R[3] * sx + R[4] * sy + R[5] * sz,
+                             c[2] + R[6] * sx + R[7] * sy + R[8] * sz};
+        corners.push_back(proj.to2d(w));
+      }
+      Shape box;
+      box.kind = Shape::polygon;
+      box.fill = fill;
+      for (const P2& p : convex_hull(corners)) {
+        box.points.push_back(p.u);
+        box.points.push_back(p.v);
+      }
+      scene.shapes.push_back(std::move(box));
+    }
+  }
+  for (int j = 0; j < m.njnt; ++j) {
+    if (m.jnt_type[j] != mjJNT_HINGE) continue;
+    const P2 p = proj.to2d(d.xanchor + 3 * j);
+    scene.circle(p.u, p.v, 0.02, 0xffffff).stroke = 0x111111;
+  }
+  for (int i = 0; i < m.nsite; ++i) {
+    const P2 p = proj.to2d(d.site_xpos + 3 * i);
+    scene.circle(p.u, p.v, 0.015, 0xc0392b).stroke = 0xc0392b;
+  }
+}
 
 std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
   const Projection proj{view.plane};

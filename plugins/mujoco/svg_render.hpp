@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "pois/render.hpp"
+
 namespace pois::mujoco_plugin {
 
 // A task feature that is no geom: a horizontal line at a height (side view) or a point.
@@ -27,5 +29,13 @@ struct SvgView {
 // spheres of their largest radius, boxes as their projected outline), planes as the
 // ground line, hinge joints as rings, sites as dots, on a 0.5 m grid fitted to the model.
 std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view);
+
+// The same geoms, joints and sites as shapes in the view plane's world coordinates (the
+// render hook, pois/render.hpp), with a window 0.3 m around them and the ground.
+void draw_model(const mjModel& m, const mjData& d, SvgView::Plane plane, Scene& scene);
+
+// The plane a task is seen in (specialised by the tasks seen from above).
+template <class T>
+inline constexpr SvgView::Plane render_plane = SvgView::side;
 
 }  // namespace pois::mujoco_plugin

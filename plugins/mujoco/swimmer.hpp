@@ -7,6 +7,7 @@
 
 #include "lane.hpp"
 #include "pois/environment.hpp"
+#include "svg_render.hpp"
 
 namespace pois::mujoco_plugin {
 
@@ -32,5 +33,9 @@ class Swimmer {
   double ctrl_cost_, qpos_noise_, qvel_noise_;
   Box observation_space_, action_space_;
 };
+
+// The swimmer moves in the horizontal plane: it is drawn from above.
+template <>
+inline constexpr SvgView::Plane render_plane<Swimmer> = SvgView::top;
 
 }  // namespace pois::mujoco_plugin
