@@ -28,16 +28,11 @@ function(pois_check_plugin_test name library expect_exit)
 endfunction()
 
 # The shipped plugins.
-foreach(plugin analytic gaussian critics linesearch nlopt mujoco)
+foreach(plugin analytic gaussian critics linesearch nlopt mujoco box2d)
   if(TARGET pois-plugin-${plugin})
     pois_check_plugin_test(shipped.${plugin} ${plugin} 0 ONLY ARGS --steps 50)
   endif()
 endforeach()
-# Box2D tasks build a fresh b2World per episode (docs/environments.md), so reset() allocates:
-# the one known failure; every other check must pass.
-if(TARGET pois-plugin-box2d)
-  pois_check_plugin_test(shipped.box2d box2d 1 ONLY FAIL "reset() allocates nothing after warm-up")
-endif()
 if(TARGET pois-plugin-mujoco)
   pois_check_plugin_test(shipped.mujoco.model mujoco 0 ONLY ARGS --component model --param model=swimmer.xml)
 endif()
