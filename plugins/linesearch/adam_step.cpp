@@ -45,7 +45,7 @@ StepResult AdamStep::step(Surrogate& f, const StepRequest& request) {
   result.x = request.x0;
   result.value = request.at_x0.value;
   result.evaluations = 1;
-  if (f.evaluate(candidate, point_, Derivatives::none) && std::isfinite(point_.value) &&
+  if (f.evaluate(candidate, point_, Derivatives::value_only) && std::isfinite(point_.value) &&
       point_.value >= request.at_x0.value) {
     const double nn = n.norm();
     result.step_size = nn > 0.0 ? (candidate - request.x0).norm() / nn : 0.0;

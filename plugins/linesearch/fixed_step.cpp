@@ -28,7 +28,7 @@ StepResult FixedStep::step(Surrogate& f, const StepRequest& request) {
   }
   Eigen::VectorXd candidate = request.x0 + alpha * request.direction;
   result.evaluations = 1;
-  if (f.evaluate(candidate, point_, Derivatives::none) && std::isfinite(point_.value) &&
+  if (f.evaluate(candidate, point_, Derivatives::value_only) && std::isfinite(point_.value) &&
       point_.value >= request.at_x0.value) {
     result.x = std::move(candidate);
     result.value = point_.value;

@@ -41,7 +41,7 @@ StepResult ParabolicLineSearch::step(Surrogate& f, const StepRequest& request) {
     const double alpha = eps / b;
     candidate_ = request.x0 + alpha * request.direction;
     ++result.evaluations;
-    const bool ok = f.evaluate(candidate_, point_, Derivatives::none);
+    const bool ok = f.evaluate(candidate_, point_, Derivatives::value_only);
     const double gain =
         ok && std::isfinite(point_.value) ? point_.value - l0 : -std::numeric_limits<double>::infinity();
     if (gain <= prev + tolerance_) break;

@@ -109,10 +109,10 @@ class Phase {
     bool ok = f_.evaluate(x_, point_, level);
     ok = ok && std::isfinite(point_.value) && std::isfinite(point_.estimate) &&
          std::isfinite(point_.divergence);
-    if (ok && level != Derivatives::none) {
+    if (ok && level != Derivatives::value_only) {
       check_size(point_.gradient, "gradient");
       ok = all_finite(point_.gradient);
-      if (ok && level == Derivatives::all) {
+      if (ok && level == Derivatives::value_gradient_and_parts) {
         check_size(point_.estimate_gradient, "estimate_gradient");
         check_size(point_.divergence_gradient, "divergence_gradient");
         ok = all_finite(point_.estimate_gradient) && all_finite(point_.divergence_gradient);
@@ -139,8 +139,9 @@ class Phase {
   double objective(unsigned n, const double* x, double* grad) {
     if (stopping_) return fallback_objective(n, grad);
     try {
-      const Derivatives level =
-          grad ? (mode_ == Mode::trust_region ? Derivatives::all : Derivatives::value) : Derivatives::none;
+      const Derivatives level = grad ? (mode_ == Mode::trust_region ? Derivatives::value_gradient_and_parts
+                                                                    : Derivatives::value_and_gradient)
+                                     : Derivatives::value_only;
       ++objective_calls_;
       const bool trust = mode_ == Mode::trust_region;
       if (!evaluate(x, level))
@@ -165,7 +166,7 @@ class Phase {
       return 0.0;
     }
     try {
-      if (!evaluate(x, grad ? Derivatives::all : Derivatives::none))
+      if (!evaluate(x, grad ? Derivatives::value_gradient_and_parts : Derivatives::value_only))
         return reject_non_finite(n, grad,
                                  finite_rejections_ ? worst_constraint_ + 1.0 + std::abs(worst_constraint_)
                                                     : std::numeric_limits<double>::infinity());
@@ -253,7 +254,7 @@ class Phase {
   Eigen::VectorXd x_, cached_x_;
   SurrogatePoint point_;
   bool cache_valid_ = false, cached_ok_ = false;
-  Derivatives cached_level_ = Derivatives::none;
+  Derivatives cached_level_ = Derivatives::value_only;
 
   Eigen::VectorXd best_x_;
   double best_value_ = -std::numeric_limits<double>::infinity();
@@ -359,7 +360,8 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
   // x0 first: it is the fallback, and its gradient decides whether to start at all.
   const bool warm = trust && warm_start_;
   const Derivatives start_level =
-      (gradient || warm) ? (trust ? Derivatives::all : Derivatives::value) : Derivatives::none;
+      (gradient || warm) ? (trust ? Derivatives::value_gradient_and_parts : Derivatives::value_and_gradient)
+                         : Derivatives::value_only;
   bool start_ok = false;
   try {
     start_ok = phase.evaluate(x0.data(), start_level);
@@ -417,7 +419,7 @@ PhaseResult NloptOptimizer::optimize(Surrogate& f, const Eigen::VectorXd& x0, co
         Eigen::VectorXd trial(static_cast<Eigen::Index>(n));
         for (int k = 0; k < 20; ++k, t *= 0.5) {
           trial = x0 + t * direction;
-          if (phase.evaluate(trial.data(), Derivatives::none) &&
+          if (phase.evaluate(trial.data(), Derivatives::value_only) &&
               phase.point().divergence <= d_max_ - 1e-9 * d_max_) {
             start = trial;
             break;

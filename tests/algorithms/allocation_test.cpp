@@ -40,12 +40,12 @@ TEST(Allocation, PPoisSurrogateEvaluationsDoNotAllocate) {
     Eigen::VectorXd x = rho, n(rho.size());
     x(0) += 0.1;
     pois::SurrogatePoint p;
-    f.evaluate(x, p, pois::Derivatives::all);  // sizes the point's vectors
+    f.evaluate(x, p, pois::Derivatives::value_gradient_and_parts);  // sizes the point's vectors
     EXPECT_EQ(count_allocations([&] {
                 for (int k = 0; k < 10; ++k) {
-                  f.evaluate(x, p, pois::Derivatives::none);
-                  f.evaluate(x, p, pois::Derivatives::value);
-                  f.evaluate(x, p, pois::Derivatives::all);
+                  f.evaluate(x, p, pois::Derivatives::value_only);
+                  f.evaluate(x, p, pois::Derivatives::value_and_gradient);
+                  f.evaluate(x, p, pois::Derivatives::value_gradient_and_parts);
                   f.direction(x, p.gradient, n);
                 }
               }),
@@ -61,13 +61,13 @@ long allocations_of_evaluations(pois::APoisSurrogate& f, const Eigen::VectorXd& 
   Eigen::VectorXd x = theta, n(theta.size());
   x(0) += 0.1;
   pois::SurrogatePoint p;
-  f.evaluate(x, p, pois::Derivatives::all);
+  f.evaluate(x, p, pois::Derivatives::value_gradient_and_parts);
   f.direction(x, p.gradient, n);  // sizes the natural-gradient work buffers
   return count_allocations([&] {
     for (int k = 0; k < 5; ++k) {
-      f.evaluate(x, p, pois::Derivatives::none);
-      f.evaluate(x, p, pois::Derivatives::value);
-      f.evaluate(x, p, pois::Derivatives::all);
+      f.evaluate(x, p, pois::Derivatives::value_only);
+      f.evaluate(x, p, pois::Derivatives::value_and_gradient);
+      f.evaluate(x, p, pois::Derivatives::value_gradient_and_parts);
       f.direction(x, p.gradient, n);
     }
   });

@@ -104,8 +104,8 @@ TEST(NPois, AllGroupDivergenceAndBoundEqualPPoisSurrogate) {
     Eigen::VectorXd x = rho;
     for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += 0.05 * f.rng.normal();
     pois::SurrogatePoint pg, pr;
-    ASSERT_TRUE(grouped.surrogate(0).evaluate(x, pg, pois::Derivatives::all));
-    ASSERT_TRUE(reference.evaluate(x, pr, pois::Derivatives::all));
+    ASSERT_TRUE(grouped.surrogate(0).evaluate(x, pg, pois::Derivatives::value_gradient_and_parts));
+    ASSERT_TRUE(reference.evaluate(x, pr, pois::Derivatives::value_gradient_and_parts));
     EXPECT_EQ(pg.value, pr.value);
     EXPECT_EQ(pg.divergence, pr.divergence);
     EXPECT_EQ(pg.estimate, pr.estimate);
@@ -137,8 +137,8 @@ TEST(NPois, NeuronGroupSurrogateIsTheFullSurrogateWithOnlyTheGroupMoving) {
       x(static_cast<Eigen::Index>(idx[r])) = xm(static_cast<Eigen::Index>(r));
     }
     pois::SurrogatePoint pg, pf;
-    ASSERT_TRUE(grouped.surrogate(m).evaluate(xm, pg, pois::Derivatives::value));
-    ASSERT_TRUE(full.evaluate(x, pf, pois::Derivatives::value));
+    ASSERT_TRUE(grouped.surrogate(m).evaluate(xm, pg, pois::Derivatives::value_and_gradient));
+    ASSERT_TRUE(full.evaluate(x, pf, pois::Derivatives::value_and_gradient));
     EXPECT_LT(relative(pg.value, pf.value), 1e-10) << "group " << m;
     EXPECT_LT(relative(pg.estimate, pf.estimate), 1e-10) << "group " << m;
     EXPECT_LT(relative(pg.divergence, pf.divergence), 1e-10) << "group " << m;

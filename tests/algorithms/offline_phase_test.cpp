@@ -55,7 +55,7 @@ class AscentOptimizer final : public pois::Optimizer {
     pois::SurrogatePoint p;
     for (int k = 0; k < limits.max_iterations; ++k) {
       ++r.evaluations;
-      if (!f.evaluate(r.x, p, pois::Derivatives::all)) break;
+      if (!f.evaluate(r.x, p, pois::Derivatives::value_gradient_and_parts)) break;
       r.value = p.value;
       r.x += step_ * p.gradient;
       ++r.iterations;

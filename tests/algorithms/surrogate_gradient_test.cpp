@@ -51,15 +51,15 @@ pois::PoisSettings settings_for(const Case& c) {
 
 void check_surrogate(pois::BoundSurrogate& f, const Eigen::VectorXd& x, const std::string& what) {
   SurrogatePoint at;
-  ASSERT_TRUE(f.evaluate(x, at, Derivatives::all)) << what;
+  ASSERT_TRUE(f.evaluate(x, at, Derivatives::value_gradient_and_parts)) << what;
   SurrogatePoint value_only;
-  ASSERT_TRUE(f.evaluate(x, value_only, Derivatives::value));
+  ASSERT_TRUE(f.evaluate(x, value_only, Derivatives::value_and_gradient));
   EXPECT_NEAR(value_only.value, at.value, 1e-12 * (1 + std::abs(at.value)));
   EXPECT_LT(relative_error(value_only.gradient, at.gradient), 1e-14) << what;
   auto part = [&](int which) {
     return [&f, which](const Eigen::VectorXd& y) {
       SurrogatePoint p;
-      f.evaluate(y, p, Derivatives::none);
+      f.evaluate(y, p, Derivatives::value_only);
       return which == 0 ? p.value : which == 1 ? p.estimate : p.divergence;
     };
   };
@@ -125,7 +125,7 @@ TEST(APoisSurrogate, BehaviouralPointHasUnitDivergenceAndFullEss) {
   f.prepare(theta, batch);
   f.set_diagnostics(true);
   SurrogatePoint at;
-  ASSERT_TRUE(f.evaluate(theta, at, Derivatives::none));
+  ASSERT_TRUE(f.evaluate(theta, at, Derivatives::value_only));
   EXPECT_NEAR(at.divergence, 1.0, 1e-12);
   EXPECT_NEAR(f.last_ess(), 20.0, 1e-9);
   EXPECT_NEAR(at.estimate, 0.0, 1e-12);  // centred returns, all weights 1
@@ -152,7 +152,7 @@ TEST(APoisSurrogate, NaturalDirectionSolvesTheEstimatedFisherSystem) {
   x(0) += 0.1;
   x(3) -= 0.05;
   SurrogatePoint at;
-  ASSERT_TRUE(f.evaluate(x, at, Derivatives::value));
+  ASSERT_TRUE(f.evaluate(x, at, Derivatives::value_and_gradient));
   Eigen::VectorXd n;
   f.direction(x, at.gradient, n);
 

@@ -175,7 +175,7 @@ TEST(ParallelPolicy, APoisSurrogateIsTheSameOnAnyNumberOfWorkers) {
     pois::APoisSurrogate f(policy, d2, s, std::move(factory), pool);
     f.prepare(theta, batch);
     Result r;
-    EXPECT_TRUE(f.evaluate(x, r.at, pois::Derivatives::all));
+    EXPECT_TRUE(f.evaluate(x, r.at, pois::Derivatives::value_gradient_and_parts));
     f.direction(x, r.at.gradient, r.direction);
     return r;
   };

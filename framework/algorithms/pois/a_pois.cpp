@@ -88,7 +88,7 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
   log_weights_at(x);
   out.estimate = estimators::estimate(settings_.estimator, log_weights_, values_, coefficients_);
 
-  const bool gradients = what != Derivatives::none;
+  const bool gradients = what != Derivatives::value_only;
   if (gradients)
     divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, step_divergence_,
                                        divergence_gradient_);
@@ -136,7 +136,7 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
   fill_upstream(&total_coefficients_, d2_scale);
   out.gradient.setZero(p);
   policy_.backward(x, b.observations, upstream_, out.gradient);
-  if (what == Derivatives::all) {
+  if (what == Derivatives::value_gradient_and_parts) {
     fill_upstream(&coefficients_, 0.0);
     out.estimate_gradient.setZero(p);
     policy_.backward(x, b.observations, upstream_, out.estimate_gradient);

@@ -7,8 +7,8 @@ namespace pois {
 bool BoundSurrogate::evaluate(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) {
   ++evaluations_;
   bool ok = compute(x, out, what) && std::isfinite(out.value) && std::isfinite(out.estimate);
-  if (ok && what != Derivatives::none) ok = out.gradient.allFinite();
-  if (ok && what == Derivatives::all)
+  if (ok && what != Derivatives::value_only) ok = out.gradient.allFinite();
+  if (ok && what == Derivatives::value_gradient_and_parts)
     ok = out.estimate_gradient.allFinite() && out.divergence_gradient.allFinite();
   if (!ok) ++failures_;
   return ok;

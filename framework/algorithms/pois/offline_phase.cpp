@@ -11,7 +11,7 @@ namespace {
 void describe_accepted_point(BoundSurrogate& f, const Eigen::VectorXd& x, IterationReport& report) {
   SurrogatePoint at;
   f.set_diagnostics(true);
-  const bool ok = f.evaluate(x, at, Derivatives::none);
+  const bool ok = f.evaluate(x, at, Derivatives::value_only);
   f.set_diagnostics(false);
   if (!ok) return;
   report.bound = at.value;
@@ -36,7 +36,7 @@ Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimi
   };
 
   SurrogatePoint at, next;
-  if (!f.evaluate(x0, at, Derivatives::value)) {
+  if (!f.evaluate(x0, at, Derivatives::value_and_gradient)) {
     report.events.push_back("surrogate is not finite at the behavioural parameters; they are kept");
     return finish(x0, 0.0);
   }
@@ -52,7 +52,7 @@ Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimi
     for (auto& w : result.warnings) report.events.push_back(std::move(w));
     if (!result.status.empty()) report.events.push_back("optimizer: " + result.status);
     Eigen::VectorXd x = x0;
-    if (result.x.size() == x0.size() && f.evaluate(result.x, next, Derivatives::none) &&
+    if (result.x.size() == x0.size() && f.evaluate(result.x, next, Derivatives::value_only) &&
         next.value >= at.value)
       x = result.x;
     else if (result.x.size() != x0.size() || result.x != x0)
@@ -80,7 +80,7 @@ Eigen::VectorXd run_offline_phase(BoundSurrogate& f, StepRule* step_rule, Optimi
     const double improvement = step.value - at.value;
     if (step.x.size() != x.size() || !(improvement > 0.0) || step.x == x) break;
     // The gradient for the next iteration; a non-finite one rolls back to x.
-    if (!f.evaluate(step.x, next, Derivatives::value)) {
+    if (!f.evaluate(step.x, next, Derivatives::value_and_gradient)) {
       report.events.push_back("non-finite surrogate at an accepted step; rolled back");
       break;
     }

@@ -61,7 +61,7 @@ bool PPoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
   log_weights_ -= log_behavioural_;
   out.estimate = estimators::estimate(settings_.estimator, log_weights_, values_, coefficients_);
 
-  const bool gradients = what != Derivatives::none;
+  const bool gradients = what != Derivatives::value_only;
   hyperpolicy_.distribution(x, target_dist_.col(0));
   if (gradients)
     divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, divergence_value_,
@@ -88,7 +88,7 @@ bool PPoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
     upstream_ = (bound_.d2_derivative(d2) * d2) * divergence_gradient_.col(0);
     hyperpolicy_.distribution_backward(x, upstream_, out.gradient);
   }
-  if (what == Derivatives::all) {
+  if (what == Derivatives::value_gradient_and_parts) {
     out.estimate_gradient.setZero(p);
     hyperpolicy_.log_density_gradient(x, thetas, coefficients_, out.estimate_gradient);
     out.divergence_gradient.setZero(p);

@@ -14,8 +14,8 @@ class LinearModel final : public Surrogate {
     out.value = g_.dot(x - x0_);
     out.estimate = out.value;
     out.divergence = 1.0;
-    if (what != Derivatives::none) out.gradient = g_;
-    if (what == Derivatives::all) {
+    if (what != Derivatives::value_only) out.gradient = g_;
+    if (what == Derivatives::value_gradient_and_parts) {
       out.estimate_gradient = g_;
       out.divergence_gradient.setZero(g_.size());
     }
@@ -41,7 +41,7 @@ Eigen::VectorXd gradient_step(StepRule& rule, const Eigen::VectorXd& x0, const E
   }
   LinearModel model(x0, g);
   SurrogatePoint at_x0;
-  model.evaluate(x0, at_x0, Derivatives::value);
+  model.evaluate(x0, at_x0, Derivatives::value_and_gradient);
   const StepRequest request{x0, at_x0, g, g.squaredNorm()};
   StepResult result = rule.step(model, request);
   report.evaluations = result.evaluations;

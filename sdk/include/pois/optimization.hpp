@@ -16,12 +16,17 @@ struct SurrogatePoint {
   double value = 0.0;       // the bound L
   double estimate = 0.0;    // the importance-sampling estimate J
   double divergence = 1.0;  // d_2 (or its estimate) between candidate and behavioural
-  Eigen::VectorXd gradient;             // dL/dx (when requested)
-  Eigen::VectorXd estimate_gradient;    // dJ/dx (when parts are requested)
-  Eigen::VectorXd divergence_gradient;  // d d_2/dx (when parts are requested)
+  Eigen::VectorXd gradient;             // dL/dx (value_and_gradient and up)
+  Eigen::VectorXd estimate_gradient;    // dJ/dx (value_gradient_and_parts)
+  Eigen::VectorXd divergence_gradient;  // d d_2/dx (value_gradient_and_parts)
 };
 
-enum class Derivatives { none, value, all };
+// What Surrogate::evaluate computes besides value, estimate and divergence (always filled).
+enum class Derivatives {
+  value_only,                // no gradient: a trial point (line searches, rollback checks)
+  value_and_gradient,        // also `gradient` (dL/dx): the start of a step, gradient-based optimizers
+  value_gradient_and_parts,  // also `estimate_gradient` and `divergence_gradient` (trust-region constraints)
+};
 
 // Implemented by the host; valid during one call of a step rule or optimizer.
 class POIS_INTERFACE Surrogate {

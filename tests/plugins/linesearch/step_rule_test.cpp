@@ -27,13 +27,13 @@ class FunctionSurrogate final : public pois::Surrogate {
   bool evaluate(const Eigen::VectorXd& x, pois::SurrogatePoint& out, pois::Derivatives what) override {
     points.push_back(x);
     out.value = out.estimate = f_(x);
-    if (what != pois::Derivatives::none) out.gradient = g_(x);
+    if (what != pois::Derivatives::value_only) out.gradient = g_(x);
     return std::isfinite(out.value);
   }
   void direction(const Eigen::VectorXd&, const Eigen::VectorXd& g, Eigen::VectorXd& out) override { out = g; }
   pois::SurrogatePoint at(const Eigen::VectorXd& x) {
     pois::SurrogatePoint p;
-    evaluate(x, p, pois::Derivatives::value);
+    evaluate(x, p, pois::Derivatives::value_and_gradient);
     points.clear();
     return p;
   }

@@ -40,8 +40,8 @@ class ConcaveQuadratic : public pois::Surrogate {
     out.value = 3.0 - 0.5 * d.dot(a_ * d);
     out.estimate = out.value;
     out.divergence = 1.0 + 0.5 * x.squaredNorm();
-    if (what != Derivatives::none) out.gradient = -(a_ * d);
-    if (what == Derivatives::all) {
+    if (what != Derivatives::value_only) out.gradient = -(a_ * d);
+    if (what == Derivatives::value_gradient_and_parts) {
       out.estimate_gradient = out.gradient;
       out.divergence_gradient = x;
     }
@@ -73,7 +73,7 @@ class LinearEstimateQuadraticDivergence : public pois::Surrogate {
     out.estimate = a_.dot(x);
     out.divergence = 1.0 + x.dot(b_.cwiseProduct(x));
     out.value = out.estimate - std::sqrt(out.divergence);
-    if (what != Derivatives::none) {
+    if (what != Derivatives::value_only) {
       out.divergence_gradient = 2.0 * b_.cwiseProduct(x);
       out.estimate_gradient = a_;
       out.gradient = a_ - out.divergence_gradient / (2.0 * std::sqrt(out.divergence));
@@ -117,7 +117,7 @@ class FailingQuadratic : public ConcaveQuadratic {
 double value_at(const Eigen::VectorXd& x) {
   ConcaveQuadratic f;
   SurrogatePoint p;
-  f.evaluate(x, p, Derivatives::none);
+  f.evaluate(x, p, Derivatives::value_only);
   return p.value;
 }
 
@@ -166,7 +166,7 @@ TEST_P(ConstrainedAlgorithm, TrustRegionSolutionIsFeasibleAndNeverBelowTheStart)
   EXPECT_LE(f.divergence(r.x), 1.2) << r.status;
   EXPECT_GE(f.estimate(r.x), f.estimate(x0));
   SurrogatePoint at;
-  f.evaluate(r.x, at, Derivatives::none);
+  f.evaluate(r.x, at, Derivatives::value_only);
   EXPECT_DOUBLE_EQ(r.value, at.value);  // value is the bound at the returned point
 }
 
@@ -249,7 +249,7 @@ TEST(NloptOptimizer, AThrowingSurrogateIsReportedAndTheBestPointKept) {
     EXPECT_GE(r.value, value_at(x0));
     SurrogatePoint at;
     ConcaveQuadratic clean;
-    clean.evaluate(r.x, at, Derivatives::none);
+    clean.evaluate(r.x, at, Derivatives::value_only);
     EXPECT_DOUBLE_EQ(at.value, r.value) << a;
   }
 }

@@ -34,13 +34,14 @@ class CartPoleBound : public pois::Surrogate {
     hw::Rho r, g;
     for (int k = 0; k < hw::dimension; ++k) r[k] = x[k];
     hw::Bound::Parts parts;
-    const auto v = bound_.evaluate(r, what == Derivatives::none ? nullptr : &g,
-                                   what == Derivatives::all ? &parts : nullptr);
+    const auto v = bound_.evaluate(r, what == Derivatives::value_only ? nullptr : &g,
+                                   what == Derivatives::value_gradient_and_parts ? &parts : nullptr);
     out.value = v.bound;
     out.estimate = v.estimate;
     out.divergence = v.d2;
-    if (what != Derivatives::none) out.gradient = Eigen::Map<const Eigen::VectorXd>(g.data(), hw::dimension);
-    if (what == Derivatives::all) {
+    if (what != Derivatives::value_only)
+      out.gradient = Eigen::Map<const Eigen::VectorXd>(g.data(), hw::dimension);
+    if (what == Derivatives::value_gradient_and_parts) {
       out.estimate_gradient =
           Eigen::Map<const Eigen::VectorXd>(parts.estimate_gradient.data(), hw::dimension);
       out.divergence_gradient =
@@ -64,7 +65,7 @@ class CartPoleBound : public pois::Surrogate {
 
 SurrogatePoint at(CartPoleBound& f, const Eigen::VectorXd& x) {
   SurrogatePoint p;
-  f.evaluate(x, p, Derivatives::none);
+  f.evaluate(x, p, Derivatives::value_only);
   return p;
 }
 
