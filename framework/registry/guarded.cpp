@@ -12,16 +12,20 @@ namespace {
 
 // A ComponentError already names its origin (a component calling back into the host and
 // through another component); other exceptions are translated.
+// `method` names the interface method in the message. A LaneError (pois/environment.hpp)
+// says which lane of a lane step failed; the sampler turns that into an episode.
 template <class F>
-decltype(auto) forward_call(const std::string& origin, F&& f) {
+decltype(auto) forward_call(const std::string& origin, const char* method, F&& f) {
   try {
     return f();
   } catch (const ComponentError&) {
     throw;
+  } catch (const LaneError& e) {
+    throw ComponentError(origin, e.what(), method, e.lane());
   } catch (const std::exception& e) {
-    throw ComponentError(origin, e.what());
+    throw ComponentError(origin, e.what(), method);
   } catch (...) {
-    throw ComponentError(origin, "unknown exception");
+    throw ComponentError(origin, "unknown exception", method);
   }
 }
 
@@ -34,18 +38,20 @@ class GuardedEnvironment final : public Environment, public Origin {
   GuardedEnvironment(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), e_(static_cast<Environment&>(*keep_)) {}
   const Box& observation_space() const override {
-    return forward_call(origin, [&]() -> const Box& { return e_.observation_space(); });
+    return forward_call(origin, "observation_space", [&]() -> const Box& { return e_.observation_space(); });
   }
   const Box& action_space() const override {
-    return forward_call(origin, [&]() -> const Box& { return e_.action_space(); });
+    return forward_call(origin, "action_space", [&]() -> const Box& { return e_.action_space(); });
   }
-  std::size_t lanes() const override { return forward_call(origin, [&] { return e_.lanes(); }); }
+  std::size_t lanes() const override {
+    return forward_call(origin, "lanes", [&] { return e_.lanes(); });
+  }
   void reset(std::size_t lane, Rng& rng, double* observation) override {
-    forward_call(origin, [&] { e_.reset(lane, rng, observation); });
+    forward_call(origin, "reset", [&] { e_.reset(lane, rng, observation); });
   }
   void step(const double* actions, const std::uint8_t* active, Rng* rngs, double* observations,
             double* rewards, std::uint8_t* terminals) override {
-    forward_call(origin, [&] { e_.step(actions, active, rngs, observations, rewards, terminals); });
+    forward_call(origin, "step", [&] { e_.step(actions, active, rngs, observations, rewards, terminals); });
   }
 
  private:
@@ -57,20 +63,22 @@ class GuardedActionPolicy final : public ActionPolicy, public Origin {
  public:
   GuardedActionPolicy(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), p_(static_cast<ActionPolicy&>(*keep_)) {}
-  std::string_view family() const override { return forward_call(origin, [&] { return p_.family(); }); }
+  std::string_view family() const override {
+    return forward_call(origin, "family", [&] { return p_.family(); });
+  }
   std::size_t parameter_count() const override {
-    return forward_call(origin, [&] { return p_.parameter_count(); });
+    return forward_call(origin, "parameter_count", [&] { return p_.parameter_count(); });
   }
   Eigen::VectorXd initial_parameters(Rng& rng) const override {
-    return forward_call(origin, [&] { return p_.initial_parameters(rng); });
+    return forward_call(origin, "initial_parameters", [&] { return p_.initial_parameters(rng); });
   }
   void forward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& obs,
                Eigen::Ref<Eigen::MatrixXd> dist) override {
-    forward_call(origin, [&] { p_.forward(theta, obs, dist); });
+    forward_call(origin, "forward", [&] { p_.forward(theta, obs, dist); });
   }
   void backward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& obs,
                 const Eigen::Ref<const Eigen::MatrixXd>& upstream, Eigen::Ref<Eigen::VectorXd> grad) override {
-    forward_call(origin, [&] { p_.backward(theta, obs, upstream, grad); });
+    forward_call(origin, "backward", [&] { p_.backward(theta, obs, upstream, grad); });
   }
 
  private:
@@ -83,20 +91,20 @@ class GuardedController final : public Controller, public Origin {
   GuardedController(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), c_(static_cast<Controller&>(*keep_)) {}
   std::size_t parameter_count() const override {
-    return forward_call(origin, [&] { return c_.parameter_count(); });
+    return forward_call(origin, "parameter_count", [&] { return c_.parameter_count(); });
   }
   Eigen::VectorXd initial_parameters(Rng& rng) const override {
-    return forward_call(origin, [&] { return c_.initial_parameters(rng); });
+    return forward_call(origin, "initial_parameters", [&] { return c_.initial_parameters(rng); });
   }
   void act(const Eigen::Ref<const Eigen::MatrixXd>& params, const Eigen::Ref<const Eigen::MatrixXd>& obs,
            Eigen::Ref<Eigen::MatrixXd> actions) override {
-    forward_call(origin, [&] { c_.act(params, obs, actions); });
+    forward_call(origin, "act", [&] { c_.act(params, obs, actions); });
   }
   std::vector<std::string> groupings() const override {
-    return forward_call(origin, [&] { return c_.groupings(); });
+    return forward_call(origin, "groupings", [&] { return c_.groupings(); });
   }
   std::vector<std::size_t> parameter_groups(std::string_view grouping) const override {
-    return forward_call(origin, [&] { return c_.parameter_groups(grouping); });
+    return forward_call(origin, "parameter_groups", [&] { return c_.parameter_groups(grouping); });
   }
 
  private:
@@ -109,42 +117,47 @@ class GuardedDistribution final : public ParameterDistribution, public Origin {
   using V = Eigen::Ref<const Eigen::VectorXd>;
   GuardedDistribution(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), d_(static_cast<ParameterDistribution&>(*keep_)) {}
-  std::string_view family() const override { return forward_call(origin, [&] { return d_.family(); }); }
-  std::size_t dimension() const override { return forward_call(origin, [&] { return d_.dimension(); }); }
+  std::string_view family() const override {
+    return forward_call(origin, "family", [&] { return d_.family(); });
+  }
+  std::size_t dimension() const override {
+    return forward_call(origin, "dimension", [&] { return d_.dimension(); });
+  }
   std::size_t parameter_count() const override {
-    return forward_call(origin, [&] { return d_.parameter_count(); });
+    return forward_call(origin, "parameter_count", [&] { return d_.parameter_count(); });
   }
   Eigen::VectorXd initial_parameters(const V& theta0) const override {
-    return forward_call(origin, [&] { return d_.initial_parameters(theta0); });
+    return forward_call(origin, "initial_parameters", [&] { return d_.initial_parameters(theta0); });
   }
   void sample(const V& rho, Rng& rng, Eigen::Ref<Eigen::VectorXd> theta) const override {
-    forward_call(origin, [&] { d_.sample(rho, rng, theta); });
+    forward_call(origin, "sample", [&] { d_.sample(rho, rng, theta); });
   }
   void log_density(const V& rho, const Eigen::Ref<const Eigen::MatrixXd>& thetas,
                    Eigen::Ref<Eigen::VectorXd> out) const override {
-    forward_call(origin, [&] { d_.log_density(rho, thetas, out); });
+    forward_call(origin, "log_density", [&] { d_.log_density(rho, thetas, out); });
   }
   void log_density_gradient(const V& rho, const Eigen::Ref<const Eigen::MatrixXd>& thetas, const V& coefficients,
                             Eigen::Ref<Eigen::VectorXd> gradient) const override {
-    forward_call(origin, [&] { d_.log_density_gradient(rho, thetas, coefficients, gradient); });
+    forward_call(origin, "log_density_gradient",
+                 [&] { d_.log_density_gradient(rho, thetas, coefficients, gradient); });
   }
   bool natural_direction(const V& rho, const V& g, Eigen::Ref<Eigen::VectorXd> out) const override {
-    return forward_call(origin, [&] { return d_.natural_direction(rho, g, out); });
+    return forward_call(origin, "natural_direction", [&] { return d_.natural_direction(rho, g, out); });
   }
   void mean(const V& rho, Eigen::Ref<Eigen::VectorXd> theta) const override {
-    forward_call(origin, [&] { d_.mean(rho, theta); });
+    forward_call(origin, "mean", [&] { d_.mean(rho, theta); });
   }
   std::size_t distribution_size() const override {
-    return forward_call(origin, [&] { return d_.distribution_size(); });
+    return forward_call(origin, "distribution_size", [&] { return d_.distribution_size(); });
   }
   void distribution(const V& rho, Eigen::Ref<Eigen::VectorXd> out) const override {
-    forward_call(origin, [&] { d_.distribution(rho, out); });
+    forward_call(origin, "distribution", [&] { d_.distribution(rho, out); });
   }
   void distribution_backward(const V& rho, const V& upstream, Eigen::Ref<Eigen::VectorXd> gradient) const override {
-    forward_call(origin, [&] { d_.distribution_backward(rho, upstream, gradient); });
+    forward_call(origin, "distribution_backward", [&] { d_.distribution_backward(rho, upstream, gradient); });
   }
   std::vector<std::size_t> marginal_parameters(const std::vector<std::size_t>& block) const override {
-    return forward_call(origin, [&] { return d_.marginal_parameters(block); });
+    return forward_call(origin, "marginal_parameters", [&] { return d_.marginal_parameters(block); });
   }
 
  private:
@@ -157,14 +170,18 @@ class GuardedDivergence final : public Divergence, public Origin {
   using M = Eigen::Ref<const Eigen::MatrixXd>;
   GuardedDivergence(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), d_(static_cast<Divergence&>(*keep_)) {}
-  std::string_view family() const override { return forward_call(origin, [&] { return d_.family(); }); }
-  double order() const override { return forward_call(origin, [&] { return d_.order(); }); }
+  std::string_view family() const override {
+    return forward_call(origin, "family", [&] { return d_.family(); });
+  }
+  double order() const override {
+    return forward_call(origin, "order", [&] { return d_.order(); });
+  }
   void evaluate(const M& p, const M& q, Eigen::Ref<Eigen::VectorXd> values) const override {
-    forward_call(origin, [&] { d_.evaluate(p, q, values); });
+    forward_call(origin, "evaluate", [&] { d_.evaluate(p, q, values); });
   }
   void evaluate_with_gradient(const M& p, const M& q, Eigen::Ref<Eigen::VectorXd> values,
                               Eigen::Ref<Eigen::MatrixXd> grad_p) const override {
-    forward_call(origin, [&] { d_.evaluate_with_gradient(p, q, values, grad_p); });
+    forward_call(origin, "evaluate_with_gradient", [&] { d_.evaluate_with_gradient(p, q, values, grad_p); });
   }
 
  private:
@@ -176,15 +193,17 @@ class GuardedStepRule final : public StepRule, public Origin {
  public:
   GuardedStepRule(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), s_(static_cast<StepRule&>(*keep_)) {}
-  void begin_phase(std::size_t dimension) override { forward_call(origin, [&] { s_.begin_phase(dimension); }); }
+  void begin_phase(std::size_t dimension) override {
+    forward_call(origin, "begin_phase", [&] { s_.begin_phase(dimension); });
+  }
   StepResult step(Surrogate& f, const StepRequest& request) override {
-    return forward_call(origin, [&] { return s_.step(f, request); });
+    return forward_call(origin, "step", [&] { return s_.step(f, request); });
   }
   Eigen::VectorXd state() const override {
-    return forward_call(origin, [&] { return s_.state(); });
+    return forward_call(origin, "state", [&] { return s_.state(); });
   }
   void restore(const Eigen::Ref<const Eigen::VectorXd>& state) override {
-    forward_call(origin, [&] { s_.restore(state); });
+    forward_call(origin, "restore", [&] { s_.restore(state); });
   }
 
  private:
@@ -197,7 +216,7 @@ class GuardedOptimizer final : public Optimizer, public Origin {
   GuardedOptimizer(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), o_(static_cast<Optimizer&>(*keep_)) {}
   PhaseResult optimize(Surrogate& f, const Eigen::VectorXd& x0, const PhaseLimits& limits) override {
-    return forward_call(origin, [&] { return o_.optimize(f, x0, limits); });
+    return forward_call(origin, "optimize", [&] { return o_.optimize(f, x0, limits); });
   }
 
  private:
@@ -212,16 +231,18 @@ class GuardedValueFunction final : public ValueFunction, public Origin {
   void fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
            const Eigen::Ref<const Eigen::VectorXd>& time_steps,
            const Eigen::Ref<const Eigen::VectorXd>& targets, Rng& rng) override {
-    forward_call(origin, [&] { v_.fit(observations, time_steps, targets, rng); });
+    forward_call(origin, "fit", [&] { v_.fit(observations, time_steps, targets, rng); });
   }
   void predict(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                const Eigen::Ref<const Eigen::VectorXd>& time_steps,
                Eigen::Ref<Eigen::VectorXd> values) override {
-    forward_call(origin, [&] { v_.predict(observations, time_steps, values); });
+    forward_call(origin, "predict", [&] { v_.predict(observations, time_steps, values); });
   }
-  Eigen::VectorXd state() const override { return forward_call(origin, [&] { return v_.state(); }); }
+  Eigen::VectorXd state() const override {
+    return forward_call(origin, "state", [&] { return v_.state(); });
+  }
   void restore(const Eigen::Ref<const Eigen::VectorXd>& state) override {
-    forward_call(origin, [&] { v_.restore(state); });
+    forward_call(origin, "restore", [&] { v_.restore(state); });
   }
 
  private:

@@ -42,7 +42,11 @@ IterationRecord sample(Experiment& experiment, std::size_t it, std::size_t n_ite
   rec.iterations = n_iterations;
   const auto t0 = Clock::now();
   Batch& batch = experiment.batch();
-  experiment.sampler().collect(it, experiment.algorithm().parameters(), batch);
+  try {
+    experiment.sampler().collect(it, experiment.algorithm().parameters(), batch);
+  } catch (const ComponentError& e) {
+    throw e.within("iteration " + std::to_string(rec.iteration));
+  }
   rec.sample_s = seconds_since(t0);
   const Eigen::VectorXd& r = batch.undiscounted_returns;
   rec.return_mean = r.mean();
@@ -175,12 +179,15 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     emit(measured, wall(), "checkpoint", outcome.checkpoint.filename().string());
   };
 
+  // The iteration in progress (1-based, as in progress.csv): what a failure is reported at.
+  std::size_t current = first;
   try {
     for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
       if (control.stop && control.stop->load()) {
         outcome.status = "interrupted";
         break;
       }
+      current = it + 1;
       IterationRecord rec = sample(experiment, it, n_iterations, outcome);
       // A batch without finite returns has nothing to learn from: it ends the run.
       const bool finite =
@@ -188,7 +195,11 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       // The last batch is only measured: its update would have no batch to show it.
       const bool update = finite && it + 1 < n_iterations;
       const auto t0 = Clock::now();
-      if (update) rec.report = experiment.algorithm().update(experiment.batch());
+      try {
+        if (update) rec.report = experiment.algorithm().update(experiment.batch());
+      } catch (const ComponentError& e) {
+        throw e.within("iteration " + std::to_string(current) + " (update)");
+      }
       rec.optimize_s = seconds_since(t0);
       rec.wall_s = wall();
       dir.append_row(rec);
@@ -238,7 +249,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     // A full disk may be why: the reserve gives the last writes their room.
     dir.release_space();
     try {
-      emit(outcome.iterations, outcome.wall_s, "failed", e.what());
+      emit(current, outcome.wall_s, "failed", e.what());
     } catch (const std::exception&) {
     }
     try {

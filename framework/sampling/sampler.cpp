@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <stdexcept>
+#include <string>
+
+#include "core/errors.hpp"
 
 namespace pois {
 
@@ -118,6 +121,18 @@ void Sampler::work(Worker& w) {
   const bool record = settings_.record_steps;
   const double gamma = settings_.gamma;
 
+  // A component's error names the episode it happened in: lane `lane`'s, when known,
+  // else those of every active lane (a controller or policy evaluates them together).
+  auto in_episodes = [&](const ComponentError& e, std::optional<std::size_t> lane) {
+    if (lane && *lane < K && w.episode[*lane] != no_episode)
+      return e.within("episode " + std::to_string(w.episode[*lane]));
+    std::string list;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < K; ++k)
+      if (w.active[k]) list += (n++ ? ", " : "") + std::to_string(w.episode[k]);
+    return e.within(n == 1 ? "episode " + list : "one of episodes " + list + " (stepped together)");
+  };
+
   auto start_episode = [&](std::size_t k) {
     const std::size_t i = next_episode_.fetch_add(1);
     if (i >= N) {
@@ -136,10 +151,14 @@ void Sampler::work(Worker& w) {
     // Antithetic pairs: episode 2k+1 redraws episode 2k's parameters and mirrors them.
     const bool mirror = settings_.antithetic && i % 2 == 1;
     Rng parameter_rng = Rng::derive(settings_.seed, iteration_, mirror ? i - 1 : i, Rng::parameters);
-    actor.begin_episode(k, parameter_rng,
-                        parameter_dim_ ? slot_parameters_.col(static_cast<Eigen::Index>(i)).data() : nullptr,
-                        mirror);
-    env.reset(k, w.environment_rngs[k], w.observations.col(static_cast<Eigen::Index>(k)).data());
+    try {
+      actor.begin_episode(
+          k, parameter_rng,
+          parameter_dim_ ? slot_parameters_.col(static_cast<Eigen::Index>(i)).data() : nullptr, mirror);
+      env.reset(k, w.environment_rngs[k], w.observations.col(static_cast<Eigen::Index>(k)).data());
+    } catch (const ComponentError& e) {
+      throw in_episodes(e, k);
+    }
     return true;
   };
 
@@ -152,15 +171,23 @@ void Sampler::work(Worker& w) {
           slot_observations_.col(static_cast<Eigen::Index>(w.episode[k] * H + w.t[k])) =
               w.observations.col(static_cast<Eigen::Index>(k));
     }
-    actor.act(w.observations, w.policy_rngs.data(), w.actions);
+    try {
+      actor.act(w.observations, w.policy_rngs.data(), w.actions);
+    } catch (const ComponentError& e) {
+      throw in_episodes(e, std::nullopt);
+    }
     if (record) {
       for (std::size_t k = 0; k < K; ++k)
         if (w.active[k])
           slot_actions_.col(static_cast<Eigen::Index>(w.episode[k] * H + w.t[k])) =
               w.actions.col(static_cast<Eigen::Index>(k));
     }
-    env.step(w.actions.data(), w.active.data(), w.environment_rngs.data(), w.observations.data(),
-             w.rewards.data(), w.terminals.data());
+    try {
+      env.step(w.actions.data(), w.active.data(), w.environment_rngs.data(), w.observations.data(),
+               w.rewards.data(), w.terminals.data());
+    } catch (const ComponentError& e) {
+      throw in_episodes(e, e.lane());
+    }
     for (std::size_t k = 0; k < K; ++k) {
       if (!w.active[k]) continue;
       const double r = w.rewards[static_cast<Eigen::Index>(k)];

@@ -189,10 +189,22 @@ TEST_F(Cli, RefusesToOverwriteARunUnlessForced) {
 TEST_F(Cli, AFailingComponentIsReportedWithItsNameAndExitsOne) {
   auto m = write("throw.toml", walk_manifest("throwing-task") + "\n");
   const fs::path out = dir_ / "run";
-  auto r = run({"run", m.string(), "--out", out.string(), "--set", "environment.after=3"});
+  // One thread, one lane: 20 episodes of 30 steps per iteration, so step call 700 is
+  // step 10 of episode 3 (counting from 0) in iteration 2.
+  auto r = run({"run", m.string(), "--out", out.string(), "--set", "environment.after=700", "--set",
+                "run.threads=1", "--set", "run.lanes=1"});
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("testkit/throwing-task: boom in step"), std::string::npos) << r.err;
+  // The method, the iteration and the episode.
+  EXPECT_NE(r.err.find("component testkit/throwing-task, step() in iteration 2, episode 3: boom in step"),
+            std::string::npos)
+      << r.err;
   EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"failed\""), std::string::npos);
+  // events.jsonl records the failure at the iteration in progress, not the last finished one.
+  const std::string events = slurp(out / "events.jsonl");
+  const auto failed = events.rfind("{\"iteration\": ");
+  ASSERT_NE(failed, std::string::npos) << events;
+  EXPECT_EQ(events.compare(failed, 17, "{\"iteration\": 2, "), 0) << events;
+  EXPECT_NE(events.find("\"failed\"", failed), std::string::npos) << events;
 }
 
 TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {

@@ -136,6 +136,10 @@ TEST(PluginLibrary, MethodExceptionBecomesAComponentError) {
   } catch (const ComponentError& e) {
     EXPECT_EQ(e.origin(), "testkit/throwing-task");
     EXPECT_NE(std::string(e.what()).find("boom in step"), std::string::npos);
+    // The method, and the lane whose task threw (TaskEnvironment's LaneError).
+    EXPECT_EQ(e.method(), "step");
+    EXPECT_EQ(e.lane(), std::optional<std::size_t>(0));
+    EXPECT_EQ(std::string(e.what()), "component testkit/throwing-task, step(): boom in step");
   }
 }
 

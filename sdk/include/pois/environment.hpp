@@ -6,6 +6,9 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "pois/component.hpp"
@@ -34,6 +37,17 @@ class POIS_INTERFACE Environment : public Component {
   // Must not allocate.
   virtual void step(const double* actions, const std::uint8_t* active, Rng* rngs,
                     double* observations, double* rewards, std::uint8_t* terminals) = 0;
+};
+
+// What an Environment throws from step() when one lane's copy failed: the host then names
+// that lane's episode in its message. TaskEnvironment throws it for every Task.
+class POIS_INTERFACE LaneError : public std::runtime_error {
+ public:
+  LaneError(std::size_t lane, const std::string& message) : std::runtime_error(message), lane_(lane) {}
+  std::size_t lane() const { return lane_; }
+
+ private:
+  std::size_t lane_;
 };
 
 // A single-instance task as plugin authors write it.
@@ -67,11 +81,18 @@ class TaskEnvironment final : public Environment {
   void step(const double* actions, const std::uint8_t* active, Rng* rngs, double* observations,
             double* rewards, std::uint8_t* terminals) override {
     const std::size_t na = action_space_.dim(), no = observation_space_.dim();
-    for (std::size_t k = 0; k < tasks_.size(); ++k) {
-      if (!active[k]) continue;
-      const Transition tr = tasks_[k].step(actions + k * na, rngs[k], observations + k * no);
-      rewards[k] = tr.reward;
-      terminals[k] = tr.terminal ? 1 : 0;
+    std::size_t k = 0;
+    try {  // one try block around the loop: nothing on the path that does not throw
+      for (; k < tasks_.size(); ++k) {
+        if (!active[k]) continue;
+        const Transition tr = tasks_[k].step(actions + k * na, rngs[k], observations + k * no);
+        rewards[k] = tr.reward;
+        terminals[k] = tr.terminal ? 1 : 0;
+      }
+    } catch (const std::exception& e) {
+      throw LaneError(k, e.what());
+    } catch (...) {
+      throw LaneError(k, "unknown exception");
     }
   }
   // For tests and tools that need the task itself (e.g. closed-form returns).
