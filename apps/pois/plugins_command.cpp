@@ -136,6 +136,12 @@ int plugins_command(bool verbose, const std::vector<std::string>& paths) {
     }
   }
 
+  if (const auto shadowed = registry.shadowed(); !shadowed.empty()) {
+    std::printf("\nshadowed (not used: a library of the same name comes earlier in the search order):\n");
+    for (const auto& s : shadowed)
+      std::printf("  %s  shadowed by %s\n", s.library.string().c_str(), s.used.string().c_str());
+  }
+
   if (verbose) {
     std::printf("\nbuilt-in algorithms ([algorithm] name = ...):\n");
     for (const auto& a : algorithm_catalogue()) {

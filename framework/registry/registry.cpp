@@ -1,5 +1,6 @@
 #include "registry/registry.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -106,10 +107,11 @@ std::shared_ptr<PluginLibrary> Registry::load(const std::string& plugin, const f
   return lib;
 }
 
-std::vector<fs::path> Registry::discover() const {
+namespace {
+// Every plugin library of the search directories in search order, sorted within each.
+std::vector<fs::path> every_library(const std::vector<fs::path>& directories) {
   std::vector<fs::path> out;
-  std::set<std::string> seen;
-  for (const auto& d : directories_) {
+  for (const auto& d : directories) {
     std::vector<fs::path> here;
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(d, ec)) {
@@ -118,8 +120,26 @@ std::vector<fs::path> Registry::discover() const {
       if (!name.empty()) here.push_back(entry.path());
     }
     std::sort(here.begin(), here.end());
-    for (const auto& p : here)
-      if (seen.insert(plugin_name_from_path(p)).second) out.push_back(p);
+    out.insert(out.end(), here.begin(), here.end());
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<fs::path> Registry::discover() const {
+  std::vector<fs::path> out;
+  std::set<std::string> seen;
+  for (const auto& p : every_library(directories_))
+    if (seen.insert(plugin_name_from_path(p)).second) out.push_back(p);
+  return out;
+}
+
+std::vector<Registry::Shadowed> Registry::shadowed() const {
+  std::vector<Shadowed> out;
+  std::map<std::string, fs::path> first;
+  for (const auto& p : every_library(directories_)) {
+    const auto [it, inserted] = first.emplace(plugin_name_from_path(p), p);
+    if (!inserted) out.push_back({p, it->second});
   }
   return out;
 }

@@ -33,6 +33,14 @@ class Registry {
   // Every pois-*.so in the search directories, first occurrence of each name.
   std::vector<std::filesystem::path> discover() const;
 
+  // A library that discover() and locate() pass over: a same-named one comes earlier in
+  // the search order.
+  struct Shadowed {
+    std::filesystem::path library;  // not used
+    std::filesystem::path used;     // the same name, earlier
+  };
+  std::vector<Shadowed> shadowed() const;
+
  private:
   std::vector<std::filesystem::path> directories_;
   std::map<std::filesystem::path, std::shared_ptr<PluginLibrary>> loaded_;

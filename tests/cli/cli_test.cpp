@@ -231,6 +231,24 @@ TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {
   EXPECT_EQ(bad.code, 2);
 }
 
+TEST_F(Cli, PluginsReportsALibraryShadowedByOneEarlierInTheSearchOrder) {
+  const fs::path first = dir_ / "first", second = dir_ / "second";
+  fs::create_directories(first);
+  fs::create_directories(second);
+  fs::copy_file(fs::path(plugin_dir) / "pois-testkit.so", first / "pois-testkit.so");
+  fs::copy_file(fs::path(plugin_dir) / "pois-testkit.so", second / "pois-testkit.so");
+  auto r = run({"plugins", "--path", first.string(), "--path", second.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const std::string used = fs::weakly_canonical(first / "pois-testkit.so").string();
+  const std::string hidden = fs::weakly_canonical(second / "pois-testkit.so").string();
+  EXPECT_NE(r.out.find("plugin testkit  (" + used + ")"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shadowed (not used"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  " + hidden + "  shadowed by " + used + "\n"), std::string::npos) << r.out;
+  // Without a second copy nothing is shadowed.
+  auto alone = run({"plugins", "--path", first.string()});
+  EXPECT_EQ(alone.out.find("shadowed"), std::string::npos) << alone.out;
+}
+
 TEST_F(Cli, PlainLinesWhenNotATerminalAndQuietSilencesThem) {
   auto m = write("walk.toml", walk_manifest());
   auto r = run({"run", m.string(), "--out", (dir_ / "plain").string()});
