@@ -33,6 +33,8 @@ std::unique_ptr<Loaded> load_experiment(const std::string& manifest, const std::
   l->registry = std::make_unique<Registry>(plugin_directories(doc));
   l->manifest = resolve_manifest(doc, *l->registry);
   l->experiment = std::make_unique<Experiment>(l->manifest);
+  // Once the manifest is accepted: a refusal's message stays the first line on stderr.
+  for (const auto& note : doc.notes()) std::fprintf(stderr, "pois: %s\n", note.c_str());
   return l;
 }
 

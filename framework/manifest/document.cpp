@@ -93,6 +93,33 @@ void ManifestDocument::apply_override(std::string_view assignment) {
   toml::node* existing = table->get(keys.back());
   if (existing && existing->is_table())
     throw InputError({flag, 0, 0}, "\"" + path + "\" is a table; set one of its keys instead");
+  // A slot switched to another component: its other keys in the file were the old one's.
+  const bool slot_table =
+      keys.size() == 2 && keys[0] != "run" && keys[0] != "plugins" && keys[0] != "algorithm";
+  // (A value that is not a string switches nothing: resolving refuses it at its flag.)
+  const bool names_a_component = bare_string || parsed.get("v")->is_string();
+  if (slot_table && (keys[1] == "component" || keys[1] == "plugin") && names_a_component) {
+    const auto* now = existing ? existing->as_string() : nullptr;
+    const bool same =
+        now && (bare_string ? now->get() == text : parsed.get("v")->as_string()->get() == now->get());
+    if (!same) {
+      std::vector<std::string> dropped;
+      for (const auto& [key, node] : *table) {
+        const std::string k(key.str());
+        if (k == "plugin" || k == "component" || overrides_.count(keys[0] + "." + k)) continue;
+        dropped.push_back(k);
+      }
+      std::string list;
+      for (const auto& k : dropped) {
+        table->erase(k);
+        list += (list.empty() ? "" : ", ") + k;
+      }
+      if (!dropped.empty())
+        notes_.push_back(flag + ": dropped " + list + " from [" + keys[0] +
+                         "] (parameters of the component it replaces; give the new one's with --set " +
+                         keys[0] + ".KEY=VALUE)");
+    }
+  }
   if (bare_string)
     table->insert_or_assign(keys.back(), text);
   else

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -23,7 +24,11 @@ class ManifestDocument {
 
   // "--set a.b.c=value": the value is read as a TOML value (1, 0.5, true, "x", [1, 2]) or,
   // if it is not one, as a bare string. Errors name the flag.
+  // Switching a slot's component ("--set step.component=fixed" or "step.plugin=...", to
+  // another value than the file's) drops the parameters the file gave that table, which
+  // belonged to the old component; keys given by --set flags stay. notes() says what went.
   void apply_override(std::string_view assignment);
+  const std::vector<std::string>& notes() const { return notes_; }
 
   const toml::table& root() const { return root_; }
   const std::string& source_name() const { return source_name_; }
@@ -41,6 +46,7 @@ class ManifestDocument {
   std::string source_name_;
   std::filesystem::path base_directory_;
   std::map<std::string, std::string, std::less<>> overrides_;  // path -> "--set path=value"
+  std::vector<std::string> notes_;
 };
 
 }  // namespace pois

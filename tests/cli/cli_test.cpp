@@ -138,6 +138,31 @@ TEST_F(Cli, SetOverridesAreTypedAndNamed) {
   EXPECT_NE(range.err.find("--set run.episodes=0"), std::string::npos) << range.err;
 }
 
+TEST_F(Cli, SwitchingASlotsComponentWithSetDropsTheOldComponentsParameters) {
+  auto m = write("step.toml", walk_manifest() +
+                                  "\n[step]\nplugin = \"linesearch\"\ncomponent = \"parabolic\"\neta = 3.0\n"
+                                  "max_iterations = 7\n");
+  // eta and max_iterations belong to the parabolic line search; the fixed step has neither.
+  auto r = run({"run", m.string(), "--out", (dir_ / "fixed").string(), "--quiet", "--set",
+                "step.component=fixed", "--set", "step.step_size=0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("--set step.component=fixed: dropped eta, max_iterations from [step]"),
+            std::string::npos)
+      << r.err;
+  const std::string resolved = slurp(dir_ / "fixed" / "manifest.toml");
+  EXPECT_NE(resolved.find("component = \"fixed\""), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("step_size = 0.5"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved.find("eta ="), std::string::npos) << resolved;
+  // The same component again keeps the file's parameters, and says nothing.
+  auto same = run({"validate", m.string(), "--set", "step.component=parabolic"});
+  EXPECT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(same.err.find("dropped"), std::string::npos) << same.err;
+  // A parameter the new component does not have, given by --set, is still refused by name.
+  auto bad = run({"validate", m.string(), "--set", "step.component=fixed", "--set", "step.eta=2"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--set step.eta=2"), std::string::npos) << bad.err;
+}
+
 TEST_F(Cli, RunWritesProgressManifestAndSummary) {
   auto m = write("walk.toml", walk_manifest());
   const fs::path out = dir_ / "run";
