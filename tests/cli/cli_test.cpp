@@ -318,6 +318,9 @@ TEST_F(Cli, LiveLineOnATerminal) {
   EXPECT_EQ(text.substr(first, fourth - first).find('\n'), std::string::npos) << text;
   for (const char* field : {"return", "bound", "ess", "steps/s", "elapsed", "eta"})
     EXPECT_NE(text.find(field, fourth), std::string::npos) << field;
+  // The last batch is measured, not optimised: "-", never "nan", on the live line too.
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+  EXPECT_NE(text.find("bound -  ess -", fourth), std::string::npos) << text.substr(fourth);
 }
 
 TEST_F(Cli, PlainLinesShowADashForWhatAnIterationDoesNotCompute) {
