@@ -45,6 +45,38 @@ test "$rows" -eq 15 || { echo "FAIL: expected 15 progress rows, got $rows" >&2; 
 grep -q '"status": "complete"' "$work/run/summary.json"
 # The controller learns: the last batch does better than the first.
 awk -F, 'NR==2{first=$4} END{last=$4; if (!(last > first)) {print "FAIL: no improvement " first " -> " last; exit 1}; print "mean return " first " -> " last}' "$work/run/progress.csv"
+echo "== every other example: a project of its own, built without a build type, installed and run"
+# name:manifest:learns (learns = the last batch's mean return beats the first's).
+for entry in armijo-step:lqg-ppois-armijo.toml:learns tanh-policy:lqg-apois-tanh.toml:learns \
+  rbf-controller:mountain-car-ppois-rbf.toml:finite full-gaussian:lqg-ppois-full-gaussian.toml:learns \
+  projected-adam:lqg-ppois-projected-adam.toml:learns time-baseline:lqg-reinforce-time-baseline.toml:learns; do
+  IFS=: read -r name manifest check <<<"$entry"
+  source_dir=$(dirname "$example")/$name
+  build_dir=$work/$name-build
+  cmake -S "$source_dir" -B "$build_dir" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+    >"$work/$name-configure.log"
+  cmake --build "$build_dir" >"$work/$name-build.log"
+  command=$(grep '"command"' "$build_dir/compile_commands.json" | grep "${name//-/_}.cpp")
+  [[ " $command " == *" -O3 "* ]] || { echo "FAIL: $name is not compiled with -O3: $command" >&2; exit 1; }
+  cmake --install "$build_dir" --prefix "$prefix" >>"$work/install.log"
+  test -f "$prefix/lib/pois/pois-$name.so"
+  "$prefix/bin/pois" validate "$source_dir/$manifest" >"$work/$name-validate.txt"
+  "$prefix/bin/pois" run "$source_dir/$manifest" --out "$work/$name-run" --quiet
+  grep -q '"status": "complete"' "$work/$name-run/summary.json" ||
+    { echo "FAIL: $name: the run did not complete" >&2; cat "$work/$name-run/summary.json" >&2; exit 1; }
+  iterations=$(sed -n 's/^iterations = //p' "$source_dir/$manifest")
+  rows=$(($(wc -l <"$work/$name-run/progress.csv") - 1))
+  test "$rows" -eq "$iterations" || { echo "FAIL: $name: $rows progress rows, expected $iterations" >&2; exit 1; }
+  # Every iteration's mean return is a finite number; with "learns", the last beats the first.
+  awk -F, -v name="$name" -v check="$check" '
+    NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "return_mean") col = i; next }
+    { v = $col; if (v !~ /^-?[0-9.]+([eE][-+]?[0-9]+)?$/) { print "FAIL: " name ": return_mean " v; bad = 1; exit }
+      if (NR == 2) first = v; last = v }
+    END { if (bad) exit 1
+          if (check == "learns" && !(last > first)) { print "FAIL: " name ": no improvement " first " -> " last; exit 1 }
+          print name ": mean return " first " -> " last }' "$work/$name-run/progress.csv"
+done
+
 echo "== an out-of-tree plugin registers a value function"
 mkdir -p "$work/testkit"
 printf '%s\n' 'cmake_minimum_required(VERSION 3.25)' 'project(out_of_tree_testkit LANGUAGES CXX)' \
