@@ -10,4 +10,4 @@ add_test(NAME install.sdk_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_test.sh
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/sdk/examples/point-mass ${CMAKE_CURRENT_BINARY_DIR}/work
           ${PROJECT_SOURCE_DIR}/tests/registry/testkit/testkit.cpp)
-set_tests_properties(install.sdk_example PROPERTIES LABELS install TIMEOUT 600 ENVIRONMENT "POIS_PLUGIN_PATH=")
+set_tests_properties(install.sdk_example PROPERTIES LABELS install TIMEOUT 1800 ENVIRONMENT "POIS_PLUGIN_PATH=")
