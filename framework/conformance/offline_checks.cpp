@@ -80,7 +80,7 @@ std::vector<StepRecord> run_steps(StepRule& rule, Problem& p, const std::string&
   Eigen::VectorXd x = p.x0, n(dim);
   SurrogatePoint at;
   for (int k = 0; k < steps; ++k) {
-    p.f.evaluate(x, at, Derivatives::value);
+    p.f.evaluate(x, at, Derivatives::value_and_gradient);
     p.f.direction(x, at.gradient, n);
     const double slope = at.gradient.dot(n);
     if (!(slope > 0.0)) break;
@@ -180,7 +180,7 @@ CheckResults check_step_rule(const ComponentMaker& maker, const CheckOptions& op
     const Eigen::VectorXd x = first.back().result.x;
     SurrogatePoint at;
     Eigen::VectorXd n(dim);
-    p.f.evaluate(x, at, Derivatives::value);
+    p.f.evaluate(x, at, Derivatives::value_and_gradient);
     p.f.direction(x, at.gradient, n);
     const double slope = at.gradient.dot(n);
     const StepResult ra = a->step(p.f, StepRequest{x, at, n, slope});

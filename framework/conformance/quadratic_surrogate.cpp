@@ -34,8 +34,8 @@ bool QuadraticSurrogate::evaluate(const Eigen::VectorXd& x, SurrogatePoint& out,
   out.value = -0.5 * d.dot(a_ * d);
   out.divergence = 1.0 + 0.5 * e.squaredNorm();
   out.estimate = out.value + lambda_ * (out.divergence - 1.0);
-  if (what != Derivatives::none) out.gradient = -(a_ * d);
-  if (what == Derivatives::all) {
+  if (what != Derivatives::value_only) out.gradient = -(a_ * d);
+  if (what == Derivatives::value_gradient_and_parts) {
     out.divergence_gradient = e;
     out.estimate_gradient = out.gradient + lambda_ * e;
   }

@@ -50,13 +50,13 @@ TEST(QuadraticSurrogate, IsConcaveWithItsDerivativesRightAndItsMaximiserKnown) {
   Eigen::VectorXd x = x0;
   x(1) -= 0.2;
   SurrogatePoint p;
-  ASSERT_TRUE(f.evaluate(x, p, Derivatives::all));
+  ASSERT_TRUE(f.evaluate(x, p, Derivatives::value_gradient_and_parts));
   EXPECT_DOUBLE_EQ(p.value, f.value(x));
   EXPECT_LT(p.value, 0.0);
   auto component = [&](auto pick) {
     return [&f, pick](const Eigen::VectorXd& y) {
       SurrogatePoint q;
-      f.evaluate(y, q, Derivatives::none);
+      f.evaluate(y, q, Derivatives::value_only);
       return pick(q);
     };
   };
@@ -69,7 +69,7 @@ TEST(QuadraticSurrogate, IsConcaveWithItsDerivativesRightAndItsMaximiserKnown) {
   EXPECT_EQ(f.value(f.maximiser()), 0.0);
   EXPECT_DOUBLE_EQ(p.value, p.estimate - 0.25 * (p.divergence - 1.0));
   const long before = f.evaluations();
-  f.evaluate(x, p, Derivatives::none);
+  f.evaluate(x, p, Derivatives::value_only);
   EXPECT_EQ(f.evaluations(), before + 1);  // value() does not count, evaluate() does
 }
 

@@ -195,7 +195,7 @@ class BlindStep final : public StepRule {
     StepResult out;
     out.x = r.x0 + 0.01 * r.direction;
     SurrogatePoint p;
-    f.evaluate(out.x, p, Derivatives::none);
+    f.evaluate(out.x, p, Derivatives::value_only);
     out.value = p.value;
     out.evaluations = 1;
     out.step_size = 0.01;
@@ -219,7 +219,7 @@ class UnlimitedStep final : public StepRule {
       const double alpha = std::ldexp(1.0, -k);
       const Eigen::VectorXd x = r.x0 + alpha * r.direction;
       ++out.evaluations;
-      if (f.evaluate(x, p, Derivatives::none) && p.value > out.value) {
+      if (f.evaluate(x, p, Derivatives::value_only) && p.value > out.value) {
         out.x = x;
         out.value = p.value;
         out.step_size = alpha;
@@ -237,7 +237,7 @@ class EndlessOptimizer final : public Optimizer {
   PhaseResult optimize(Surrogate& f, const Eigen::VectorXd& x0, const PhaseLimits&) override {
     PhaseResult out;
     SurrogatePoint p;
-    f.evaluate(x0, p, Derivatives::value);
+    f.evaluate(x0, p, Derivatives::value_and_gradient);
     out.x = x0;
     out.value = p.value;
     out.evaluations = 1;
@@ -246,7 +246,7 @@ class EndlessOptimizer final : public Optimizer {
       x += 1e-4 * p.gradient;
       ++out.evaluations;
       ++out.iterations;
-      if (!f.evaluate(x, p, Derivatives::value)) break;
+      if (!f.evaluate(x, p, Derivatives::value_and_gradient)) break;
       if (p.value > out.value) {
         out.x = x;
         out.value = p.value;

@@ -138,6 +138,31 @@ TEST_F(Cli, SetOverridesAreTypedAndNamed) {
   EXPECT_NE(range.err.find("--set run.episodes=0"), std::string::npos) << range.err;
 }
 
+TEST_F(Cli, SwitchingASlotsComponentWithSetDropsTheOldComponentsParameters) {
+  auto m = write("step.toml", walk_manifest() +
+                                  "\n[step]\nplugin = \"linesearch\"\ncomponent = \"parabolic\"\neta = 3.0\n"
+                                  "max_iterations = 7\n");
+  // eta and max_iterations belong to the parabolic line search; the fixed step has neither.
+  auto r = run({"run", m.string(), "--out", (dir_ / "fixed").string(), "--quiet", "--set",
+                "step.component=fixed", "--set", "step.step_size=0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("--set step.component=fixed: dropped eta, max_iterations from [step]"),
+            std::string::npos)
+      << r.err;
+  const std::string resolved = slurp(dir_ / "fixed" / "manifest.toml");
+  EXPECT_NE(resolved.find("component = \"fixed\""), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("step_size = 0.5"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved.find("eta ="), std::string::npos) << resolved;
+  // The same component again keeps the file's parameters, and says nothing.
+  auto same = run({"validate", m.string(), "--set", "step.component=parabolic"});
+  EXPECT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(same.err.find("dropped"), std::string::npos) << same.err;
+  // A parameter the new component does not have, given by --set, is still refused by name.
+  auto bad = run({"validate", m.string(), "--set", "step.component=fixed", "--set", "step.eta=2"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--set step.eta=2"), std::string::npos) << bad.err;
+}
+
 TEST_F(Cli, RunWritesProgressManifestAndSummary) {
   auto m = write("walk.toml", walk_manifest());
   const fs::path out = dir_ / "run";
@@ -189,10 +214,22 @@ TEST_F(Cli, RefusesToOverwriteARunUnlessForced) {
 TEST_F(Cli, AFailingComponentIsReportedWithItsNameAndExitsOne) {
   auto m = write("throw.toml", walk_manifest("throwing-task") + "\n");
   const fs::path out = dir_ / "run";
-  auto r = run({"run", m.string(), "--out", out.string(), "--set", "environment.after=3"});
+  // One thread, one lane: 20 episodes of 30 steps per iteration, so step call 700 is
+  // step 10 of episode 3 (counting from 0) in iteration 2.
+  auto r = run({"run", m.string(), "--out", out.string(), "--set", "environment.after=700", "--set",
+                "run.threads=1", "--set", "run.lanes=1"});
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("testkit/throwing-task: boom in step"), std::string::npos) << r.err;
+  // The method, the iteration and the episode.
+  EXPECT_NE(r.err.find("component testkit/throwing-task, step() in iteration 2, episode 3: boom in step"),
+            std::string::npos)
+      << r.err;
   EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"failed\""), std::string::npos);
+  // events.jsonl records the failure at the iteration in progress, not the last finished one.
+  const std::string events = slurp(out / "events.jsonl");
+  const auto failed = events.rfind("{\"iteration\": ");
+  ASSERT_NE(failed, std::string::npos) << events;
+  EXPECT_EQ(events.compare(failed, 17, "{\"iteration\": 2, "), 0) << events;
+  EXPECT_NE(events.find("\"failed\"", failed), std::string::npos) << events;
 }
 
 TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {
@@ -217,6 +254,24 @@ TEST_F(Cli, PluginsListsComponentsAndVerbosePrintsParameters) {
 
   auto bad = run({"plugins", "--path", (dir_ / "nowhere").string()});
   EXPECT_EQ(bad.code, 2);
+}
+
+TEST_F(Cli, PluginsReportsALibraryShadowedByOneEarlierInTheSearchOrder) {
+  const fs::path first = dir_ / "first", second = dir_ / "second";
+  fs::create_directories(first);
+  fs::create_directories(second);
+  fs::copy_file(fs::path(plugin_dir) / "pois-testkit.so", first / "pois-testkit.so");
+  fs::copy_file(fs::path(plugin_dir) / "pois-testkit.so", second / "pois-testkit.so");
+  auto r = run({"plugins", "--path", first.string(), "--path", second.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const std::string used = fs::weakly_canonical(first / "pois-testkit.so").string();
+  const std::string hidden = fs::weakly_canonical(second / "pois-testkit.so").string();
+  EXPECT_NE(r.out.find("plugin testkit  (" + used + ")"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shadowed (not used"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  " + hidden + "  shadowed by " + used + "\n"), std::string::npos) << r.out;
+  // Without a second copy nothing is shadowed.
+  auto alone = run({"plugins", "--path", first.string()});
+  EXPECT_EQ(alone.out.find("shadowed"), std::string::npos) << alone.out;
 }
 
 TEST_F(Cli, PlainLinesWhenNotATerminalAndQuietSilencesThem) {
@@ -263,6 +318,9 @@ TEST_F(Cli, LiveLineOnATerminal) {
   EXPECT_EQ(text.substr(first, fourth - first).find('\n'), std::string::npos) << text;
   for (const char* field : {"return", "bound", "ess", "steps/s", "elapsed", "eta"})
     EXPECT_NE(text.find(field, fourth), std::string::npos) << field;
+  // The last batch is measured, not optimised: "-", never "nan", on the live line too.
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+  EXPECT_NE(text.find("bound -  ess -", fourth), std::string::npos) << text.substr(fourth);
 }
 
 TEST_F(Cli, PlainLinesShowADashForWhatAnIterationDoesNotCompute) {
