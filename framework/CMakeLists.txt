@@ -10,7 +10,7 @@ target_compile_definitions(pois_framework PRIVATE
   POIS_PLUGIN_INSTALL_SUBDIR="${POIS_PLUGIN_INSTALL_DIR}")
 
 # One folder per module; each adds its sources with target_sources(pois_framework ...).
-foreach(module core manifest registry parallel sampling estimators algorithms checkpoint run)
+foreach(module core manifest registry parallel distributed sampling estimators algorithms checkpoint run)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -12,3 +12,15 @@ target_link_libraries(pois PRIVATE pois_framework CLI11::CLI11 Boost::headers po
 # The build-tree binary sits in bin/ beside lib/pois/, like the installed one.
 set_target_properties(pois PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 install(TARGETS pois RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# pois-mpi: the same app code (every source of pois but its main) with an MPI main,
+# linked with the MPI communicator; built when MPI is found (framework/distributed/mpi).
+if(TARGET pois_mpi)
+  get_target_property(POIS_APP_SOURCES pois SOURCES)
+  list(REMOVE_ITEM POIS_APP_SOURCES main.cpp)
+  add_executable(pois-mpi ${POIS_APP_SOURCES} mpi_main.cpp mpi_commands.cpp)
+  target_include_directories(pois-mpi PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(pois-mpi PRIVATE pois_framework pois_mpi CLI11::CLI11 Boost::headers pois_warnings)
+  set_target_properties(pois-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+  install(TARGETS pois-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

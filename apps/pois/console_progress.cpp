@@ -39,10 +39,10 @@ std::string rate_text(double steps_per_s) {
 
 void ConsoleProgress::on_start(const Experiment& experiment) {
   const auto& run = experiment.manifest().run;
-  std::fprintf(out_, "%s: %lld iterations x %lld episodes, horizon %lld, %zu thread%s\n",
+  std::fprintf(out_, "%s: %lld iterations x %lld episodes, horizon %lld, %zu thread%s%s\n",
                experiment.description().c_str(), static_cast<long long>(run.iterations),
                static_cast<long long>(run.episodes), static_cast<long long>(run.horizon),
-               experiment.threads(), experiment.threads() == 1 ? "" : "s");
+               experiment.threads(), experiment.threads() == 1 ? "" : "s", ranks_text().c_str());
   std::fflush(out_);
   session_start_ = Clock::now();
 }
@@ -59,20 +59,24 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
   const double rate = r.sample_s > 0 ? static_cast<double>(r.batch_timesteps) / r.sample_s : 0.0;
   const int width = static_cast<int>(std::to_string(r.iterations).size());
   if (live_) {
-    std::fprintf(out_, "\r\033[Kiter %*zu/%zu  return %.2f  bound %s  ess %s  %s  elapsed %s  eta %s", width,
-                 r.iteration, r.iterations, r.return_mean, value_text(r.report.bound, "%.4g").c_str(),
-                 value_text(r.report.ess, "%.1f").c_str(), rate_text(rate).c_str(),
+    std::fprintf(out_, "\r\033[Kiter %*zu/%zu  return %.2f  bound %s  ess %s  %s%s  elapsed %s  eta %s",
+                 width, r.iteration, r.iterations, r.return_mean, value_text(r.report.bound, "%.4g").c_str(),
+                 value_text(r.report.ess, "%.1f").c_str(), rate_text(rate).c_str(), ranks_text().c_str(),
                  clock_text(r.wall_s).c_str(), clock_text(eta).c_str());
     line_open_ = true;
   } else {
     std::fprintf(
         out_,
-        "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10s  ess %6s  %s  %7.2f s  eta %s\n",
+        "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10s  ess %6s  %s%s  %7.2f s  eta %s\n",
         width, r.iteration, r.iterations, r.return_mean, r.return_std, r.return_min, r.return_max,
         value_text(r.report.bound, "%.4g").c_str(), value_text(r.report.ess, "%.1f").c_str(),
-        rate_text(rate).c_str(), r.wall_s, clock_text(eta).c_str());
+        rate_text(rate).c_str(), ranks_text().c_str(), r.wall_s, clock_text(eta).c_str());
   }
   std::fflush(out_);
+}
+
+std::string ConsoleProgress::ranks_text() const {
+  return ranks_ > 1 ? ", " + std::to_string(ranks_) + " ranks" : std::string();
 }
 
 void ConsoleProgress::on_event(const RunEvent& e) {

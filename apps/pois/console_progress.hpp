@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "run/run_loop.hpp"
 
@@ -23,15 +24,19 @@ class ConsoleProgress final : public RunObserver {
   void on_event(const RunEvent& event) override;
   // Ends the live line so later output starts on a fresh one.
   void finish();
+  // The MPI ranks of the run (pois-mpi): shown on every progress line when more than one.
+  void set_ranks(int ranks) { ranks_ = ranks; }
 
  private:
   using Clock = std::chrono::steady_clock;
+  std::string ranks_text() const;  // ", K ranks" or empty
   std::FILE* out_;
   bool live_;
   bool line_open_ = false;
   Clock::time_point session_start_{};
   std::size_t session_first_ = 0;  // iterations done before this session (resume)
   bool first_seen_ = false;
+  int ranks_ = 1;
 };
 
 }  // namespace pois::app

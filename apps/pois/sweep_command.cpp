@@ -30,6 +30,7 @@
 #include "run/run_lock.hpp"
 #include "statistics.hpp"
 #include "stop_signals.hpp"
+#include "sweep_aggregate.hpp"
 
 extern char** environ;
 
@@ -125,6 +126,13 @@ void write_aggregate(const fs::path& out, std::uint64_t first_seed, std::uint64_
 }
 
 }  // namespace
+
+bool seed_run_complete(const fs::path& run, std::size_t iterations) {
+  return is_complete(run, iterations);
+}
+void write_sweep_aggregate(const fs::path& out, std::uint64_t first_seed, std::uint64_t seeds) {
+  write_aggregate(out, first_seed, seeds);
+}
 
 int sweep_command(const SweepOptions& o) {
   std::unique_ptr<Loaded> loaded;

@@ -78,7 +78,57 @@ RunSummary summary_of(Experiment& experiment, const RunOutcome& o) {
           experiment.algorithm().parameters()};
 }
 
+// Whether to stop before the next iteration: this process's flag, or any rank's.
+bool stop_requested(const RunControl& control) {
+  const bool local = control.stop && control.stop->load();
+  return control.communicator ? agree(*control.communicator, "", local).stop : local;
+}
+
+// The update; with ranks, its failure on any rank stops every rank (RankFailure).
+IterationReport update_agreed(Experiment& experiment, Communicator* communicator) {
+  if (!communicator) return experiment.algorithm().update(experiment.batch());
+  IterationReport report;
+  std::string error;
+  try {
+    report = experiment.algorithm().update(experiment.batch());
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  agree(*communicator, error);
+  return report;
+}
+
 }  // namespace
+
+RunOutcome follow_experiment(Experiment& experiment, const RunControl& control) {
+  const auto n_iterations = static_cast<std::size_t>(experiment.manifest().run.iterations);
+  RunOutcome outcome;
+  outcome.status = "running";
+  std::size_t first = 0;
+  if (control.resume) {
+    experiment.algorithm().set_parameters(control.resume->parameters);
+    experiment.algorithm().restore(control.resume->algorithm_state);
+    first = control.resume->iteration;
+    outcome.episodes = control.resume->episodes;
+    outcome.timesteps = control.resume->timesteps;
+  }
+  outcome.iterations = first;
+  for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
+    if (stop_requested(control)) {
+      outcome.status = "interrupted";
+      break;
+    }
+    const IterationRecord rec = sample(experiment, it, n_iterations, outcome);
+    const bool finite =
+        std::isfinite(rec.return_mean) && std::isfinite(rec.return_min) && std::isfinite(rec.return_max);
+    if (finite && it + 1 < n_iterations) update_agreed(experiment, control.communicator);
+    outcome.iterations = rec.iteration;
+    outcome.last_return_mean = rec.return_mean;
+    if (!finite) outcome.status = "failed";
+  }
+  if (outcome.status == "running") outcome.status = "complete";
+  return outcome;
+}
 
 std::uint64_t manifest_fingerprint(const ResolvedManifest& manifest) {
   return fnv1a64(results_toml(manifest));
@@ -177,7 +227,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
 
   try {
     for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
-      if (control.stop && control.stop->load()) {
+      if (stop_requested(control)) {
         outcome.status = "interrupted";
         break;
       }
@@ -188,7 +238,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       // The last batch is only measured: its update would have no batch to show it.
       const bool update = finite && it + 1 < n_iterations;
       const auto t0 = Clock::now();
-      if (update) rec.report = experiment.algorithm().update(experiment.batch());
+      if (update) rec.report = update_agreed(experiment, control.communicator);
       rec.optimize_s = seconds_since(t0);
       rec.wall_s = wall();
       dir.append_row(rec);

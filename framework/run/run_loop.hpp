@@ -46,11 +46,21 @@ struct RunControl {
   // checkpoint does not belong to this experiment.
   const Checkpoint* resume = nullptr;
   std::filesystem::path resume_path;  // its file (default: checkpoints/iteration-<measured>.ckpt)
+  // A distributed run: this is rank 0 of the communicator's ranks (the others run
+  // follow_experiment); the stop request and failures are agreed on at the end of every
+  // iteration, so all ranks stop after the same one. Null: one process.
+  Communicator* communicator = nullptr;
 };
 
 // FNV-1a of the resolved manifest without the keys that do not change results
 // (iterations, threads, lanes, output, checkpoint_every).
 std::uint64_t manifest_fingerprint(const ResolvedManifest& manifest);
+
+// Ranks 1..K-1 of a distributed run: the same iterations as rank 0's run_experiment in
+// lockstep (sampling their episodes, the same updates), writing nothing. `control.resume`
+// is rank 0's checkpoint (the app broadcasts it); `control.stop` this rank's flag. Throws
+// RankFailure when a rank failed; returns the status rank 0 records.
+RunOutcome follow_experiment(Experiment& experiment, const RunControl& control);
 
 // Runs to completion, or until `stop` becomes true (checked between iterations).
 // Exceptions propagate after summary.json records the failure.

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
+#include <string>
 
 namespace pois {
 
@@ -71,20 +73,39 @@ Sampler::~Sampler() = default;
 
 void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch) {
   iteration_ = iteration;
-  next_episode_.store(0);
-  for (auto& w : workers_) w->actor->prepare(x);
-  pool_.run([this](std::size_t index) {
-    if (index >= workers_.size()) return;
+  const std::size_t N = settings_.episodes, H = settings_.horizon;
+  const EpisodeRange mine =
+      communicator_ ? episode_range(N, communicator_->rank(), communicator_->size()) : EpisodeRange{0, N};
+  next_episode_.store(mine.first);
+  last_episode_ = mine.last;
+  const auto sample = [&] {
+    for (auto& w : workers_) w->actor->prepare(x);
+    pool_.run([this](std::size_t index) {
+      if (index >= workers_.size()) return;
+      try {
+        work(*workers_[index]);
+      } catch (...) {
+        next_episode_.store(last_episode_);  // the others stop taking episodes
+        throw;
+      }
+    });
+  };
+  if (!communicator_) {
+    sample();
+  } else {
+    std::string error;
     try {
-      work(*workers_[index]);
-    } catch (...) {
-      next_episode_.store(settings_.episodes);  // the others stop taking episodes
-      throw;
+      sample();
+    } catch (const std::exception& e) {
+      error = e.what();
     }
-  });
+    const auto t0 = std::chrono::steady_clock::now();
+    agree(*communicator_, error);  // throws RankFailure on every rank if one failed
+    exchange(mine.first, mine.last);
+    exchange_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 
   // Episodes back to back, in index order.
-  const std::size_t N = settings_.episodes, H = settings_.horizon;
   batch.offsets.resize(N + 1);
   batch.offsets[0] = 0;
   for (std::size_t i = 0; i < N; ++i) batch.offsets[i + 1] = batch.offsets[i] + slot_lengths_[i];
@@ -111,10 +132,67 @@ void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& 
   batch.terminated = slot_terminated_;
 }
 
+// Per episode: length, return, undiscounted return, terminated, parameters, then (when
+// steps are recorded) its observations, actions and rewards. Every rank unpacks the
+// others' episodes into its slots: the same slots one process fills.
+void Sampler::exchange(std::size_t first, std::size_t last) {
+  const std::size_t H = settings_.horizon, O = observation_dim_, A = action_dim_, P = parameter_dim_;
+  const bool record = settings_.record_steps;
+  send_.clear();
+  for (std::size_t i = first; i < last; ++i) {
+    const auto ie = static_cast<Eigen::Index>(i);
+    const std::size_t len = slot_lengths_[i];
+    send_.insert(send_.end(), {static_cast<double>(len), slot_returns_(ie), slot_undiscounted_(ie),
+                               static_cast<double>(slot_terminated_[i])});
+    const double* p = slot_parameters_.col(ie).data();
+    send_.insert(send_.end(), p, p + P);
+    if (!record) continue;
+    const auto from = static_cast<Eigen::Index>(i * H);
+    const double* o = slot_observations_.col(from).data();
+    send_.insert(send_.end(), o, o + O * len);
+    const double* a = slot_actions_.col(from).data();
+    send_.insert(send_.end(), a, a + A * len);
+    const double* r = slot_rewards_.data() + from;
+    send_.insert(send_.end(), r, r + len);
+  }
+  exchange_bytes_ = send_.size() * sizeof(double);
+  communicator_->all_gather(send_, receive_, counts_);
+  const double* in = receive_.data();
+  for (int rank = 0; rank < communicator_->size(); ++rank) {
+    const EpisodeRange theirs = episode_range(settings_.episodes, rank, communicator_->size());
+    const double* end = in + counts_[static_cast<std::size_t>(rank)];
+    for (std::size_t i = theirs.first; i < theirs.last; ++i) {
+      if (in + 4 + P > end)
+        throw std::runtime_error("sampler: rank " + std::to_string(rank) + " sent a short batch");
+      const auto ie = static_cast<Eigen::Index>(i);
+      const auto len = static_cast<std::size_t>(in[0]);
+      if (len > H)
+        throw std::runtime_error("sampler: rank " + std::to_string(rank) + " sent a bad episode length");
+      slot_lengths_[i] = len;
+      slot_returns_(ie) = in[1];
+      slot_undiscounted_(ie) = in[2];
+      slot_terminated_[i] = static_cast<std::uint8_t>(in[3]);
+      std::copy(in + 4, in + 4 + P, slot_parameters_.col(ie).data());
+      in += 4 + P;
+      if (!record) continue;
+      if (in + (O + A + 1) * len > end)
+        throw std::runtime_error("sampler: rank " + std::to_string(rank) + " sent a short batch");
+      const auto to = static_cast<Eigen::Index>(i * H);
+      std::copy(in, in + O * len, slot_observations_.col(to).data());
+      in += O * len;
+      std::copy(in, in + A * len, slot_actions_.col(to).data());
+      in += A * len;
+      std::copy(in, in + len, slot_rewards_.data() + to);
+      in += len;
+    }
+    if (in != end) throw std::runtime_error("sampler: rank " + std::to_string(rank) + " sent a long batch");
+  }
+}
+
 void Sampler::work(Worker& w) {
   Environment& env = *w.environment;
   Actor& actor = *w.actor;
-  const std::size_t K = env.lanes(), N = settings_.episodes, H = settings_.horizon;
+  const std::size_t K = env.lanes(), N = last_episode_, H = settings_.horizon;
   const bool record = settings_.record_steps;
   const double gamma = settings_.gamma;
 

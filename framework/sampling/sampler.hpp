@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "distributed/communicator.hpp"
 #include "parallel/worker_pool.hpp"
 #include "pois/environment.hpp"
 #include "sampling/actor.hpp"
@@ -43,7 +44,17 @@ class Sampler {
 
   // Fills `batch` with the episodes of `iteration` at behavioural parameters `x`.
   // An exception in any worker is rethrown here after all workers have stopped.
+  // With a communicator of K ranks, this rank samples its episode_range() only and the
+  // ranks exchange their episodes, so every rank holds the whole batch, the same bytes
+  // as one process collects; a rank's failure throws RankFailure on every rank.
   void collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch);
+
+  // Null (the default): one process. The communicator must outlive the sampler.
+  void set_communicator(Communicator* communicator) { communicator_ = communicator; }
+  // Seconds all collect() calls spent exchanging episodes (and waiting for other ranks).
+  double exchange_seconds() const { return exchange_s_; }
+  // Bytes this rank sent in the last exchange.
+  std::size_t exchange_bytes() const { return exchange_bytes_; }
 
   const SamplerSettings& settings() const { return settings_; }
 
@@ -51,6 +62,7 @@ class Sampler {
   struct Lane;
   struct Worker;
   void work(Worker& w);
+  void exchange(std::size_t first, std::size_t last);
 
   SamplerSettings settings_;
   WorkerPool& pool_;
@@ -66,6 +78,13 @@ class Sampler {
   // The job of the current collect() call.
   std::uint64_t iteration_ = 0;
   std::atomic<std::size_t> next_episode_{0};
+  std::size_t last_episode_ = 0;  // this rank's episodes end here
+
+  Communicator* communicator_ = nullptr;
+  std::vector<double> send_, receive_;
+  std::vector<std::size_t> counts_;
+  double exchange_s_ = 0;
+  std::size_t exchange_bytes_ = 0;
 };
 
 }  // namespace pois

@@ -1,6 +1,6 @@
 # Installs pois to a temporary prefix, builds sdk/examples/point-mass against the
 # installed package only, installs it there, and runs its manifest with the installed
-# pois. Also checks that the installed app links neither Box2D, NLopt nor MuJoCo, that the
+# pois. Also checks that the installed app links neither Box2D, NLopt, MuJoCo nor MPI, that the
 # installed mujoco plugin runs a Swimmer manifest from the models installed beside it, and
 # that an out-of-tree build of the loader tests' testkit (a value function among its
 # components) is listed by the installed pois.

@@ -22,6 +22,16 @@ if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt|mujoco'; then
   exit 1
 fi
 
+echo "== the installed pois links no MPI (pois-mpi does, when MPI was found)"
+if ldd "$prefix/bin/pois" | grep -Ei 'libmpi'; then
+  echo "FAIL: pois links MPI" >&2
+  exit 1
+fi
+if [[ -x $prefix/bin/pois-mpi ]] && ! ldd "$prefix/bin/pois-mpi" | grep -q 'libmpi'; then
+  echo "FAIL: pois-mpi does not link MPI" >&2
+  exit 1
+fi
+
 echo "== build the example against the installed package only (no build type: Release by default)"
 cmake -S "$example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >"$work/configure.log"
 cmake --build "$work/example-build" >"$work/build.log"

@@ -1,0 +1,426 @@
+#include "mpi_commands.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "checkpoint/checkpoint.hpp"
+#include "console_progress.hpp"
+#include "core/errors.hpp"
+#include "default_manifest.hpp"
+#include "loading.hpp"
+#include "manifest/document.hpp"
+#include "mpi_communicator.hpp"
+#include "run/run_loop.hpp"
+#include "stop_signals.hpp"
+#include "sweep_aggregate.hpp"
+
+namespace pois::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int exit_code_of(const std::exception& e) {
+  return dynamic_cast<const InputError*>(&e) ? exit_bad_input : exit_failure;
+}
+
+// The manifest as rank 0 read it, for every rank to parse alike (no rank but 0 needs
+// the file).
+struct ManifestText {
+  std::string text, source, base, name;
+};
+
+std::string pack(const std::vector<std::string>& fields) {
+  std::string out;
+  for (const auto& f : fields) out += std::to_string(f.size()) + ":" + f;
+  return out;
+}
+
+std::vector<std::string> unpack(const std::string& bytes) {
+  std::vector<std::string> out;
+  for (std::size_t at = 0; at < bytes.size();) {
+    const std::size_t colon = bytes.find(':', at);
+    const std::size_t n = std::stoull(bytes.substr(at, colon - at));
+    out.push_back(bytes.substr(colon + 1, n));
+    at = colon + 1 + n;
+  }
+  return out;
+}
+
+ManifestText read_manifest(const std::string& manifest) {
+  if (manifest.empty())
+    return {default_manifest_text, std::string("<default experiment: ") + default_manifest_name + ".toml>",
+            fs::current_path().string(), default_manifest_name};
+  std::ifstream in(manifest, std::ios::binary);
+  if (!in) throw InputError({manifest, 0, 0}, "cannot read manifest file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string base = fs::path(manifest).parent_path().string();
+  return {text.str(), manifest, base.empty() ? "." : base, fs::path(manifest).stem().string()};
+}
+
+std::unique_ptr<Loaded> load(const ManifestText& m, const std::vector<std::string>& overrides) {
+  auto l = std::make_unique<Loaded>();
+  ManifestDocument doc = ManifestDocument::parse_string(m.text, m.source, m.base);
+  l->name = m.name;
+  for (const auto& o : overrides) doc.apply_override(o);
+  l->registry = std::make_unique<Registry>(plugin_directories(doc));
+  l->manifest = resolve_manifest(doc, *l->registry);
+  l->experiment = std::make_unique<Experiment>(l->manifest);
+  return l;
+}
+
+// Collective: each rank's setup result (0, or an exit code and its error). Rank 0 has
+// printed its own error; it prints the others'. Returns the exit code all ranks use.
+int agree_setup(Communicator& c, int code, const std::string& error) {
+  const std::vector<std::string> all = c.all_gather(pack({std::to_string(code), error}));
+  int worst = 0;
+  for (std::size_t r = 0; r < all.size(); ++r) {
+    const std::vector<std::string> f = unpack(all[r]);
+    const int rc = std::stoi(f[0]);
+    if (rc != 0 && r != 0 && c.rank() == 0 && worst == 0 && code == 0)
+      std::cerr << "pois-mpi: rank " << r << ": " << f[1] << "\n";
+    worst = std::max(worst, rc);
+  }
+  return worst;
+}
+
+// Rank 0 reads the manifest (and, resuming, the checkpoint) and sends them to all.
+// Returns non-zero (the exit code) when rank 0 could not.
+int share(Communicator& c, int code, ManifestText& m, std::string& checkpoint_text) {
+  std::string bytes =
+      c.rank() == 0 ? pack({std::to_string(code), m.text, m.source, m.base, m.name, checkpoint_text}) : "";
+  c.broadcast(bytes, 0);
+  const std::vector<std::string> f = unpack(bytes);
+  m = {f[1], f[2], f[3], f[4]};
+  checkpoint_text = f[5];
+  return std::stoi(f[0]);
+}
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+// The run on every rank: rank 0 records it (run_experiment), the others follow.
+int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet, const Checkpoint* resume,
+            const fs::path& resume_path) {
+  loaded.experiment->set_communicator(&c);
+  RunControl control;
+  control.stop = &install_stop_signals();
+  control.resume = resume;
+  control.resume_path = resume_path;
+  control.communicator = &c;
+  const int ranks = c.size();
+  if (c.rank() != 0) {
+    try {
+      const RunOutcome o = follow_experiment(*loaded.experiment, control);
+      if (o.status == "interrupted") return 128 + stop_signal();
+      return o.status == "complete" ? exit_success : exit_failure;
+    } catch (const RankFailure&) {
+      return exit_failure;  // rank 0 reports it
+    } catch (const std::exception& e) {
+      // Outside the agreed points the others cannot hear of it: end them all.
+      std::cerr << "pois-mpi: rank " << c.rank() << " failed: " << e.what() << "\n";
+      MpiSession::abort(exit_failure);
+    }
+  }
+  const fs::path& dir = directory->path();
+  loaded.experiment->set_output_directory(dir.string());
+  ConsoleProgress progress(stdout, ::isatty(::fileno(stdout)) != 0);
+  progress.set_ranks(ranks);
+  try {
+    const RunOutcome o = run_experiment(*loaded.experiment, *directory, quiet ? nullptr : &progress, control);
+    progress.finish();
+    if (!quiet)
+      std::printf("communication: %.3f s exchanging episodes (%zu bytes sent by rank 0 for the last batch)\n",
+                  loaded.experiment->sampler().exchange_seconds(),
+                  loaded.experiment->sampler().exchange_bytes());
+    if (o.status == "interrupted") {
+      std::printf(
+          "interrupted by signal %d after iteration %zu of %lld; checkpoint %s\n"
+          "continue with: mpirun -n K pois-mpi resume %s (any K)\n",
+          stop_signal(), o.iterations, static_cast<long long>(loaded.manifest.run.iterations),
+          o.checkpoint.string().c_str(), dir.string().c_str());
+      std::fflush(stdout);
+      return 128 + stop_signal();
+    }
+    if (o.status == "failed") {
+      std::fflush(stdout);
+      std::cerr << "pois-mpi: run failed: " << o.error << "\n"
+                << "run directory (see summary.json and events.jsonl): " << dir.string() << "\n";
+      return exit_failure;
+    }
+    std::printf(
+        "%s: %zu iterations, %zu episodes, %zu steps in %.2f s on %d rank%s; last mean return %.2f\n"
+        "run directory: %s\n",
+        o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, ranks, ranks == 1 ? "" : "s",
+        o.last_return_mean, dir.string().c_str());
+    return o.status == "complete" ? exit_success : exit_failure;
+  } catch (const RankFailure& e) {
+    progress.finish();
+    std::fflush(stdout);
+    std::cerr << "pois-mpi: run failed: " << e.what() << "\n"
+              << "run directory (see summary.json and events.jsonl; the last checkpoint is whole): "
+              << dir.string() << "\n";
+    return exit_failure;
+  } catch (const std::exception& e) {
+    progress.finish();
+    std::fflush(stdout);
+    if (dynamic_cast<const InputError*>(&e))
+      std::cerr << e.what() << "\n";
+    else
+      std::cerr << "pois-mpi: rank 0 failed: " << e.what() << "\n"
+                << "run directory (incomplete, see summary.json and events.jsonl): " << dir.string() << "\n";
+    MpiSession::abort(exit_code_of(e));
+  }
+}
+
+}  // namespace
+
+int mpi_run_command(Communicator& c, const RunOptions& options) {
+  ManifestText m;
+  std::string no_checkpoint;
+  int code = 0;
+  if (c.rank() == 0) {
+    try {
+      m = read_manifest(options.manifest);
+    } catch (...) {
+      code = report_error(std::current_exception());
+    }
+  }
+  if (const int rc = share(c, code, m, no_checkpoint); rc != 0) return rc;
+
+  std::unique_ptr<Loaded> loaded;
+  std::optional<RunDirectory> run_directory;
+  std::string error;
+  try {
+    loaded = load(m, options.overrides);
+    if (c.rank() == 0) {
+      fs::path directory;
+      if (!options.out.empty())
+        directory = options.out;
+      else if (!loaded->manifest.run.output.empty())
+        directory = loaded->manifest.run.output;
+      else {
+        const fs::path base = fs::path("runs") / (loaded->name + "-" + timestamp());
+        directory = base;
+        for (int i = 2; fs::exists(directory); ++i) directory = base.string() + "-" + std::to_string(i);
+      }
+      std::error_code ec;
+      const std::string flag = options.out.empty() ? "run.output" : "--out";
+      if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
+        throw InputError({flag, 0, 0}, directory.string() + " exists and is not a directory");
+      RunLock lock = RunLock::acquire(directory, "run");
+      if (fs::exists(directory / "progress.csv", ec) && !options.force)
+        throw InputError({flag, 0, 0}, directory.string() +
+                                           " already holds a run; choose another directory or pass --force");
+      run_directory.emplace(std::move(lock));
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+    code = c.rank() == 0 ? report_error(std::current_exception()) : exit_code_of(e);
+  }
+  if (const int rc = agree_setup(c, code, error); rc != 0) return rc;
+  return execute(c, *loaded, run_directory ? &*run_directory : nullptr, options.quiet, nullptr, {});
+}
+
+int mpi_resume_command(Communicator& c, const ResumeOptions& options) {
+  static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every"};
+  ManifestText m;
+  std::string checkpoint_text;
+  fs::path directory, latest;
+  std::optional<RunDirectory> run_directory;
+  int code = 0;
+  if (c.rank() == 0) {
+    try {
+      for (const auto& o : options.overrides) {
+        const std::string key = o.substr(0, o.find('='));
+        bool ok = false;
+        for (const char* a : allowed) ok = ok || key == a;
+        if (!ok)
+          throw InputError(
+              {"--set " + o, 0, 0},
+              "resume changes only run.iterations, run.threads, run.lanes and run.checkpoint_every; "
+              "start a new run to change anything else");
+      }
+      directory = require_run_directory(options.directory);
+      run_directory.emplace(RunLock::acquire(directory, "resume"));
+      latest = latest_checkpoint(directory);
+      if (latest.empty())
+        throw InputError({options.directory, 0, 0},
+                         "the run has no checkpoint (checkpoints/iteration-*.ckpt)");
+      checkpoint_text = format_checkpoint(read_checkpoint(latest));
+      m = read_manifest((directory / "manifest.toml").string());
+    } catch (...) {
+      code = report_error(std::current_exception());
+    }
+  }
+  if (const int rc = share(c, code, m, checkpoint_text); rc != 0) return rc;
+
+  std::unique_ptr<Loaded> loaded;
+  Checkpoint checkpoint;
+  std::string error;
+  try {
+    checkpoint = parse_checkpoint(checkpoint_text, latest.empty() ? "checkpoint" : latest.string());
+    loaded = load(m, options.overrides);
+  } catch (const std::exception& e) {
+    error = e.what();
+    code = c.rank() == 0 ? report_error(std::current_exception()) : exit_code_of(e);
+  }
+  if (const int rc = agree_setup(c, code, error); rc != 0) return rc;
+  if (c.rank() == 0 && !options.quiet)
+    std::printf("resuming %s after iteration %zu on %d rank%s\n", directory.string().c_str(),
+                checkpoint.iteration, c.size(), c.size() == 1 ? "" : "s");
+  return execute(c, *loaded, run_directory ? &*run_directory : nullptr, options.quiet, &checkpoint, latest);
+}
+
+int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
+  const fs::path out(o.out);
+  ManifestText m;
+  std::string unused;
+  std::optional<RunLock> lock;
+  std::uint64_t base_seed = 0;
+  std::size_t iterations = 0;
+  int code = 0;
+  if (c.rank() == 0) {
+    try {
+      if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
+      m = read_manifest(o.manifest);
+      const auto loaded = load(m, o.overrides);  // refuses a bad manifest before anything starts
+      base_seed = loaded->manifest.run.seed;
+      const auto largest = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+      if (static_cast<std::uint64_t>(o.seeds) - 1 > largest - base_seed)
+        throw InputError({"--seeds", 0, 0}, std::to_string(o.seeds) + " seeds from run.seed " +
+                                                std::to_string(base_seed) + " go past the largest seed, " +
+                                                std::to_string(largest));
+      std::error_code ec;
+      if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+        throw InputError({"--out", 0, 0}, o.out + " exists and is not a directory");
+      fs::create_directories(out, ec);
+      if (ec) throw InputError({"--out", 0, 0}, "cannot create " + o.out + ": " + ec.message());
+      lock.emplace(RunLock::acquire(out, "sweep"));
+      std::printf("sweep %s: %lld seeds from %llu over %d rank%s -> %s\n", o.manifest.c_str(),
+                  static_cast<long long>(o.seeds), static_cast<unsigned long long>(base_seed), c.size(),
+                  c.size() == 1 ? "" : "s", out.string().c_str());
+      std::fflush(stdout);
+    } catch (...) {
+      code = report_error(std::current_exception());
+    }
+  }
+  if (const int rc = share(c, code, m, unused); rc != 0) return rc;
+
+  const std::atomic<bool>& stop = install_stop_signals();
+  // Seed k of the sweep runs on rank k mod K, one after another, in this process.
+  std::size_t failed = 0, interrupted = 0;
+  std::string report;
+  for (std::int64_t k = c.rank(); k < o.seeds; k += c.size()) {
+    std::vector<std::string> overrides = o.overrides;
+    std::unique_ptr<Loaded> loaded;
+    std::uint64_t seed = 0;
+    fs::path dir;
+    std::string line;
+    try {
+      loaded = load(m, overrides);
+      seed = loaded->manifest.run.seed + static_cast<std::uint64_t>(k);
+      iterations = static_cast<std::size_t>(loaded->manifest.run.iterations);
+      dir = out / ("seed-" + std::to_string(seed));
+      if (stop.load()) {
+        ++interrupted;
+        continue;
+      }
+      if (seed_run_complete(dir, iterations)) {
+        report += "seed " + std::to_string(seed) + ": already complete, kept\n";
+        continue;
+      }
+      fs::create_directories(dir);
+      std::FILE* log = std::fopen((dir / "pois.log").c_str(), "a");
+      if (!log) throw std::runtime_error("cannot write " + (dir / "pois.log").string());
+      ConsoleProgress progress(log, false);
+      RunControl control;
+      control.stop = &stop;
+      Checkpoint checkpoint;
+      const fs::path latest = fs::exists(dir / "progress.csv") ? latest_checkpoint(dir) : fs::path();
+      RunOutcome outcome;
+      try {
+        if (!latest.empty()) {
+          checkpoint = read_checkpoint(latest);
+          loaded = load({read_manifest((dir / "manifest.toml").string())},
+                        {"run.iterations=" + std::to_string(iterations)});
+          control.resume = &checkpoint;
+          control.resume_path = latest;
+        } else {
+          overrides.push_back("run.seed=" + std::to_string(seed));
+          loaded = load(m, overrides);
+          loaded->experiment->set_output_directory(dir.string());
+        }
+        RunDirectory run_directory(RunLock::acquire(dir, latest.empty() ? "run" : "resume"));
+        outcome = run_experiment(*loaded->experiment, run_directory, &progress, control);
+      } catch (const std::exception& e) {
+        outcome.status = "failed";
+        outcome.error = e.what();
+      }
+      progress.finish();
+      std::fprintf(log, "%s%s\n", outcome.status.c_str(),
+                   outcome.error.empty() ? "" : (": " + outcome.error).c_str());
+      std::fclose(log);
+      if (outcome.status == "complete")
+        line = "complete";
+      else if (outcome.status == "interrupted")
+        ++interrupted, line = "interrupted (checkpoint kept)";
+      else
+        ++failed, line = "failed: " + outcome.error + ", see " + (dir / "pois.log").string();
+    } catch (const std::exception& e) {
+      ++failed;
+      line = "failed: " + std::string(e.what());
+    }
+    report += "seed " + std::to_string(seed) + " (rank " + std::to_string(c.rank()) + "): " + line + "\n";
+  }
+  // Rank 0 prints every rank's seeds, then writes the aggregate over all of them.
+  const std::vector<std::string> all =
+      c.all_gather(pack({std::to_string(failed), std::to_string(interrupted), report}));
+  if (c.rank() != 0) return failed ? exit_failure : interrupted ? 128 + stop_signal() : exit_success;
+  std::size_t total_failed = 0, total_interrupted = 0;
+  for (const auto& a : all) {
+    const std::vector<std::string> f = unpack(a);
+    total_failed += std::stoull(f[0]);
+    total_interrupted += std::stoull(f[1]);
+    std::fputs(f[2].c_str(), stdout);
+  }
+  if (stop.load() || total_interrupted) {
+    std::printf("sweep interrupted; run the same pois-mpi sweep command again to continue it\n");
+    return 128 + (stop_signal() ? stop_signal() : 2);
+  }
+  if (total_failed) {
+    std::fprintf(stderr, "pois-mpi: %zu of %lld seeds failed; aggregate.csv not written\n", total_failed,
+                 static_cast<long long>(o.seeds));
+    return exit_failure;
+  }
+  try {
+    write_sweep_aggregate(out, base_seed, static_cast<std::uint64_t>(o.seeds));
+  } catch (const std::exception& e) {
+    std::cerr << "pois-mpi: " << e.what() << "\n";
+    return exit_failure;
+  }
+  std::printf("aggregate: %s (mean and 95%% Student-t interval over %lld seeds)\n",
+              (out / "aggregate.csv").string().c_str(), static_cast<long long>(o.seeds));
+  return exit_success;
+}
+
+}  // namespace pois::app

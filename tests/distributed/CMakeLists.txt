@@ -1,0 +1,42 @@
+# pois-mpi against pois (distributed_test.sh): bit-identical runs for 1, 2 and 3 ranks,
+# resume on another number of ranks, a failing rank, sweeps. Built when MPI is found.
+if(NOT TARGET pois-mpi)
+  return()
+endif()
+pois_add_plugin(NAME mpitest SOURCES rank_failing.cpp NO_INSTALL)
+set_target_properties(pois-plugin-mpitest PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
+
+set(script ${CMAKE_CURRENT_SOURCE_DIR}/distributed_test.sh)
+set(manifests ${PROJECT_SOURCE_DIR}/apps/manifests)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(bin ${PROJECT_BINARY_DIR}/bin)
+# Small batches: the tests compare, they do not learn.
+set(small --set run.iterations=4 --set run.episodes=20 --set run.horizon=200)
+function(pois_distributed_test name)
+  add_test(NAME distributed.${name} COMMAND bash ${script} ${ARGN})
+  set_tests_properties(distributed.${name} PROPERTIES LABELS distributed TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "POIS_PLUGIN_PATH=${POIS_TEST_PLUGIN_DIR}:${POIS_PLUGIN_BUILD_DIR}")
+endfunction()
+pois_distributed_test(identity_classic_ppois identity ${bin} ${work}/classic-ppois
+  ${manifests}/cartpole-classic-ppois.toml "1 2 3" ${small})
+pois_distributed_test(identity_classic_apois identity ${bin} ${work}/classic-apois
+  ${manifests}/cartpole-classic-apois.toml "1 2 3" ${small})
+pois_distributed_test(identity_box2d_ppois identity ${bin} ${work}/box2d-ppois
+  ${manifests}/paper/cartpole-ppois.toml "1 2 3" ${small})
+pois_distributed_test(identity_deep_apois identity ${bin} ${work}/deep-apois
+  ${manifests}/paper/cartpole-apois-deep.toml "1 2 3" --set run.iterations=3 --set run.episodes=10
+  --set run.horizon=100 --set algorithm.max_offline_iterations=3)
+# Every other algorithm on 2 ranks (the gathered batch makes each update the same bytes).
+foreach(case npois:paper/cartpole-npois-deep pgpe:baselines/cartpole-classic-pgpe
+             reinforce:baselines/cartpole-classic-reinforce trpo:baselines/cartpole-classic-trpo
+             ppo:baselines/cartpole-classic-ppo)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 algorithm)
+  list(GET parts 1 file)
+  pois_distributed_test(identity_${algorithm} identity ${bin} ${work}/${algorithm} ${manifests}/${file}.toml
+    "2" ${small})
+endforeach()
+pois_distributed_test(resume_other_ranks resume ${bin} ${work}/resume ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
+pois_distributed_test(failing_rank failure ${bin} ${work}/failure ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
+pois_distributed_test(sweep sweep ${bin} ${work}/sweep ${manifests}/cartpole-classic-ppois.toml
+  --set run.iterations=4 --set run.episodes=20 --set run.horizon=200)

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# The MPI tests of pois-mpi against pois (tests/distributed/CMakeLists.txt runs each mode):
+#   identity BIN WORK MANIFEST RANKS [--set ...]   pois run (2 threads) vs mpirun -n K pois-mpi run
+#                                                  (1 thread) for each K in RANKS ("1 2 3"):
+#                                                  progress.csv but its timing columns, the last
+#                                                  checkpoint but wall_s, summary.json's parameters
+#   resume   BIN WORK MANIFEST                     SIGTERM to mpirun -n 2 mid-run, resume with
+#                                                  -n 3 and -n 1, equal to an uninterrupted pois run
+#   failure  BIN WORK MANIFEST                     rank 1's plugin throws: every rank stops
+#                                                  in iteration 3 (time-limited), exit 1, rank 1 and the error
+#                                                  named, summary.json "failed", checkpoints whole
+#   sweep    BIN WORK MANIFEST                     pois sweep vs mpirun -n 2 pois-mpi sweep: same aggregate.csv
+# mpirun as root (CI) needs OMPI_ALLOW_RUN_AS_ROOT*; --oversubscribe lets 3 ranks share 2 cores.
+set -euo pipefail
+mode=$1 bin=$2 work=$3 manifest=$4
+shift 4
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# One node, shared memory only (no network interfaces probed).
+mpirun=(mpirun --oversubscribe --mca btl self,vader)
+rm -rf "$work"
+mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# progress.csv without the timing columns (wall_s, sample_s, optimize_s).
+results() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i != "wall_s" && $i != "sample_s" && $i != "optimize_s") keep[i] = 1 }
+           { line = ""; for (i = 1; i <= NF; ++i) if (i in keep) line = line $i ","; print line }' "$1/progress.csv"
+}
+# The last checkpoint without its wall time and checksum line (which covers the wall time).
+last_checkpoint() {
+  local c
+  c=$(ls "$1"/checkpoints/iteration-*.ckpt | sort -t- -k2 -n | tail -n 1)
+  grep -v -e '^wall_s ' -e '^end ' "$c"
+}
+parameters() { sed -n '/"parameters"/,/]/p' "$1/summary.json"; }
+same_run() {  # reference candidate
+  cmp <(results "$1") <(results "$2") || { diff <(results "$1") <(results "$2") | head -n 6 >&2; fail "$2/progress.csv differs from $1"; }
+  cmp <(last_checkpoint "$1") <(last_checkpoint "$2") || fail "$2's last checkpoint differs from $1's"
+  cmp <(parameters "$1") <(parameters "$2") || fail "$2's final parameters differ from $1's"
+  grep -q '"status": "complete"' "$2/summary.json" || fail "$2 is not complete"
+}
+
+case $mode in
+  identity)
+    ranks=$1
+    shift
+    "$bin/pois" run "$manifest" --out "$work/single" --quiet "$@" --set run.threads=2
+    for k in $ranks; do
+      "${mpirun[@]}" -n "$k" "$bin/pois-mpi" run "$manifest" --out "$work/ranks-$k" "$@" --set run.threads=1 \
+        > "$work/ranks-$k.log"
+      grep -q "$k rank" "$work/ranks-$k.log" || [[ $k == 1 ]] || fail "the progress lines do not show $k ranks"
+      same_run "$work/single" "$work/ranks-$k"
+      echo "ok: $k rank(s) = one process"
+    done
+    ;;
+  resume)
+    sets=(--set run.iterations=30 --set run.checkpoint_every=1)
+    "$bin/pois" run "$manifest" --out "$work/single" --quiet "${sets[@]}"
+    "${mpirun[@]}" -n 2 "$bin/pois-mpi" run "$manifest" --out "$work/split" --quiet "${sets[@]}" &
+    pid=$!
+    # SIGTERM once a few iterations are written (header + 3 rows).
+    for _ in $(seq 600); do
+      [[ -f $work/split/progress.csv && $(wc -l < "$work/split/progress.csv") -ge 4 ]] && break
+      sleep 0.1
+    done
+    kill -TERM "$pid"
+    rc=0
+    wait "$pid" || rc=$?
+    [[ $rc -ne 0 ]] || fail "mpirun exited 0 after SIGTERM"
+    grep -q '"status": "interrupted"' "$work/split/summary.json" || fail "the interrupted run is not marked interrupted"
+    rows=$(($(wc -l < "$work/split/progress.csv") - 1))
+    [[ $rows -lt 30 ]] || fail "the run finished before the signal"
+    echo "ok: interrupted after $rows iterations"
+    # Continue on 3 ranks for a while, then finish on 1.
+    "${mpirun[@]}" -n 3 "$bin/pois-mpi" resume "$work/split" --quiet --set run.iterations=$((rows + 4))
+    "${mpirun[@]}" -n 1 "$bin/pois-mpi" resume "$work/split" --quiet --set run.iterations=30
+    same_run "$work/single" "$work/split"
+    echo "ok: resumed on 3 then 1 ranks = uninterrupted"
+    ;;
+  failure)
+    sets=(--set run.checkpoint_every=1 --set run.iterations=10 --set environment.fail_rank=1
+          --set environment.fail_after=17 --set run.threads=1 --set run.lanes=1)
+    rc=0
+    timeout 120 "${mpirun[@]}" -n 3 "$bin/pois-mpi" run "$manifest" --out "$work/run" "${sets[@]}" \
+      > "$work/out.log" 2> "$work/err.log" || rc=$?
+    cat "$work/err.log"
+    [[ $rc -ne 124 ]] || fail "a rank hung (timeout)"
+    [[ $rc -eq 1 ]] || fail "exit code $rc, not 1"
+    grep -q "rank 1: .*failing on purpose" "$work/err.log" || fail "the error does not name rank 1 and its error"
+    grep -q '"status": "failed"' "$work/run/summary.json" || fail "summary.json does not record the failure"
+    grep -q "rank 1" "$work/run/summary.json" || fail "summary.json does not name rank 1"
+    for c in "$work"/run/checkpoints/*.ckpt; do
+      tail -n 1 "$c" | grep -q '^end ' || fail "$c is not whole"
+    done
+    ls "$work"/run/checkpoints/*.ckpt > /dev/null || fail "no checkpoint before the failure"
+    echo "ok: rank 1's failure stopped every rank"
+    ;;
+  sweep)
+    "$bin/pois" sweep "$manifest" --seeds 3 --jobs 2 --out "$work/processes" "$@" > /dev/null
+    "${mpirun[@]}" -n 2 "$bin/pois-mpi" sweep "$manifest" --seeds 3 --out "$work/ranks" "$@"
+    cmp "$work/processes/aggregate.csv" "$work/ranks/aggregate.csv" || fail "aggregate.csv differs"
+    for s in 1 2 3; do same_run "$work/processes/seed-$s" "$work/ranks/seed-$s"; done
+    echo "ok: pois-mpi sweep = pois sweep"
+    ;;
+  *) fail "unknown mode $mode" ;;
+esac
