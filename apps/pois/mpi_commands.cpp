@@ -19,6 +19,7 @@
 #include "console_progress.hpp"
 #include "core/errors.hpp"
 #include "default_manifest.hpp"
+#include "distributed/metered_communicator.hpp"
 #include "loading.hpp"
 #include "manifest/document.hpp"
 #include "mpi_communicator.hpp"
@@ -148,10 +149,15 @@ int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet
   try {
     const RunOutcome o = run_experiment(*loaded.experiment, *directory, quiet ? nullptr : &progress, control);
     progress.finish();
-    if (!quiet)
-      std::printf("communication: %.3f s exchanging episodes (%zu bytes sent by rank 0 for the last batch)\n",
+    if (!quiet) {
+      std::printf("communication: %.3f s exchanging episodes (%zu bytes sent by rank 0 for the last batch)",
                   loaded.experiment->sampler().exchange_seconds(),
                   loaded.experiment->sampler().exchange_bytes());
+      if (const auto* m = dynamic_cast<const MeteredCommunicator*>(&c))
+        std::printf("; rank 0 in all: %.3f s in %zu calls, %zu bytes sent", m->seconds(), m->calls(),
+                    m->bytes_sent());
+      std::printf("\n");
+    }
     if (o.status == "interrupted") {
       std::printf(
           "interrupted by signal %d after iteration %zu of %lld; checkpoint %s\n"

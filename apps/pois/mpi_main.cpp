@@ -5,13 +5,15 @@
 #include <iostream>
 
 #include "core/version.hpp"
+#include "distributed/metered_communicator.hpp"
 #include "mpi_commands.hpp"
 #include "mpi_communicator.hpp"
 
 int main(int argc, char** argv) {
   using namespace pois::app;
   pois::MpiSession session(argc, argv);
-  pois::MpiCommunicator communicator;
+  pois::MpiCommunicator mpi;
+  pois::MeteredCommunicator communicator(mpi);
   CLI::App app{
       "pois-mpi: pois run, resume and sweep over the ranks of an MPI job.\n"
       "Start with: mpirun -n K pois-mpi run MANIFEST",

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "distributed/communicator.hpp"
 #include "parallel/worker_pool.hpp"
 #include "pois/component.hpp"
 #include "pois/distribution.hpp"
@@ -62,6 +63,12 @@ class Algorithm {
   // std::invalid_argument.
   virtual Eigen::VectorXd state() const { return {}; }
   virtual void restore(const Eigen::VectorXd& state);
+  // A distributed run (distributed/communicator.hpp) hands the ranks' communicator to the
+  // algorithm before the first batch. True: update() works from this rank's episodes'
+  // steps (Batch::local_first, local_last), exchanging only sums in the fixed order of
+  // distributed/batch_layout.hpp, so no step crosses the network; false (the default):
+  // every rank receives the whole batch and runs the same update.
+  virtual bool distribute(Communicator* /*communicator*/) { return false; }
 };
 
 // The components an algorithm works with (non-owning; the run keeps them alive).

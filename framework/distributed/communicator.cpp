@@ -15,9 +15,4 @@ Agreement agree(Communicator& communicator, const std::string& error, bool stop)
   return a;
 }
 
-EpisodeRange episode_range(std::size_t episodes, int rank, int ranks) {
-  const auto k = static_cast<std::size_t>(ranks), r = static_cast<std::size_t>(rank);
-  return {episodes * r / k, episodes * (r + 1) / k};
-}
-
 }  // namespace pois

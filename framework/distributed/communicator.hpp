@@ -24,6 +24,11 @@ class Communicator {
                           std::vector<std::size_t>& counts) = 0;
   // Rank `root`'s bytes on every rank.
   virtual void broadcast(std::string& bytes, int root) = 0;
+  // The fixed-order sum: acc += p_1 + p_2 + ... (added one at a time, left to right) over
+  // every rank's `count` partial vectors of length n (column-major in `partials`), rank 0's
+  // first, on every rank. The same bits as one process adding all the partials in turn,
+  // for any number of ranks. `acc` must be the same on every rank on entry.
+  virtual void ordered_sum(const double* partials, std::size_t n, std::size_t count, double* acc) = 0;
 };
 
 // One process: rank 0 of 1.
@@ -38,6 +43,10 @@ class LocalCommunicator final : public Communicator {
     counts.assign(1, local.size());
   }
   void broadcast(std::string&, int) override {}
+  void ordered_sum(const double* partials, std::size_t n, std::size_t count, double* acc) override {
+    for (std::size_t j = 0; j < count; ++j)
+      for (std::size_t i = 0; i < n; ++i) acc[i] += partials[j * n + i];
+  }
 };
 
 // A rank failed: every rank throws this, with the same text, so the run stops everywhere
@@ -56,12 +65,5 @@ struct Agreement {
 // Collective: every rank passes its error (empty: none) and whether it was asked to
 // stop. Throws RankFailure naming the lowest failing rank on every rank if any failed.
 Agreement agree(Communicator& communicator, const std::string& error, bool stop = false);
-
-// The episodes [first, last) rank `rank` of `ranks` samples of a batch of `episodes`:
-// contiguous, in rank order, sizes differing by at most one.
-struct EpisodeRange {
-  std::size_t first = 0, last = 0;
-};
-EpisodeRange episode_range(std::size_t episodes, int rank, int ranks);
 
 }  // namespace pois

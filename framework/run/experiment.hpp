@@ -28,7 +28,9 @@ class Experiment {
   Algorithm& algorithm() { return *algorithm_; }
   Sampler& sampler() { return *sampler_; }
   // The ranks of a distributed run (null: one process); must outlive the experiment.
-  void set_communicator(Communicator* communicator) { sampler_->set_communicator(communicator); }
+  void set_communicator(Communicator* communicator) {
+    sampler_->set_communicator(communicator, !algorithm_->distribute(communicator));
+  }
   Batch& batch() { return batch_; }
   std::size_t threads() const { return pool_->size(); }
   // Single-lane instances for evaluation (`pois eval`); the sampler has its own.

@@ -74,10 +74,12 @@ Sampler::~Sampler() = default;
 void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch) {
   iteration_ = iteration;
   const std::size_t N = settings_.episodes, H = settings_.horizon;
-  const EpisodeRange mine =
-      communicator_ ? episode_range(N, communicator_->rank(), communicator_->size()) : EpisodeRange{0, N};
-  next_episode_.store(mine.first);
-  last_episode_ = mine.last;
+  BatchLayout mine;
+  mine.first_episode = 0;
+  mine.last_episode = N;
+  if (communicator_) mine = batch_layout(N, communicator_->rank(), communicator_->size());
+  next_episode_.store(mine.first_episode);
+  last_episode_ = mine.last_episode;
   const auto sample = [&] {
     for (auto& w : workers_) w->actor->prepare(x);
     pool_.run([this](std::size_t index) {
@@ -101,7 +103,7 @@ void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& 
     }
     const auto t0 = std::chrono::steady_clock::now();
     agree(*communicator_, error);  // throws RankFailure on every rank if one failed
-    exchange(mine.first, mine.last);
+    exchange(mine.first_episode, mine.last_episode);
     exchange_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
@@ -130,6 +132,9 @@ void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& 
   batch.returns = slot_returns_;
   batch.undiscounted_returns = slot_undiscounted_;
   batch.terminated = slot_terminated_;
+  const bool local_steps = communicator_ && !exchange_steps_;
+  batch.local_first = local_steps ? mine.first_episode : 0;
+  batch.local_last = local_steps ? mine.last_episode : N;
 }
 
 // Per episode: length, return, undiscounted return, terminated, parameters, then (when
@@ -137,7 +142,7 @@ void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& 
 // others' episodes into its slots: the same slots one process fills.
 void Sampler::exchange(std::size_t first, std::size_t last) {
   const std::size_t H = settings_.horizon, O = observation_dim_, A = action_dim_, P = parameter_dim_;
-  const bool record = settings_.record_steps;
+  const bool record = settings_.record_steps && exchange_steps_;
   send_.clear();
   for (std::size_t i = first; i < last; ++i) {
     const auto ie = static_cast<Eigen::Index>(i);
@@ -159,9 +164,9 @@ void Sampler::exchange(std::size_t first, std::size_t last) {
   communicator_->all_gather(send_, receive_, counts_);
   const double* in = receive_.data();
   for (int rank = 0; rank < communicator_->size(); ++rank) {
-    const EpisodeRange theirs = episode_range(settings_.episodes, rank, communicator_->size());
+    const BatchLayout theirs = batch_layout(settings_.episodes, rank, communicator_->size());
     const double* end = in + counts_[static_cast<std::size_t>(rank)];
-    for (std::size_t i = theirs.first; i < theirs.last; ++i) {
+    for (std::size_t i = theirs.first_episode; i < theirs.last_episode; ++i) {
       if (in + 4 + P > end)
         throw std::runtime_error("sampler: rank " + std::to_string(rank) + " sent a short batch");
       const auto ie = static_cast<Eigen::Index>(i);

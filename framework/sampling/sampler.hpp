@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "distributed/batch_layout.hpp"
 #include "distributed/communicator.hpp"
 #include "parallel/worker_pool.hpp"
 #include "pois/environment.hpp"
@@ -44,13 +45,19 @@ class Sampler {
 
   // Fills `batch` with the episodes of `iteration` at behavioural parameters `x`.
   // An exception in any worker is rethrown here after all workers have stopped.
-  // With a communicator of K ranks, this rank samples its episode_range() only and the
-  // ranks exchange their episodes, so every rank holds the whole batch, the same bytes
-  // as one process collects; a rank's failure throws RankFailure on every rank.
+  // With a communicator of K ranks, this rank samples its episodes of batch_layout() only
+  // and the ranks exchange their episodes, so every rank holds the whole batch (or its
+  // per-episode numbers and its own steps: set_communicator), the same bytes as one
+  // process collects; a rank's failure throws RankFailure on every rank.
   void collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& batch);
 
   // Null (the default): one process. The communicator must outlive the sampler.
-  void set_communicator(Communicator* communicator) { communicator_ = communicator; }
+  // `exchange_steps` false: the ranks exchange only the per-episode numbers, and each
+  // keeps its own episodes' steps (Batch::local_first, local_last).
+  void set_communicator(Communicator* communicator, bool exchange_steps = true) {
+    communicator_ = communicator;
+    exchange_steps_ = exchange_steps;
+  }
   // Seconds all collect() calls spent exchanging episodes (and waiting for other ranks).
   double exchange_seconds() const { return exchange_s_; }
   // Bytes this rank sent in the last exchange.
@@ -81,6 +88,7 @@ class Sampler {
   std::size_t last_episode_ = 0;  // this rank's episodes end here
 
   Communicator* communicator_ = nullptr;
+  bool exchange_steps_ = true;
   std::vector<double> send_, receive_;
   std::vector<std::size_t> counts_;
   double exchange_s_ = 0;

@@ -26,6 +26,8 @@ pois_distributed_test(identity_box2d_ppois identity ${bin} ${work}/box2d-ppois
 pois_distributed_test(identity_deep_apois identity ${bin} ${work}/deep-apois
   ${manifests}/paper/cartpole-apois-deep.toml "1 2 3" --set run.iterations=3 --set run.episodes=10
   --set run.horizon=100 --set algorithm.max_offline_iterations=3)
+pois_distributed_test(identity_classic_apois_natural identity ${bin} ${work}/classic-apois-natural
+  ${manifests}/cartpole-classic-apois.toml "2 3" ${small} --set algorithm.natural_gradient=true)
 # Every other algorithm on 2 ranks (the gathered batch makes each update the same bytes).
 foreach(case npois:paper/cartpole-npois-deep pgpe:baselines/cartpole-classic-pgpe
              reinforce:baselines/cartpole-classic-reinforce trpo:baselines/cartpole-classic-trpo

@@ -61,25 +61,48 @@ void APoisSurrogate::prepare(const Eigen::VectorXd& theta, const Batch& batch) {
   normalized_.resize(n);
   cg_tmp_.resize(n);
 
+  first_ = batch.local_first;
+  last_ = batch.local_end();
+  first_column_ = static_cast<Eigen::Index>(batch.offsets[first_]);
+  columns_ = static_cast<Eigen::Index>(batch.offsets[last_]) - first_column_;
+  local_offsets_.assign(batch.offsets.begin() + static_cast<std::ptrdiff_t>(first_),
+                        batch.offsets.begin() + static_cast<std::ptrdiff_t>(last_) + 1);
   policy_.reserve(t);
+  policy_.set_layout(batch, communicator_);
   policy_.forward(theta, batch.observations, behavioural_dist_);
-  for (Eigen::Index k = 0; k < t; ++k)
+  for (Eigen::Index k = first_column_; k < first_column_ + columns_; ++k)
     log_behavioural_(k) =
         gaussian::log_density(behavioural_dist_.col(k).data(), batch.actions.col(k).data(), action_dim_);
+}
+
+void APoisSurrogate::gather_episodes(const Eigen::MatrixXd& local, Eigen::MatrixXd& all) {
+  const Eigen::Index rows = local.rows(), n = static_cast<Eigen::Index>(batch_->episodes());
+  if (!communicator_) {
+    all = local;
+    return;
+  }
+  send_.assign(local.data(), local.data() + local.size());
+  communicator_->all_gather(send_, receive_, counts_);
+  if (static_cast<Eigen::Index>(receive_.size()) != rows * n)
+    throw std::runtime_error("a-pois: the ranks' episodes do not add up to the batch");
+  all = Eigen::Map<const Eigen::MatrixXd>(receive_.data(), rows, n);
 }
 
 void APoisSurrogate::log_weights_at(const Eigen::VectorXd& x) {
   const Batch& b = *batch_;
   policy_.forward(x, b.observations, target_dist_);
-  for (std::size_t i = 0; i + 1 < b.offsets.size(); ++i) {
+  local_values_.resize(1, static_cast<Eigen::Index>(last_ - first_));
+  for (std::size_t i = first_; i < last_; ++i) {
     double l = 0.0;
     for (std::size_t k = b.offsets[i]; k < b.offsets[i + 1]; ++k) {
       const auto c = static_cast<Eigen::Index>(k);
       l += gaussian::log_density(target_dist_.col(c).data(), b.actions.col(c).data(), action_dim_) -
            log_behavioural_(c);
     }
-    log_weights_(static_cast<Eigen::Index>(i)) = l;
+    local_values_(0, static_cast<Eigen::Index>(i - first_)) = l;
   }
+  gather_episodes(local_values_, gathered_);
+  log_weights_ = gathered_.row(0).transpose();
 }
 
 bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) {
@@ -89,16 +112,22 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
   out.estimate = estimators::estimate(settings_.estimator, log_weights_, values_, coefficients_);
 
   const bool gradients = what != Derivatives::none;
+  // This rank's steps only (all of them in one process).
+  const Eigen::Index c0 = first_column_, len = columns_;
   if (gradients)
-    divergence_.evaluate_with_gradient(target_dist_, behavioural_dist_, step_divergence_,
-                                       divergence_gradient_);
+    divergence_.evaluate_with_gradient(
+        target_dist_.middleCols(c0, len), behavioural_dist_.middleCols(c0, len),
+        step_divergence_.segment(c0, len), divergence_gradient_.middleCols(c0, len));
   else
-    divergence_.evaluate(target_dist_, behavioural_dist_, step_divergence_);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto lo = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i)]);
-    const auto hi = static_cast<Eigen::Index>(b.offsets[static_cast<std::size_t>(i) + 1]);
-    episode_divergence_(i) = step_divergence_.segment(lo, hi - lo).sum();
+    divergence_.evaluate(target_dist_.middleCols(c0, len), behavioural_dist_.middleCols(c0, len),
+                         step_divergence_.segment(c0, len));
+  for (std::size_t i = first_; i < last_; ++i) {
+    const auto lo = static_cast<Eigen::Index>(b.offsets[i]);
+    const auto hi = static_cast<Eigen::Index>(b.offsets[i + 1]);
+    local_values_(0, static_cast<Eigen::Index>(i - first_)) = step_divergence_.segment(lo, hi - lo).sum();
   }
+  gather_episodes(local_values_, gathered_);
+  episode_divergence_ = gathered_.row(0).transpose();
   // log d2hat = LSE_i(sum_t D_t) - log N; d d2hat / d D_t = d2hat * share_i.
   const double lse = estimators::normalized_weights(episode_divergence_, divergence_share_);
   const double d2 = std::exp(lse - std::log(static_cast<double>(n)));
@@ -118,8 +147,8 @@ bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Deri
   // Upstream per state: c_i d log pi / d dist_t + dL/dd2 d2hat share_i dD_t/d dist_t.
   // `c` null: no estimate part; divergence_scale 0: no divergence part.
   const auto fill_upstream = [&](const Eigen::VectorXd* c, double divergence_scale) {
-    upstream_.setZero();
-    for (Eigen::Index i = 0; i < n; ++i) {
+    upstream_.middleCols(first_column_, columns_).setZero();
+    for (auto i = static_cast<Eigen::Index>(first_); i < static_cast<Eigen::Index>(last_); ++i) {
       const double ci = c ? (*c)(i) : 0.0;
       const double di = divergence_scale != 0.0 ? divergence_scale * divergence_share_(i) : 0.0;
       for (std::size_t k = b.offsets[static_cast<std::size_t>(i)];
@@ -163,15 +192,18 @@ void APoisSurrogate::direction(const Eigen::VectorXd& x, const Eigen::VectorXd& 
     return;
   }
   const Batch& b = *batch_;
-  const Eigen::Index n = log_weights_.size(), p = g.size();
+  const Eigen::Index p = g.size();
   log_weights_at(x);
   estimators::normalized_weights(log_weights_, normalized_);
-  upstream_.setZero();
-  for (Eigen::Index t = 0; t < upstream_.cols(); ++t)
+  upstream_.middleCols(first_column_, columns_).setZero();
+  for (Eigen::Index t = first_column_; t < first_column_ + columns_; ++t)
     gaussian::add_log_density_gradient(target_dist_.col(t).data(), b.actions.col(t).data(), action_dim_, 1.0,
                                        upstream_.col(t).data());
-  scores_.setZero(p, n);
-  policy_.backward_segments(x, b.observations, upstream_, b.offsets, scores_);
+  // Per-episode score vectors of this rank's episodes; every rank then has all N of them
+  // (P x N numbers, not steps) and solves the same system.
+  local_scores_.setZero(p, static_cast<Eigen::Index>(last_ - first_));
+  policy_.backward_segments(x, b.observations, upstream_, local_offsets_, local_scores_);
+  gather_episodes(local_scores_, scores_);
   // Conjugate gradient on F n = g from n = 0.
   out.setZero();
   cg_r_ = g;
@@ -212,6 +244,11 @@ void APois::set_parameters(const Eigen::VectorXd& x) {
     throw std::invalid_argument("a-pois: theta has " + std::to_string(x.size()) + " entries, the policy " +
                                 std::to_string(components_.policy->parameter_count()));
   theta_ = x;
+}
+
+bool APois::distribute(Communicator* communicator) {
+  surrogate_.set_communicator(communicator);
+  return true;
 }
 
 IterationReport APois::update(const Batch& batch) {

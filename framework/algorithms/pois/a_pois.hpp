@@ -30,6 +30,10 @@ class APoisSurrogate final : public BoundSurrogate {
 
   // Sets the batch (must outlive the phase) and the behavioural theta; fixes lambda.
   void prepare(const Eigen::VectorXd& theta, const Batch& batch);
+  // A distributed run: the surrogate reads only this rank's episodes' steps, gathers the
+  // per-episode log-weights and divergences (N numbers each) and sums the gradient's
+  // block partials over the ranks in block order (ParallelPolicy::set_layout).
+  void set_communicator(Communicator* communicator) { communicator_ = communicator; }
   const Bound& bound() const { return bound_; }
   // How often the estimated natural direction fell back to g (g^T F^-1 g < 0).
   int natural_fallbacks() const { return natural_fallbacks_; }
@@ -44,6 +48,8 @@ class APoisSurrogate final : public BoundSurrogate {
  private:
   void log_weights_at(const Eigen::VectorXd& x);  // forward + per-episode log-weights
   void fisher_product(const Eigen::VectorXd& v, Eigen::VectorXd& out);
+  // all.col(i) for every episode i from this rank's columns `local` (one per local episode).
+  void gather_episodes(const Eigen::MatrixXd& local, Eigen::MatrixXd& all);
 
   ParallelPolicy policy_;
   Divergence& divergence_;
@@ -52,6 +58,14 @@ class APoisSurrogate final : public BoundSurrogate {
   const Batch* batch_ = nullptr;
   Eigen::Index action_dim_ = 0;
   int natural_fallbacks_ = 0;
+  Communicator* communicator_ = nullptr;
+  std::size_t first_ = 0, last_ = 0;             // this rank's episodes
+  Eigen::Index first_column_ = 0, columns_ = 0;  // and their steps
+  Eigen::MatrixXd local_values_, gathered_;      // per local episode, and all of them
+  Eigen::MatrixXd local_scores_;                 // P x local episodes
+  std::vector<double> send_, receive_;
+  std::vector<std::size_t> counts_;
+  std::vector<std::size_t> local_offsets_;
 
   Eigen::VectorXd values_;                                        // f_i
   Eigen::MatrixXd behavioural_dist_;                              // 2A x T, pi_theta at each visited state
@@ -75,6 +89,7 @@ class APois final : public Algorithm {
   const Eigen::VectorXd& parameters() const override { return theta_; }
   void set_parameters(const Eigen::VectorXd& x) override;
   IterationReport update(const Batch& batch) override;
+  bool distribute(Communicator* communicator) override;
 
  private:
   PoisSettings settings_;

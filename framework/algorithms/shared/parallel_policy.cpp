@@ -1,8 +1,10 @@
 #include "algorithms/shared/parallel_policy.hpp"
 
 #include <algorithm>
+
 #include <stdexcept>
 #include <utility>
+#include "distributed/batch_layout.hpp"
 
 namespace pois {
 
@@ -34,8 +36,37 @@ void ParallelPolicy::reserve(Eigen::Index columns) {
   ensure_instances(std::max(chunks(columns), workers));
 }
 
+void ParallelPolicy::set_layout(const Batch& batch, Communicator* communicator) {
+  const std::size_t n = batch.episodes();
+  const BatchLayout l =
+      communicator ? batch_layout(n, communicator->rank(), communicator->size()) : batch_layout(n, 0, 1);
+  layout_ = true;
+  communicator_ = communicator;
+  layout_chunks_.clear();
+  local_blocks_ = l.last_block - l.first_block;
+  for (std::size_t b = l.first_block; b < l.last_block; ++b) {
+    const auto lo = static_cast<Eigen::Index>(batch.offsets[block_start(n, b)]);
+    const auto hi = static_cast<Eigen::Index>(batch.offsets[block_start(n, b + 1)]);
+    for (Eigen::Index c = lo; c < hi; c += chunk_columns_)
+      layout_chunks_.push_back({c, std::min(chunk_columns_, hi - c), b - l.first_block});
+  }
+  ensure_instances(std::max(layout_chunks_.size(), pool_ ? pool_->size() : std::size_t{1}));
+}
+
 void ParallelPolicy::forward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& observations,
                              Eigen::MatrixXd& distribution) {
+  if (layout_) {
+    const auto chunk = [&](std::size_t c, std::size_t /*worker*/) {
+      const Chunk& k = layout_chunks_[c];
+      instance(c).forward(theta, observations.middleCols(k.first, k.columns),
+                          distribution.middleCols(k.first, k.columns));
+    };
+    if (parallel())
+      pool_->for_each(layout_chunks_.size(), chunk);
+    else
+      for (std::size_t c = 0; c < layout_chunks_.size(); ++c) chunk(c, 0);
+    return;
+  }
   const Eigen::Index t = observations.cols();
   const std::size_t n = chunks(t);
   ensure_instances(n);
@@ -53,6 +84,34 @@ void ParallelPolicy::forward(const Eigen::VectorXd& theta, const Eigen::MatrixXd
 
 void ParallelPolicy::backward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& observations,
                               const Eigen::MatrixXd& upstream, Eigen::VectorXd& gradient) {
+  if (layout_) {
+    const Eigen::Index p = gradient.size();
+    const std::size_t n = layout_chunks_.size();
+    chunk_gradients_.resize(p, static_cast<Eigen::Index>(n));
+    const auto chunk = [&](std::size_t c, std::size_t /*worker*/) {
+      const Chunk& k = layout_chunks_[c];
+      auto g = chunk_gradients_.col(static_cast<Eigen::Index>(c));
+      g.setZero();
+      instance(c).backward(theta, observations.middleCols(k.first, k.columns),
+                           upstream.middleCols(k.first, k.columns), g);
+    };
+    if (parallel())
+      pool_->for_each(n, chunk);
+    else
+      for (std::size_t c = 0; c < n; ++c) chunk(c, 0);
+    // Each block's chunks in order, then the blocks in order, over the ranks.
+    block_gradients_.setZero(p, static_cast<Eigen::Index>(local_blocks_));
+    for (std::size_t c = 0; c < n; ++c)
+      block_gradients_.col(static_cast<Eigen::Index>(layout_chunks_[c].block)) +=
+          chunk_gradients_.col(static_cast<Eigen::Index>(c));
+    if (communicator_)
+      communicator_->ordered_sum(block_gradients_.data(), static_cast<std::size_t>(p), local_blocks_,
+                                 gradient.data());
+    else
+      for (std::size_t b = 0; b < local_blocks_; ++b)
+        gradient += block_gradients_.col(static_cast<Eigen::Index>(b));
+    return;
+  }
   const Eigen::Index t = observations.cols(), p = gradient.size();
   const std::size_t n = chunks(t);
   if (n == 0) return;

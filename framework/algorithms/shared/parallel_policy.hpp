@@ -12,8 +12,10 @@
 #include <memory>
 #include <vector>
 
+#include "distributed/communicator.hpp"
 #include "parallel/worker_pool.hpp"
 #include "pois/policy.hpp"
+#include "sampling/batch.hpp"
 
 namespace pois {
 
@@ -32,6 +34,14 @@ class ParallelPolicy {
   // Makes the instances a batch of T states needs; call before forward/backward so that
   // those never allocate instances themselves.
   void reserve(Eigen::Index columns);
+
+  // From now on the passes are over `batch` (its observations, or matrices of the same
+  // columns) as distributed/batch_layout.hpp splits it: forward and backward cover the
+  // columns of this rank's blocks only (every block with no communicator), chunked within
+  // each block, and backward sums each block's chunks in order, then the blocks in block
+  // order over all ranks (Communicator::ordered_sum). The result is the same for any
+  // number of ranks and threads. Without a layout, chunks run over all columns.
+  void set_layout(const Batch& batch, Communicator* communicator);
 
   // distribution = pi_theta at every column of `observations`.
   void forward(const Eigen::VectorXd& theta, const Eigen::MatrixXd& observations,
@@ -57,6 +67,18 @@ class ParallelPolicy {
   Eigen::Index chunk_columns_;
   std::vector<std::shared_ptr<ActionPolicy>> instances_;  // chunks 1, 2, ...
   Eigen::MatrixXd chunk_gradients_;                       // P x chunks
+
+  // With a layout: this rank's chunks (first column, columns, local block), the block
+  // partial sums (P x local blocks) and the ranks' communicator (null: one process).
+  struct Chunk {
+    Eigen::Index first, columns;
+    std::size_t block;
+  };
+  bool layout_ = false;
+  std::vector<Chunk> layout_chunks_;
+  std::size_t local_blocks_ = 0;
+  Communicator* communicator_ = nullptr;
+  Eigen::MatrixXd block_gradients_;
 };
 
 }  // namespace pois

@@ -95,4 +95,14 @@ void MpiCommunicator::broadcast(std::string& bytes, int root) {
   check(MPI_Bcast(bytes.data(), as_count(bytes.size()), MPI_CHAR, root, MPI_COMM_WORLD), "MPI_Bcast");
 }
 
+void MpiCommunicator::ordered_sum(const double* partials, std::size_t n, std::size_t count, double* acc) {
+  const int length = as_count(n);
+  if (rank_ > 0)
+    check(MPI_Recv(acc, length, MPI_DOUBLE, rank_ - 1, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+  for (std::size_t j = 0; j < count; ++j)
+    for (std::size_t i = 0; i < n; ++i) acc[i] += partials[j * n + i];
+  if (rank_ + 1 < size_) check(MPI_Send(acc, length, MPI_DOUBLE, rank_ + 1, 0, MPI_COMM_WORLD), "MPI_Send");
+  check(MPI_Bcast(acc, length, MPI_DOUBLE, size_ - 1, MPI_COMM_WORLD), "MPI_Bcast");
+}
+
 }  // namespace pois

@@ -26,6 +26,10 @@ class MpiCommunicator final : public Communicator {
   void all_gather(const std::vector<double>& local, std::vector<double>& all,
                   std::vector<std::size_t>& counts) override;
   void broadcast(std::string& bytes, int root) override;
+  // A chain: rank r receives the running sum from rank r - 1, adds its partials and
+  // passes it on; the last rank broadcasts the total. K - 1 messages of n doubles in
+  // sequence, then one broadcast.
+  void ordered_sum(const double* partials, std::size_t n, std::size_t count, double* acc) override;
 
  private:
   int rank_ = 0, size_ = 1;
