@@ -82,7 +82,7 @@ def iteration(w, k, c, alpha, beta):
     offline = w["serial"]
     if w["offline"]:
         offline += chunk_time(k, c, w["offline"] / BLOCKS)
-        comm += w["evaluations"] * 2 * allgather(k, alpha, beta, 8 * N)
+        comm += w["evaluations"] * allgather(k, alpha, beta, 16 * N)  # log-weights and divergences
         comm += w["backwards"] * chain(k, alpha, beta, 8 * w["params"])
     return sample + offline + comm, comm
 

@@ -88,10 +88,12 @@ void APoisSurrogate::gather_episodes(const Eigen::MatrixXd& local, Eigen::Matrix
   all = Eigen::Map<const Eigen::MatrixXd>(receive_.data(), rows, n);
 }
 
-void APoisSurrogate::log_weights_at(const Eigen::VectorXd& x) {
+void APoisSurrogate::log_weights_at(const Eigen::VectorXd& x, const Derivatives* divergence) {
   const Batch& b = *batch_;
   policy_.forward(x, b.observations, target_dist_);
-  local_values_.resize(1, static_cast<Eigen::Index>(last_ - first_));
+  // Two rows always (the second unused without `divergence`): one shape, no reallocation.
+  local_values_.resize(2, static_cast<Eigen::Index>(last_ - first_));
+  if (!divergence) local_values_.row(1).setZero();
   for (std::size_t i = first_; i < last_; ++i) {
     double l = 0.0;
     for (std::size_t k = b.offsets[i]; k < b.offsets[i + 1]; ++k) {
@@ -101,33 +103,34 @@ void APoisSurrogate::log_weights_at(const Eigen::VectorXd& x) {
     }
     local_values_(0, static_cast<Eigen::Index>(i - first_)) = l;
   }
+  if (divergence) {
+    // This rank's steps only (all of them in one process).
+    const Eigen::Index c0 = first_column_, len = columns_;
+    if (*divergence != Derivatives::none)
+      divergence_.evaluate_with_gradient(
+          target_dist_.middleCols(c0, len), behavioural_dist_.middleCols(c0, len),
+          step_divergence_.segment(c0, len), divergence_gradient_.middleCols(c0, len));
+    else
+      divergence_.evaluate(target_dist_.middleCols(c0, len), behavioural_dist_.middleCols(c0, len),
+                           step_divergence_.segment(c0, len));
+    for (std::size_t i = first_; i < last_; ++i) {
+      const auto lo = static_cast<Eigen::Index>(b.offsets[i]);
+      const auto hi = static_cast<Eigen::Index>(b.offsets[i + 1]);
+      local_values_(1, static_cast<Eigen::Index>(i - first_)) = step_divergence_.segment(lo, hi - lo).sum();
+    }
+  }
   gather_episodes(local_values_, gathered_);
   log_weights_ = gathered_.row(0).transpose();
+  if (divergence) episode_divergence_ = gathered_.row(1).transpose();
 }
 
 bool APoisSurrogate::compute(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) {
   const Batch& b = *batch_;
   const Eigen::Index n = log_weights_.size();
-  log_weights_at(x);
+  log_weights_at(x, &what);
   out.estimate = estimators::estimate(settings_.estimator, log_weights_, values_, coefficients_);
 
   const bool gradients = what != Derivatives::none;
-  // This rank's steps only (all of them in one process).
-  const Eigen::Index c0 = first_column_, len = columns_;
-  if (gradients)
-    divergence_.evaluate_with_gradient(
-        target_dist_.middleCols(c0, len), behavioural_dist_.middleCols(c0, len),
-        step_divergence_.segment(c0, len), divergence_gradient_.middleCols(c0, len));
-  else
-    divergence_.evaluate(target_dist_.middleCols(c0, len), behavioural_dist_.middleCols(c0, len),
-                         step_divergence_.segment(c0, len));
-  for (std::size_t i = first_; i < last_; ++i) {
-    const auto lo = static_cast<Eigen::Index>(b.offsets[i]);
-    const auto hi = static_cast<Eigen::Index>(b.offsets[i + 1]);
-    local_values_(0, static_cast<Eigen::Index>(i - first_)) = step_divergence_.segment(lo, hi - lo).sum();
-  }
-  gather_episodes(local_values_, gathered_);
-  episode_divergence_ = gathered_.row(0).transpose();
   // log d2hat = LSE_i(sum_t D_t) - log N; d d2hat / d D_t = d2hat * share_i.
   const double lse = estimators::normalized_weights(episode_divergence_, divergence_share_);
   const double d2 = std::exp(lse - std::log(static_cast<double>(n)));

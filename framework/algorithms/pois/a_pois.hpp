@@ -46,7 +46,10 @@ class APoisSurrogate final : public BoundSurrogate {
   bool compute(const Eigen::VectorXd& x, SurrogatePoint& out, Derivatives what) override;
 
  private:
-  void log_weights_at(const Eigen::VectorXd& x);  // forward + per-episode log-weights
+  // Forward + per-episode log-weights; with `divergence`, also the per-step divergences
+  // (with their gradients unless Derivatives::none) and their per-episode sums, gathered
+  // over the ranks with the log-weights in one message.
+  void log_weights_at(const Eigen::VectorXd& x, const Derivatives* divergence = nullptr);
   void fisher_product(const Eigen::VectorXd& v, Eigen::VectorXd& out);
   // all.col(i) for every episode i from this rank's columns `local` (one per local episode).
   void gather_episodes(const Eigen::MatrixXd& local, Eigen::MatrixXd& all);
