@@ -25,7 +25,7 @@
 #include "mpi_communicator.hpp"
 #include "run/run_loop.hpp"
 #include "stop_signals.hpp"
-#include "sweep_aggregate.hpp"
+#include "child_runs.hpp"
 
 namespace pois::app {
 
@@ -351,7 +351,7 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
         ++interrupted;
         continue;
       }
-      if (seed_run_complete(dir, iterations)) {
+      if (is_complete(dir, iterations)) {
         report += "seed " + std::to_string(seed) + ": already complete, kept\n";
         continue;
       }
@@ -419,7 +419,9 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
     return exit_failure;
   }
   try {
-    write_sweep_aggregate(out, base_seed, static_cast<std::uint64_t>(o.seeds));
+    std::vector<fs::path> runs;
+    for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(o.seeds); ++k) runs.push_back(seed_directory(out, base_seed + k));
+    write_aggregate(out / "aggregate.csv", runs, std::numeric_limits<std::size_t>::max());
   } catch (const std::exception& e) {
     std::cerr << "pois-mpi: " << e.what() << "\n";
     return exit_failure;

@@ -24,7 +24,6 @@
 #include "loading.hpp"
 #include "run/run_lock.hpp"
 #include "stop_signals.hpp"
-#include "sweep_aggregate.hpp"
 
 namespace pois::app {
 
@@ -36,13 +35,6 @@ namespace {
 constexpr std::uint64_t largest_seed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
 
 }  // namespace
-
-bool seed_run_complete(const fs::path& run, std::size_t iterations) {
-  return is_complete(run, iterations);
-}
-void write_sweep_aggregate(const fs::path& out, std::uint64_t first_seed, std::uint64_t seeds) {
-  write_aggregate(out, first_seed, seeds);
-}
 
 int sweep_command(const SweepOptions& o) {
   std::unique_ptr<Loaded> loaded;
