@@ -78,7 +78,8 @@ View fit(const std::vector<Scene>& scenes) {
   v.x0 = v.y0 = 1e300;
   v.x1 = v.y1 = -1e300;
   for (const Scene& s : scenes) {
-    if (!(std::isfinite(s.x_min) && std::isfinite(s.x_max) && std::isfinite(s.y_min) && std::isfinite(s.y_max)))
+    if (!(std::isfinite(s.x_min) && std::isfinite(s.x_max) && std::isfinite(s.y_min) &&
+          std::isfinite(s.y_max)))
       continue;
     v.x0 = std::min(v.x0, s.x_min), v.x1 = std::max(v.x1, s.x_max);
     v.y0 = std::min(v.y0, s.y_min), v.y1 = std::max(v.y1, s.y_max);
@@ -95,7 +96,8 @@ View fit(const std::vector<Scene>& scenes) {
 }
 
 void points(std::ostringstream& os, const View& v, const std::vector<double>& xy) {
-  for (std::size_t i = 0; i + 1 < xy.size(); i += 2) os << num(v.px(xy[i])) << ',' << num(v.py(xy[i + 1])) << ' ';
+  for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
+    os << num(v.px(xy[i])) << ',' << num(v.py(xy[i + 1])) << ' ';
 }
 
 void draw_shape(std::ostringstream& os, const View& v, const Shape& s) {
@@ -131,8 +133,8 @@ void draw_shape(std::ostringstream& os, const View& v, const Shape& s) {
       break;
     case Shape::text:
       os << "<text x=\"" << num(v.px(s.points[0])) << "\" y=\"" << num(v.py(s.points[1]))
-         << "\" font-family=\"sans-serif\" font-size=\"12\" fill=\"" << colour(s.fill) << "\">" << escaped(s.label)
-         << "</text>\n";
+         << "\" font-family=\"sans-serif\" font-size=\"12\" fill=\"" << colour(s.fill) << "\">"
+         << escaped(s.label) << "</text>\n";
       break;
   }
 }
@@ -151,7 +153,8 @@ std::string grid(const View& v) {
   for (double x = std::ceil(v.x0 / step) * step; x <= v.x1 + 1e-9; x += step) {
     char label[32];
     std::snprintf(label, sizeof label, "%g", std::abs(x) < 1e-9 ? 0.0 : x);
-    os << "<text x=\"" << num(v.px(x) + 2) << "\" y=\"" << num(v.py(v.y0) - 3) << "\">" << label << "</text>\n";
+    os << "<text x=\"" << num(v.px(x) + 2) << "\" y=\"" << num(v.py(v.y0) - 3) << "\">" << label
+       << "</text>\n";
   }
   os << "</g>\n";
   return os.str();
@@ -163,15 +166,16 @@ struct Plot {
   Eigen::Index shown = 0;
   double height() const { return header + static_cast<double>(shown) * (panel + 8) + 24; }
   double px(std::size_t step, std::size_t steps) const {
-    return left + (width - left - margin) * (steps > 1 ? static_cast<double>(step) / static_cast<double>(steps - 1) : 0.0);
+    return left + (width - left - margin) *
+                      (steps > 1 ? static_cast<double>(step) / static_cast<double>(steps - 1) : 0.0);
   }
 };
 
 std::string frame_label(const EpisodeRecording& r, std::size_t step) {
   char text[96];
   if (r.time_step > 0)
-    std::snprintf(text, sizeof text, "t = %.2f s (step %zu), return %.6g", static_cast<double>(step) * r.time_step,
-                  step, r.returns[step]);
+    std::snprintf(text, sizeof text, "t = %.2f s (step %zu), return %.6g",
+                  static_cast<double>(step) * r.time_step, step, r.returns[step]);
   else
     std::snprintf(text, sizeof text, "step %zu, return %.6g", step, r.returns[step]);
   return text;
@@ -207,7 +211,8 @@ std::string animated_svg(const EpisodeRecording& r) {
     // Panel i's range [lo, hi] (an empty or non-finite one widened) and its pixel rows.
     std::vector<std::pair<double, double>> range;
     for (Eigen::Index i = 0; i < p.shown; ++i) {
-      double lo = n ? r.observations.row(i).minCoeff() : -1.0, hi = n ? r.observations.row(i).maxCoeff() : 1.0;
+      double lo = n ? r.observations.row(i).minCoeff() : -1.0,
+             hi = n ? r.observations.row(i).maxCoeff() : 1.0;
       if (!std::isfinite(lo) || !std::isfinite(hi)) lo = -1, hi = 1;
       if (!(hi > lo)) lo -= 1, hi += 1;
       range.emplace_back(lo, hi);
@@ -225,14 +230,15 @@ std::string animated_svg(const EpisodeRecording& r) {
                  << "\" fill=\"#fafafa\" stroke=\"#ddd\"/>\n";
       char label[96];
       std::snprintf(label, sizeof label, "observation %ld", static_cast<long>(i));
-      background << "<text x=\"8\" y=\"" << num(top + 16) << "\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\">"
-                 << label << "</text>\n";
+      background << "<text x=\"8\" y=\"" << num(top + 16)
+                 << "\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\">" << label << "</text>\n";
       std::snprintf(label, sizeof label, "[%.3g, %.3g]", lo, hi);
-      background << "<text x=\"8\" y=\"" << num(top + 32) << "\" font-family=\"sans-serif\" font-size=\"10\" fill=\"#888\">"
-                 << label << "</text>\n";
+      background << "<text x=\"8\" y=\"" << num(top + 32)
+                 << "\" font-family=\"sans-serif\" font-size=\"10\" fill=\"#888\">" << label << "</text>\n";
       background << "<polyline fill=\"none\" stroke=\"#4c78a8\" stroke-width=\"1.5\" points=\"";
       for (std::size_t s = 0; s < n; ++s)
-        background << num(p.px(s, n)) << ',' << num(py(i, r.observations(i, static_cast<Eigen::Index>(s)))) << ' ';
+        background << num(p.px(s, n)) << ',' << num(py(i, r.observations(i, static_cast<Eigen::Index>(s))))
+                   << ' ';
       background << "\"/>\n";
     }
     for (std::size_t s : steps) {
@@ -241,8 +247,8 @@ std::string animated_svg(const EpisodeRecording& r) {
       f << "<line x1=\"" << num(x) << "\" y1=\"" << num(header - 4) << "\" x2=\"" << num(x) << "\" y2=\""
         << num(height - 20) << "\" stroke=\"#e45756\" stroke-width=\"1.5\"/>\n";
       for (Eigen::Index i = 0; i < p.shown && s < n; ++i)
-        f << "<circle cx=\"" << num(x) << "\" cy=\"" << num(py(i, r.observations(i, static_cast<Eigen::Index>(s))))
-          << "\" r=\"3\" fill=\"#e45756\"/>\n";
+        f << "<circle cx=\"" << num(x) << "\" cy=\""
+          << num(py(i, r.observations(i, static_cast<Eigen::Index>(s)))) << "\" r=\"3\" fill=\"#e45756\"/>\n";
       frames.push_back(f.str());
     }
     if (r.observations.rows() > p.shown)
@@ -255,8 +261,8 @@ std::string animated_svg(const EpisodeRecording& r) {
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\"" << num(height)
      << "\" viewBox=\"0 0 " << num(width) << ' ' << num(height) << "\">\n";
   os << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" << background.str();
-  os << "<text x=\"8\" y=\"18\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" << escaped(r.title)
-     << "</text>\n";
+  os << "<text x=\"8\" y=\"18\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">"
+     << escaped(r.title) << "</text>\n";
   // Progress bar along the top: full at the end of the episode, then held for the pause.
   char key[32];
   std::snprintf(key, sizeof key, "%.6f", play / duration);
@@ -266,7 +272,8 @@ std::string animated_svg(const EpisodeRecording& r) {
      << "\" repeatCount=\"indefinite\"/></rect>\n";
   for (std::size_t j = 0; j < steps.size(); ++j) {
     const std::size_t s = steps[j];
-    os << "<g class=\"frame\" data-step=\"" << s << "\" visibility=\"" << (j == 0 ? "visible" : "hidden") << "\">\n"
+    os << "<g class=\"frame\" data-step=\"" << s << "\" visibility=\"" << (j == 0 ? "visible" : "hidden")
+       << "\">\n"
        << frames[j];
     os << "<text x=\"8\" y=\"36\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#555\">"
        << escaped(recorded ? frame_label(r, s) : std::string()) << "</text>\n";
@@ -275,8 +282,9 @@ std::string animated_svg(const EpisodeRecording& r) {
       // to the next frame's start (the last frame to the end of the loop).
       char t0[32], t1[32];
       std::snprintf(t0, sizeof t0, "%.6f", static_cast<double>(s) * seconds_per_step / duration);
-      std::snprintf(t1, sizeof t1, "%.6f",
-                    j + 1 < steps.size() ? static_cast<double>(steps[j + 1]) * seconds_per_step / duration : 1.0);
+      std::snprintf(
+          t1, sizeof t1, "%.6f",
+          j + 1 < steps.size() ? static_cast<double>(steps[j + 1]) * seconds_per_step / duration : 1.0);
       os << "<animate attributeName=\"visibility\" calcMode=\"discrete\" dur=\"" << seconds(duration)
          << "\" repeatCount=\"indefinite\" ";
       if (j == 0)

@@ -16,10 +16,10 @@ namespace pois::app {
 struct EpisodeRecording {
   std::string title;
   // Per recorded step (0: after reset, k: after step k), as many as steps + 1.
-  std::vector<Scene> scenes;           // empty: the task does not draw itself
-  Eigen::MatrixXd observations;        // observation_dim x (steps + 1)
-  std::vector<double> returns;         // undiscounted return so far
-  double time_step = 0.0;              // simulated seconds per step (0: unknown)
+  std::vector<Scene> scenes;     // empty: the task does not draw itself
+  Eigen::MatrixXd observations;  // observation_dim x (steps + 1)
+  std::vector<double> returns;   // undiscounted return so far
+  double time_step = 0.0;        // simulated seconds per step (0: unknown)
 };
 
 // At most this many frames: longer episodes show every k-th step (and the last).

@@ -27,9 +27,10 @@ int main(int argc, char** argv) {
   ResumeOptions resume;
   auto* resume_cmd = app.add_subcommand("resume", "Continue a run from its last checkpoint");
   resume_cmd->add_option("directory", resume.directory, "Run directory")->required();
-  resume_cmd->add_option("--set", resume.overrides,
-                         "Change run.iterations (or run.threads, run.lanes, run.checkpoint_every, "
-                         "run.save_batches): key=value")
+  resume_cmd
+      ->add_option("--set", resume.overrides,
+                   "Change run.iterations (or run.threads, run.lanes, run.checkpoint_every, "
+                   "run.save_batches): key=value")
       ->take_all()
       ->allow_extra_args(false);
   resume_cmd->add_flag("--quiet,-q", resume.quiet, "No progress display");
@@ -42,7 +43,8 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--trace", eval.trace, "Write every step to this CSV file");
   eval_cmd->add_option("--render", eval.render,
                        "Write one episode as an animated SVG (the task's drawing, or its observations)");
-  eval_cmd->add_option("--episode", eval.episode, "The episode --render draws, 0 to episodes - 1 (default 0)");
+  eval_cmd->add_option("--episode", eval.episode,
+                       "The episode --render draws, 0 to episodes - 1 (default 0)");
   eval_cmd->add_flag("--stochastic", eval.stochastic,
                      "Sample actions (action-based) or controller parameters (parameter-based) instead of the mean");
 

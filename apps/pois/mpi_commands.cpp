@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "checkpoint/checkpoint.hpp"
+#include "child_runs.hpp"
 #include "console_progress.hpp"
 #include "core/errors.hpp"
 #include "default_manifest.hpp"
@@ -25,7 +26,6 @@
 #include "mpi_communicator.hpp"
 #include "run/run_loop.hpp"
 #include "stop_signals.hpp"
-#include "child_runs.hpp"
 
 namespace pois::app {
 
@@ -420,7 +420,8 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
   }
   try {
     std::vector<fs::path> runs;
-    for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(o.seeds); ++k) runs.push_back(seed_directory(out, base_seed + k));
+    for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(o.seeds); ++k)
+      runs.push_back(seed_directory(out, base_seed + k));
     write_aggregate(out / "aggregate.csv", runs, std::numeric_limits<std::size_t>::max());
   } catch (const std::exception& e) {
     std::cerr << "pois-mpi: " << e.what() << "\n";

@@ -154,10 +154,11 @@ int resume_command(const ResumeOptions& options) {
       bool ok = false;
       for (const char* a : allowed) ok = ok || key == a;
       if (!ok)
-        throw InputError({"--set " + o, 0, 0},
-                         "resume changes only run.iterations, run.threads, run.lanes, run.checkpoint_every and "
-                         "run.save_batches; "
-                         "start a new run to change anything else");
+        throw InputError(
+            {"--set " + o, 0, 0},
+            "resume changes only run.iterations, run.threads, run.lanes, run.checkpoint_every and "
+            "run.save_batches; "
+            "start a new run to change anything else");
     }
     directory = require_run_directory(options.directory);
     // Locked before the checkpoint is read: a writer still at work is refused at once.

@@ -32,19 +32,20 @@ std::string batch_file_name(std::size_t iteration) {
 std::string format_batch_file(const IterationRecord& record, const Batch& batch, std::string_view algorithm) {
   const IterationReport& r = record.report;
   const std::size_t n = batch.episodes();
-  std::string out = "# pois batch: iteration=" + std::to_string(record.iteration) + " algorithm=" +
-                    std::string(algorithm) + " episodes=" + std::to_string(n);
-  const std::pair<const char*, double> header[] = {{"estimate", r.estimate},     {"bound", r.bound},
-                                                   {"bound_start", r.bound_start}, {"divergence", r.divergence},
+  std::string out = "# pois batch: iteration=" + std::to_string(record.iteration) +
+                    " algorithm=" + std::string(algorithm) + " episodes=" + std::to_string(n);
+  const std::pair<const char*, double> header[] = {{"estimate", r.estimate},
+                                                   {"bound", r.bound},
+                                                   {"bound_start", r.bound_start},
+                                                   {"divergence", r.divergence},
                                                    {"ess", r.ess}};
   for (const auto& [name, value] : header) {
     out += std::string(" ") + name + "=";
     append_real(out, value);
   }
   out += "\nepisode,return,discounted_return,length,terminated,log_weight,normalized_weight";
-  const auto d = static_cast<std::size_t>(batch.parameters.cols() == static_cast<Eigen::Index>(n) && n > 0
-                                              ? batch.parameters.rows()
-                                              : 0);
+  const auto d = static_cast<std::size_t>(
+      batch.parameters.cols() == static_cast<Eigen::Index>(n) && n > 0 ? batch.parameters.rows() : 0);
   for (std::size_t j = 0; j < d; ++j) {
     out += ",theta_";
     out += std::to_string(j);

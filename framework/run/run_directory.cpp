@@ -134,10 +134,12 @@ void RunDirectory::remove_batches_after(std::size_t kept) {
     if (k > kept || temporary) stale.push_back(entry.path());
   }
   for (const auto& p : stale)
-    if (!fs::remove(p, ec) && ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+    if (!fs::remove(p, ec) && ec)
+      throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
 }
 
-void RunDirectory::write_batch(const IterationRecord& record, const Batch& batch, std::string_view algorithm) {
+void RunDirectory::write_batch(const IterationRecord& record, const Batch& batch,
+                               std::string_view algorithm) {
   const fs::path dir = path() / "batches";
   std::error_code ec;
   fs::create_directories(dir, ec);

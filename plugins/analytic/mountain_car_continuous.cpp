@@ -87,7 +87,9 @@ void MountainCarContinuous::draw(Scene& scene) const {
   // The car: a box along the slope, its base on the track.
   const double x = state_[0], y = height(x), a = std::atan(1.35 * std::cos(3.0 * x));
   const double c = std::cos(a), s = std::sin(a), w = 0.06, h = 0.035;
-  const auto at = [&](double u, double v) { return std::array<double, 2>{x + c * u - s * v, y + s * u + c * v}; };
+  const auto at = [&](double u, double v) {
+    return std::array<double, 2>{x + c * u - s * v, y + s * u + c * v};
+  };
   const auto p0 = at(-w, 0.01), p1 = at(w, 0.01), p2 = at(w, 0.01 + h), p3 = at(-w, 0.01 + h);
   scene.polygon({p0[0], p0[1], p1[0], p1[1], p2[0], p2[1], p3[0], p3[1]}, 0x4c78a8);
 }

@@ -54,7 +54,13 @@ Transition CartPole::step(const double* action, Rng&, double* observation) {
 namespace pois::box2d_plugin {
 
 SvgView CartPole::view() {
-  return {-3.0, 3.0, -0.5, 2.5, 100.0, "", {{SvgMark::vertical_line, -2.4, 0.0, "x = -2.4"}, {SvgMark::vertical_line, 2.4, 0.0, "x = 2.4"}}};
+  return {-3.0,
+          3.0,
+          -0.5,
+          2.5,
+          100.0,
+          "",
+          {{SvgMark::vertical_line, -2.4, 0.0, "x = -2.4"}, {SvgMark::vertical_line, 2.4, 0.0, "x = 2.4"}}};
 }
 
 void CartPole::draw(Scene& scene) const {

@@ -185,7 +185,14 @@ void DoubleInvertedPendulum::observe(double* o) const {
 namespace pois::box2d_plugin {
 
 SvgView DoubleInvertedPendulum::view() {
-  return {-1.5, 1.5, -0.5, 2.3, 160.0, "", {{SvgMark::point, 0.0, 2.0, "target y = 2"}, {SvgMark::horizontal_line, 0.0, 1.0, "ends: tip y <= 1"}}};
+  return {
+      -1.5,
+      1.5,
+      -0.5,
+      2.3,
+      160.0,
+      "",
+      {{SvgMark::point, 0.0, 2.0, "target y = 2"}, {SvgMark::horizontal_line, 0.0, 1.0, "ends: tip y <= 1"}}};
 }
 
 void DoubleInvertedPendulum::draw(Scene& scene) const {

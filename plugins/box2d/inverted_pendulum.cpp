@@ -53,7 +53,13 @@ Transition InvertedPendulum::step(const double* action, Rng&, double* observatio
 namespace pois::box2d_plugin {
 
 SvgView InvertedPendulum::view() {
-  return {-3.5, 3.5, -0.5, 2.0, 100.0, "", {{SvgMark::vertical_line, -3.0, 0.0, "x = -3"}, {SvgMark::vertical_line, 3.0, 0.0, "x = 3"}}};
+  return {-3.5,
+          3.5,
+          -0.5,
+          2.0,
+          100.0,
+          "",
+          {{SvgMark::vertical_line, -3.0, 0.0, "x = -3"}, {SvgMark::vertical_line, 3.0, 0.0, "x = 3"}}};
 }
 
 void InvertedPendulum::draw(Scene& scene) const {

@@ -45,7 +45,8 @@ std::map<std::string, std::function<std::string()>> renderers() {
          double obs[16];
          auto t = make_task<InvertedPendulum>();
          t.set_state(CartPoleState{0.0, 0.0, std::numbers::pi, 0.0}, obs);
-         return render_svg(t.model().world(), titled(InvertedPendulum::view(), "inverted-pendulum: hanging at rest"));
+         return render_svg(t.model().world(),
+                           titled(InvertedPendulum::view(), "inverted-pendulum: hanging at rest"));
        }},
       {"mountain-car",
        [] {
@@ -66,7 +67,8 @@ std::map<std::string, std::function<std::string()>> renderers() {
          double obs[16];
          auto t = make_task<DoubleInvertedPendulum>();
          t.set_state(DoublePendulumState{}, obs);
-         return render_svg(t.world(), titled(DoubleInvertedPendulum::view(), "double-inverted-pendulum: upright"));
+         return render_svg(t.world(),
+                           titled(DoubleInvertedPendulum::view(), "double-inverted-pendulum: upright"));
        }},
   };
 }

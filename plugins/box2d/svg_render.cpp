@@ -43,7 +43,8 @@ std::string xml_escaped(const std::string& s) {
 }
 
 const std::uint32_t dynamic_colours[] = {0x4c78a8, 0xf58518, 0x54a24b, 0xe45756, 0x72b7b2, 0xb279a2};
-constexpr std::uint32_t static_fill = 0xc8c8c8, outline = 0x333333, joint_fill = 0xffffff, joint_outline = 0x111111;
+constexpr std::uint32_t static_fill = 0xc8c8c8, outline = 0x333333, joint_fill = 0xffffff,
+                        joint_outline = 0x111111;
 
 std::string hex(std::uint32_t rgb) {
   char text[8];
@@ -60,7 +61,8 @@ void draw_world(const b2World& world, double pixels_per_metre, Scene& scene) {
   // Box2D lists bodies newest first.
   for (auto it = bodies.rbegin(); it != bodies.rend(); ++it) {
     const b2Body* body = *it;
-    const std::uint32_t fill = body->GetType() == b2_staticBody ? static_fill : dynamic_colours[dynamic_index++ % 6];
+    const std::uint32_t fill =
+        body->GetType() == b2_staticBody ? static_fill : dynamic_colours[dynamic_index++ % 6];
     const b2Transform& xf = body->GetTransform();
     for (const b2Fixture* f = body->GetFixtureList(); f; f = f->GetNext()) {
       const b2Shape* shape = f->GetShape();
@@ -161,12 +163,13 @@ std::string render_svg(const b2World& world, const SvgView& v) {
     if (s.kind == Shape::circle) {
       const bool joint = s.fill == joint_fill;
       os << "<circle cx=\"" << c.px(p[0]) << "\" cy=\"" << c.py(p[1]) << "\" r=\"" << c.len(s.radius)
-         << "\" fill=\"" << hex(s.fill) << (joint ? "" : "\" fill-opacity=\"0.9") << "\" stroke=\"" << hex(s.stroke)
-         << "\" stroke-width=\"1.5\"/>\n";
+         << "\" fill=\"" << hex(s.fill) << (joint ? "" : "\" fill-opacity=\"0.9") << "\" stroke=\""
+         << hex(s.stroke) << "\" stroke-width=\"1.5\"/>\n";
       continue;
     }
-    os << (s.kind == Shape::polygon ? "<polygon fill=\"" + hex(s.fill) + "\" fill-opacity=\"0.9\" stroke-width=\"1.5\""
-                                    : std::string("<polyline fill=\"none\" stroke-width=\"3\""))
+    os << (s.kind == Shape::polygon
+               ? "<polygon fill=\"" + hex(s.fill) + "\" fill-opacity=\"0.9\" stroke-width=\"1.5\""
+               : std::string("<polyline fill=\"none\" stroke-width=\"3\""))
        << " stroke=\"" << hex(s.stroke) << "\" points=\"";
     for (std::size_t i = 0; i + 1 < p.size(); i += 2) os << c.px(p[i]) << ',' << c.py(p[i + 1]) << ' ';
     os << "\"/>\n";

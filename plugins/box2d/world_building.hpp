@@ -20,7 +20,9 @@ struct SolverSettings {
 // Declares dt, velocity_iterations, position_iterations, steps_per_env_step and gravity
 // with a task's defaults and ranges.
 // Simulated seconds per environment step.
-inline double time_step(const SolverSettings& s) { return double(s.dt) * s.steps_per_env_step; }
+inline double time_step(const SolverSettings& s) {
+  return double(s.dt) * s.steps_per_env_step;
+}
 
 void declare_solver_params(ParamSchema& schema, double dt, int velocity_iterations, int position_iterations,
                            int steps_per_env_step, double gravity);

@@ -58,7 +58,9 @@ std::vector<P2> convex_hull(std::vector<P2> p) {
 }
 
 std::uint32_t rgb(const float* rgba) {
-  const auto c = [](float v) { return static_cast<std::uint32_t>(std::lround(255 * std::clamp(v, 0.0f, 1.0f))); };
+  const auto c = [](float v) {
+    return static_cast<std::uint32_t>(std::lround(255 * std::clamp(v, 0.0f, 1.0f)));
+  };
   return c(rgba[0]) << 16 | c(rgba[1]) << 8 | c(rgba[2]);
 }
 
@@ -77,21 +79,23 @@ void draw_model(const mjModel& m, const mjData& d, SvgView::Plane plane, Scene& 
     }
     const P2 c = proj.to2d(d.geom_xpos + 3 * g);
     const double r = m.geom_rbound[g];
-    u0 = std::min(u0, c.u - r), u1 = std::max(u1, c.u + r), v0 = std::min(v0, c.v - r), v1 = std::max(v1, c.v + r);
+    u0 = std::min(u0, c.u - r), u1 = std::max(u1, c.u + r), v0 = std::min(v0, c.v - r),
+    v1 = std::max(v1, c.v + r);
   }
   if (u0 > u1) u0 = v0 = -1, u1 = v1 = 1;
   const bool side_ground = has_plane && plane == SvgView::side;
   if (side_ground && ground > v0 - 0.6) v0 = std::min(v0, ground);
   scene.window(u0 - 0.3, u1 + 0.3, v0 - 0.3, v1 + 0.3);
   if (side_ground)
-    scene.polygon({u0 - 50, ground, u1 + 50, ground, u1 + 50, ground - 50, u0 - 50, ground - 50}, 0xdfe8df).stroke =
-        0xdfe8df;
+    scene.polygon({u0 - 50, ground, u1 + 50, ground, u1 + 50, ground - 50, u0 - 50, ground - 50}, 0xdfe8df)
+        .stroke = 0xdfe8df;
 
   std::vector<int> order;
   for (int g = 0; g < m.ngeom; ++g)
     if (m.geom_type[g] != mjGEOM_PLANE && m.geom_rgba[4 * g + 3] > 0.0f) order.push_back(g);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return proj.depth(d.geom_xpos + 3 * a) > proj.depth(d.geom_xpos + 3 * b); });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return proj.depth(d.geom_xpos + 3 * a) > proj.depth(d.geom_xpos + 3 * b);
+  });
   for (int g : order) {
     const mjtNum* c = d.geom_xpos + 3 * g;
     const mjtNum* R = d.geom_xmat + 9 * g;
@@ -110,7 +114,8 @@ void draw_model(const mjModel& m, const mjData& d, SvgView::Plane plane, Scene& 
       std::vector<P2> corners;
       for (int i = 0; i < 8; ++i) {
         const double sx = (i & 1 ? 1 : -1) * s[0], sy = (i & 2 ? 1 : -1) * s[1], sz = (i & 4 ? 1 : -1) * s[2];
-        const mjtNum w[3] = {c[0] + R[0] * sx + R[1] * sy + R[2] * sz, c[1] + R[3] * sx + R[4] * sy + R[5] * sz,
+        const mjtNum w[3] = {c[0] + R[0] * sx + R[1] * sy + R[2] * sz,
+                             c[1] + R[3] * sx + R[4] * sy + R[5] * sz,
                              c[2] + R[6] * sx + R[7] * sy + R[8] * sz};
         corners.push_back(proj.to2d(w));
       }

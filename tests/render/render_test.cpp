@@ -18,18 +18,22 @@ const std::string manifests = POIS_MANIFEST_DIR;
 std::string xml_problem(const std::string& x) {
   std::vector<std::string> open;
   std::size_t i = 0, roots = 0;
-  const auto name_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == ':' || c == '.'; };
+  const auto name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == ':' || c == '.';
+  };
   const auto entity_ok = [&](std::size_t at) {  // x[at] == '&'
     static const std::regex entity("&(lt|gt|amp|quot|apos|#[0-9]+|#x[0-9a-fA-F]+);");
-    return std::regex_search(x.begin() + static_cast<long>(at), x.begin() + static_cast<long>(std::min(x.size(), at + 12)),
-                             entity, std::regex_constants::match_continuous);
+    return std::regex_search(x.begin() + static_cast<long>(at),
+                             x.begin() + static_cast<long>(std::min(x.size(), at + 12)), entity,
+                             std::regex_constants::match_continuous);
   };
   const auto where = [&](std::size_t at) { return " at offset " + std::to_string(at); };
   if (x.rfind("<?xml", 0) == 0) i = x.find("?>") + 2;
   while (i < x.size()) {
     if (x[i] != '<') {
       if (x[i] == '&' && !entity_ok(i)) return "bad entity" + where(i);
-      if (open.empty() && !std::isspace(static_cast<unsigned char>(x[i]))) return "text outside the root" + where(i);
+      if (open.empty() && !std::isspace(static_cast<unsigned char>(x[i])))
+        return "text outside the root" + where(i);
       ++i;
       continue;
     }
@@ -48,7 +52,8 @@ std::string xml_problem(const std::string& x) {
     if (closing) {
       while (j < x.size() && std::isspace(static_cast<unsigned char>(x[j]))) ++j;
       if (j >= x.size() || x[j] != '>') return "bad end tag" + where(i);
-      if (open.empty() || open.back() != name) return "</" + name + "> does not close <" + (open.empty() ? "" : open.back()) + ">" + where(i);
+      if (open.empty() || open.back() != name)
+        return "</" + name + "> does not close <" + (open.empty() ? "" : open.back()) + ">" + where(i);
       open.pop_back();
       i = j + 1;
       continue;
@@ -149,12 +154,14 @@ void expect_consistent_frames(const std::vector<Frame>& f, std::size_t recorded_
     ASSERT_EQ(f[j].values.size(), f[j].key_times.size());
     ASSERT_FALSE(f[j].key_times.empty());
     EXPECT_EQ(f[j].key_times.front(), 0.0);
-    for (std::size_t k = 1; k < f[j].key_times.size(); ++k) EXPECT_GT(f[j].key_times[k], f[j].key_times[k - 1]);
+    for (std::size_t k = 1; k < f[j].key_times.size(); ++k)
+      EXPECT_GT(f[j].key_times[k], f[j].key_times[k - 1]);
     EXPECT_LE(f[j].key_times.back(), 1.0);
     const auto& v = f[j].values;
-    const std::vector<std::string> expected = j == 0              ? std::vector<std::string>{"visible", "hidden"}
-                                              : j + 1 == f.size() ? std::vector<std::string>{"hidden", "visible"}
-                                                                  : std::vector<std::string>{"hidden", "visible", "hidden"};
+    const std::vector<std::string> expected = j == 0 ? std::vector<std::string>{"visible", "hidden"}
+                                              : j + 1 == f.size()
+                                                  ? std::vector<std::string>{"hidden", "visible"}
+                                                  : std::vector<std::string>{"hidden", "visible", "hidden"};
     EXPECT_EQ(v, expected);
     starts.push_back(j == 0 ? 0.0 : f[j].key_times[1]);
     ends.push_back(j + 1 == f.size() ? 1.0 : f[j].key_times.back());
@@ -178,17 +185,18 @@ std::size_t trace_steps(const std::string& trace, std::size_t episode) {
 class Render : public Workflow {
  protected:
   // A short run of `manifest`; `--render` of episode `episode` of 3; the SVG's text.
-  std::string render(const std::string& manifest, const std::vector<std::string>& settings, std::size_t episode,
-                     std::size_t* steps = nullptr, std::string* output = nullptr) {
+  std::string render(const std::string& manifest, const std::vector<std::string>& settings,
+                     std::size_t episode, std::size_t* steps = nullptr, std::string* output = nullptr) {
     const fs::path d = dir_ / "run";
-    std::vector<std::string> args = {"run", manifest, "--out", d.string(), "--quiet", "--set", "run.iterations=2",
-                                     "--set", "run.episodes=4", "--set", "run.threads=1"};
+    std::vector<std::string> args = {"run",          manifest,           "--out", d.string(),       "--quiet",
+                                     "--set",        "run.iterations=2", "--set", "run.episodes=4", "--set",
+                                     "run.threads=1"};
     for (const auto& s : settings) args.insert(args.end(), {"--set", s});
     Result r = run(args);
     EXPECT_EQ(r.code, 0) << r.out << r.err;
     const fs::path svg = dir_ / "episode.svg", trace = dir_ / "trace.csv";
-    r = run({"eval", d.string(), "--episodes", "3", "--render", svg.string(), "--episode", std::to_string(episode),
-             "--trace", trace.string()});
+    r = run({"eval", d.string(), "--episodes", "3", "--render", svg.string(), "--episode",
+             std::to_string(episode), "--trace", trace.string()});
     EXPECT_EQ(r.code, 0) << r.out << r.err;
     if (output) *output = r.out;
     if (steps) *steps = trace_steps(slurp(trace), episode);
@@ -315,11 +323,13 @@ TEST_F(Render, PlaysInChromium) {
   { std::ofstream(dir_ / "still.svg") << still; }
   const auto shot = [&](const std::string& file, const std::string& name, int budget_ms) {
     const fs::path png = dir_ / name;
-    const std::string command = "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
-                                "--user-data-dir=" + (dir_ / ("profile-" + name)).string() +
-                                " --window-size=800,560 --virtual-time-budget=" + std::to_string(budget_ms) +
-                                " --screenshot=" + png.string() + " file://" + (dir_ / file).string() +
-                                " >" + (dir_ / (name + ".log")).string() + " 2>&1";
+    const std::string command =
+        "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+        "--user-data-dir=" +
+        (dir_ / ("profile-" + name)).string() +
+        " --window-size=800,560 --virtual-time-budget=" + std::to_string(budget_ms) +
+        " --screenshot=" + png.string() + " file://" + (dir_ / file).string() + " >" +
+        (dir_ / (name + ".log")).string() + " 2>&1";
     EXPECT_EQ(std::system(command.c_str()), 0) << command << "\n" << slurp(dir_ / (name + ".log"));
     return slurp(png);
   };
@@ -331,7 +341,8 @@ TEST_F(Render, PlaysInChromium) {
   ASSERT_FALSE(still_start.empty());
   ASSERT_FALSE(middle.empty());
   // (Compared as booleans: gtest would print the PNG bytes.)
-  EXPECT_TRUE(still_start == still_middle) << "a still picture's screenshots differ: the comparison means nothing";
+  EXPECT_TRUE(still_start == still_middle)
+      << "a still picture's screenshots differ: the comparison means nothing";
   EXPECT_FALSE(start == middle) << "the animation did not move";
   EXPECT_FALSE(still_middle == middle) << "mid-animation shows the first frame";
 }

@@ -16,10 +16,12 @@ const std::string lqg_ppois = std::string(POIS_MANIFEST_DIR) + "/lqg-ppois.toml"
 const std::string lqg_apois = std::string(POIS_MANIFEST_DIR) + "/lqg-apois.toml";
 const std::string lqg_pgpe = std::string(POIS_MANIFEST_DIR) + "/baselines/lqg-pgpe.toml";
 
-double number(const std::string& cell) { return cell.empty() ? std::nan("") : std::stod(cell); }
+double number(const std::string& cell) {
+  return cell.empty() ? std::nan("") : std::stod(cell);
+}
 
 struct BatchFile {
-  std::map<std::string, std::string> header;   // key=value of the first line
+  std::map<std::string, std::string> header;  // key=value of the first line
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;  // cells
   std::vector<double> column(const std::string& name) const {
@@ -135,8 +137,9 @@ void expect_recomputes(const fs::path& run, std::size_t iterations, bool self_no
   }
 }
 
-const std::vector<std::string> batches = {"--set", "run.save_batches=true", "--set", "run.episodes=12",
-                                          "--set", "run.threads=1",         "--set", "run.checkpoint_every=2"};
+const std::vector<std::string> batches = {
+    "--set", "run.save_batches=true", "--set", "run.episodes=12",
+    "--set", "run.threads=1",         "--set", "run.checkpoint_every=2"};
 
 class BatchFiles : public Workflow {
  protected:
@@ -188,21 +191,25 @@ TEST_F(BatchFiles, ResumedRunWritesTheFilesOfAnUninterruptedOne) {
   Result r = run({"resume", part.string(), "--quiet", "--set", "run.iterations=5"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(part / "batches")) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(part / "batches"))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"iteration-000001.csv", "iteration-000002.csv", "iteration-000003.csv",
-                                             "iteration-000004.csv", "iteration-000005.csv"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"iteration-000001.csv", "iteration-000002.csv", "iteration-000003.csv",
+                                      "iteration-000004.csv", "iteration-000005.csv"}));
   for (const auto& n : names) EXPECT_EQ(slurp(part / "batches" / n), slurp(whole / "batches" / n)) << n;
   EXPECT_NE(read_batch(part / "batches" / "iteration-000003.csv").header.at("ess"), "");
 
   // A rerun (--force) starts without the old run's files; a resume that turns
   // save_batches off removes the files of the iterations it computes again.
-  r = run({"resume", whole.string(), "--quiet", "--set", "run.iterations=6", "--set", "run.save_batches=false"});
+  r = run(
+      {"resume", whole.string(), "--quiet", "--set", "run.iterations=6", "--set", "run.save_batches=false"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_TRUE(fs::exists(whole / "batches" / "iteration-000004.csv"));
   EXPECT_FALSE(fs::exists(whole / "batches" / "iteration-000005.csv"));
   EXPECT_FALSE(fs::exists(whole / "batches" / "iteration-000006.csv"));
-  r = run({"run", lqg_ppois, "--out", part.string(), "--quiet", "--force", "--set", "run.iterations=2"}, small);
+  r = run({"run", lqg_ppois, "--out", part.string(), "--quiet", "--force", "--set", "run.iterations=2"},
+          small);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_TRUE(fs::is_empty(part / "batches"));
 }

@@ -58,7 +58,7 @@ class PointMass {
     scene.hairline({-0.1 * r, 0.0, 0.1 * r, 0.0}, 0xc0392b);  // the target: a cross at the origin
     scene.hairline({0.0, -0.1 * r, 0.0, 0.1 * r}, 0xc0392b);
     scene.bar({s_[0], s_[1], s_[0] + 0.2 * s_[2], s_[1] + 0.2 * s_[3]}, 0.01 * r, 0x888888);  // velocity
-    scene.circle(s_[0], s_[1], 0.04 * r, 0x4c78a8);                                         // the point
+    scene.circle(s_[0], s_[1], 0.04 * r, 0x4c78a8);                                           // the point
   }
 
  private:

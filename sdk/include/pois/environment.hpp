@@ -101,7 +101,7 @@ class TaskEnvironment final : public Environment {
   }
   // The task's optional `draw(Scene&)` member (pois/render.hpp).
   bool draw(std::size_t lane, Scene& scene) override {
-    if constexpr (requires(T& t, Scene& s) { t.draw(s); }) {
+    if constexpr (requires(T & t, Scene & s) { t.draw(s); }) {
       tasks_[lane].draw(scene);
       return true;
     } else {

@@ -42,10 +42,10 @@ struct Scene {
   double time_step = 0.0;
   std::vector<Shape> shapes;  // in drawing order, later ones on top
 
-  void window(double x0, double x1, double y0, double y1) {
-    x_min = x0, x_max = x1, y_min = y0, y_max = y1;
+  void window(double x0, double x1, double y0, double y1) { x_min = x0, x_max = x1, y_min = y0, y_max = y1; }
+  Shape& polygon(std::initializer_list<double> xy, std::uint32_t fill) {
+    return add(Shape::polygon, xy, 0.0, fill);
   }
-  Shape& polygon(std::initializer_list<double> xy, std::uint32_t fill) { return add(Shape::polygon, xy, 0.0, fill); }
   Shape& circle(double x, double y, double radius, std::uint32_t fill) {
     return add(Shape::circle, {x, y}, radius, fill);
   }
