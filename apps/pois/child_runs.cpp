@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "checkpoint/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
 #include "statistics.hpp"
@@ -96,15 +97,7 @@ void write_aggregate(const fs::path& file, const std::vector<fs::path>& runs, st
        << csv_number(m.mean - m.half_width) << "," << csv_number(m.mean + m.half_width) << "\n";
   }
   // Whole or not at all: a reader never sees half an aggregate.
-  const fs::path partial = fs::path(file).concat(".partial");
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << os.str();
-    if (!out.flush()) throw std::runtime_error("cannot write " + partial.string());
-  }
-  std::error_code ec;
-  fs::rename(partial, file, ec);
-  if (ec) throw std::runtime_error("cannot write " + file.string() + ": " + ec.message());
+  write_file_atomically(file, os.str());
 }
 
 }  // namespace pois::app

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "checkpoint/atomic_file.hpp"
 #include "checkpoint/checkpoint.hpp"
 #include "child_runs.hpp"
 #include "commands.hpp"
@@ -83,18 +84,6 @@ std::string plan_toml(const Study& s) {
     }
   }
   return o.str();
-}
-
-void write_whole(const fs::path& file, const std::string& text) {
-  const fs::path partial = fs::path(file).concat(".partial");
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + partial.string());
-  }
-  std::error_code ec;
-  fs::rename(partial, file, ec);
-  if (ec) throw std::runtime_error("cannot write " + file.string() + ": " + ec.message());
 }
 
 std::string slurp(const fs::path& p) {
@@ -238,7 +227,7 @@ std::size_t draw_study_figures(const Study& study, const fs::path& dir, const fs
                    short_count(common->second) + " trajectories"
              : "mean and 95% Student-t interval over seeds; " + caption + " trajectories";
     const fs::path svg = figures / (f.name + ".svg");
-    write_whole(svg, learning_curve_svg(series, "trajectories", f.title, subtitle));
+    write_file_atomically(svg, learning_curve_svg(series, "trajectories", f.title, subtitle));
     std::printf("figure: %s\n", svg.string().c_str());
     if (png) {
       const std::string tool = convert_to_png(svg, fs::path(svg).replace_extension(".png"));
@@ -297,7 +286,7 @@ int study_command(const StudyOptions& o) {
                                           " to start it again");
         } else {
           fs::create_directories(cdir);
-          write_whole(cdir / identity_file, identity);
+          write_file_atomically(cdir / identity_file, identity);
         }
       }
     // The plan covers every figure run in DIR so far: a --figure subset replaces only its
@@ -314,7 +303,7 @@ int study_command(const StudyOptions& o) {
       for (const auto& g : study.figures) merged.push_back(g);
       plan.figures = std::move(merged);
     }
-    write_whole(out / plan_file, plan_toml(plan));
+    write_file_atomically(out / plan_file, plan_toml(plan));
   } catch (...) {
     return report_error(std::current_exception());
   }
@@ -481,7 +470,7 @@ int study_command(const StudyOptions& o) {
       draw_study_figures(plan, out, out, o.png);
       return exit_failure;
     }
-    write_whole(out / "final.csv", table.str());
+    write_file_atomically(out / "final.csv", table.str());
     draw_study_figures(plan, out, out, o.png);
     std::printf("final values: %s\n", (out / "final.csv").string().c_str());
   } catch (const std::exception& e) {
