@@ -10,6 +10,7 @@
 #include "manifest/resolve.hpp"
 #include "registry/registry.hpp"
 #include "run/experiment.hpp"
+#include "run/run_lock.hpp"
 
 namespace pois::app {
 
@@ -26,5 +27,13 @@ std::unique_ptr<Loaded> load_experiment(const std::string& manifest,
 
 // Throws InputError unless `directory` holds a run (manifest.toml and progress.csv).
 std::filesystem::path require_run_directory(const std::string& directory);
+
+// Where `pois run` writes: --out, else run.output, else runs/<name>-<date-time>[-k].
+std::filesystem::path new_run_directory(const std::string& out, const Loaded& loaded);
+// Locks `directory` for a new run (the lock a RunDirectory takes); refuses a non-directory and, without
+// `force`, a directory that already holds a run (InputError at --out or run.output).
+RunLock lock_new_run(const std::filesystem::path& directory, bool from_out_flag, bool force);
+// Throws InputError at the flag unless every --set of a resume is one it may change.
+void check_resume_overrides(const std::vector<std::string>& overrides);
 
 }  // namespace pois::app

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -110,15 +109,6 @@ int share(Communicator& c, int code, ManifestText& m, std::string& checkpoint_te
   return std::stoi(f[0]);
 }
 
-std::string timestamp() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
-  return buf;
-}
-
 // The run on every rank: rank 0 records it (run_experiment), the others follow.
 int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet, const Checkpoint* resume,
             const fs::path& resume_path) {
@@ -219,25 +209,8 @@ int mpi_run_command(Communicator& c, const RunOptions& options) {
   try {
     loaded = load(m, options.overrides);
     if (c.rank() == 0) {
-      fs::path directory;
-      if (!options.out.empty())
-        directory = options.out;
-      else if (!loaded->manifest.run.output.empty())
-        directory = loaded->manifest.run.output;
-      else {
-        const fs::path base = fs::path("runs") / (loaded->name + "-" + timestamp());
-        directory = base;
-        for (int i = 2; fs::exists(directory); ++i) directory = base.string() + "-" + std::to_string(i);
-      }
-      std::error_code ec;
-      const std::string flag = options.out.empty() ? "run.output" : "--out";
-      if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
-        throw InputError({flag, 0, 0}, directory.string() + " exists and is not a directory");
-      RunLock lock = RunLock::acquire(directory, "run");
-      if (fs::exists(directory / "progress.csv", ec) && !options.force)
-        throw InputError({flag, 0, 0}, directory.string() +
-                                           " already holds a run; choose another directory or pass --force");
-      run_directory.emplace(std::move(lock));
+      run_directory.emplace(
+          lock_new_run(new_run_directory(options.out, *loaded), !options.out.empty(), options.force));
     }
   } catch (const std::exception& e) {
     error = e.what();
@@ -248,7 +221,6 @@ int mpi_run_command(Communicator& c, const RunOptions& options) {
 }
 
 int mpi_resume_command(Communicator& c, const ResumeOptions& options) {
-  static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every"};
   ManifestText m;
   std::string checkpoint_text;
   fs::path directory, latest;
@@ -256,16 +228,7 @@ int mpi_resume_command(Communicator& c, const ResumeOptions& options) {
   int code = 0;
   if (c.rank() == 0) {
     try {
-      for (const auto& o : options.overrides) {
-        const std::string key = o.substr(0, o.find('='));
-        bool ok = false;
-        for (const char* a : allowed) ok = ok || key == a;
-        if (!ok)
-          throw InputError(
-              {"--set " + o, 0, 0},
-              "resume changes only run.iterations, run.threads, run.lanes and run.checkpoint_every; "
-              "start a new run to change anything else");
-      }
+      check_resume_overrides(options.overrides);
       directory = require_run_directory(options.directory);
       run_directory.emplace(RunLock::acquire(directory, "resume"));
       latest = latest_checkpoint(directory);

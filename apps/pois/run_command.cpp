@@ -113,28 +113,46 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
 
 }  // namespace
 
+fs::path new_run_directory(const std::string& out, const Loaded& loaded) {
+  if (!out.empty()) return out;
+  if (!loaded.manifest.run.output.empty()) return loaded.manifest.run.output;
+  return default_directory(loaded.name);
+}
+
+RunLock lock_new_run(const fs::path& directory, bool from_out_flag, bool force) {
+  std::error_code ec;
+  const std::string flag = from_out_flag ? "--out" : "run.output";
+  if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
+    throw InputError({flag, 0, 0}, directory.string() + " exists and is not a directory");
+  // Locked before anything is looked at or changed: --force never mixes two runs.
+  RunLock lock = RunLock::acquire(directory, "run");
+  if (fs::exists(directory / "progress.csv", ec) && !force)
+    throw InputError({flag, 0, 0},
+                     directory.string() + " already holds a run; choose another directory or pass --force");
+  return lock;
+}
+
+void check_resume_overrides(const std::vector<std::string>& overrides) {
+  static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every",
+                                  "run.save_batches"};
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || key == a;
+    if (!ok)
+      throw InputError({"--set " + o, 0, 0},
+                       "resume changes only run.iterations, run.threads, run.lanes, run.checkpoint_every and "
+                       "run.save_batches; start a new run to change anything else");
+  }
+}
+
 int run_command(const RunOptions& options) {
   std::unique_ptr<Loaded> loaded;
   std::optional<RunDirectory> run_directory;
   try {
-    fs::path directory;
     loaded = load_experiment(options.manifest, options.overrides);
-    if (!options.out.empty())
-      directory = options.out;
-    else if (!loaded->manifest.run.output.empty())
-      directory = loaded->manifest.run.output;
-    else
-      directory = default_directory(loaded->name);
-    std::error_code ec;
-    const std::string flag = options.out.empty() ? "run.output" : "--out";
-    if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
-      throw InputError({flag, 0, 0}, directory.string() + " exists and is not a directory");
-    // Locked before anything is looked at or changed: --force never mixes two runs.
-    RunLock lock = RunLock::acquire(directory, "run");
-    if (fs::exists(directory / "progress.csv", ec) && !options.force)
-      throw InputError({flag, 0, 0},
-                       directory.string() + " already holds a run; choose another directory or pass --force");
-    run_directory.emplace(std::move(lock));
+    run_directory.emplace(
+        lock_new_run(new_run_directory(options.out, *loaded), !options.out.empty(), options.force));
   } catch (...) {
     return report_error(std::current_exception());
   }
@@ -142,24 +160,12 @@ int run_command(const RunOptions& options) {
 }
 
 int resume_command(const ResumeOptions& options) {
-  static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every",
-                                  "run.save_batches"};
   std::unique_ptr<Loaded> loaded;
   Checkpoint checkpoint;
   fs::path directory, latest;
   std::optional<RunDirectory> run_directory;
   try {
-    for (const auto& o : options.overrides) {
-      const std::string key = o.substr(0, o.find('='));
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || key == a;
-      if (!ok)
-        throw InputError(
-            {"--set " + o, 0, 0},
-            "resume changes only run.iterations, run.threads, run.lanes, run.checkpoint_every and "
-            "run.save_batches; "
-            "start a new run to change anything else");
-    }
+    check_resume_overrides(options.overrides);
     directory = require_run_directory(options.directory);
     // Locked before the checkpoint is read: a writer still at work is refused at once.
     run_directory.emplace(RunLock::acquire(directory, "resume"));
