@@ -7,6 +7,7 @@ target_sources(pois_framework PRIVATE
   pois/a_pois.cpp
   pois/n_pois.cpp
   shared/parallel_policy.cpp
+  shared/block_sums.cpp
   shared/advantages.cpp
   shared/conjugate_gradient.cpp
   shared/fisher_vector_product.cpp

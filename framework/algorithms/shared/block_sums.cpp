@@ -1,0 +1,73 @@
+#include "algorithms/shared/block_sums.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "distributed/batch_layout.hpp"
+
+namespace pois {
+
+void BlockSums::set_layout(const Batch& batch, Communicator* communicator) {
+  communicator_ = communicator;
+  const std::size_t n = batch.episodes();
+  const BatchLayout l =
+      communicator ? batch_layout(n, communicator->rank(), communicator->size()) : batch_layout(n, 0, 1);
+  block_columns_.resize(l.blocks + 1);
+  for (std::size_t b = 0; b <= l.blocks; ++b)
+    block_columns_[b] = static_cast<Eigen::Index>(batch.offsets[block_start(n, b)]);
+  first_block_ = l.first_block;
+  last_block_ = l.last_block;
+  members_.resize(last_block_ - first_block_);
+}
+
+std::size_t BlockSums::block_of(Eigen::Index column) const {
+  if (blocks() == 0 || column < 0 || column >= block_columns_.back())
+    throw std::out_of_range("block sums: column " + std::to_string(column) + " is outside the batch");
+  // The last boundary <= column; empty blocks (none with N >= 1 episode of >= 1 step) are skipped.
+  const auto it = std::upper_bound(block_columns_.begin(), block_columns_.end(), column);
+  return static_cast<std::size_t>(it - block_columns_.begin()) - 1;
+}
+
+void BlockSums::reduce(std::size_t partials, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> acc) {
+  if (communicator_) {
+    communicator_->ordered_sum(partials_.data(), static_cast<std::size_t>(n), partials, acc.data());
+    return;
+  }
+  for (std::size_t j = 0; j < partials; ++j) acc += partials_.col(static_cast<Eigen::Index>(j));
+}
+
+void BlockSums::sum_all(Eigen::Index n, const RangePartial& partial, Eigen::Ref<Eigen::VectorXd> acc) {
+  if (acc.size() != n) throw std::invalid_argument("block sums: the accumulator's length is not the sum's");
+  partials_.resize(n, static_cast<Eigen::Index>(last_block_ - first_block_));
+  std::size_t used = 0;
+  for (std::size_t b = first_block_; b < last_block_; ++b) {
+    const Eigen::Index first = block_columns_[b], count = block_columns_[b + 1] - first;
+    if (count == 0) continue;
+    auto out = partials_.col(static_cast<Eigen::Index>(used++));
+    out.setZero();
+    partial(first, count, out);
+  }
+  reduce(used, n, acc);
+}
+
+void BlockSums::sum_over(std::span<const Eigen::Index> columns, Eigen::Index n, const ListPartial& partial,
+                         Eigen::Ref<Eigen::VectorXd> acc) {
+  if (acc.size() != n) throw std::invalid_argument("block sums: the accumulator's length is not the sum's");
+  for (auto& m : members_) m.clear();
+  for (const Eigen::Index c : columns) {
+    const std::size_t b = block_of(c);
+    if (b >= first_block_ && b < last_block_) members_[b - first_block_].push_back(c);
+  }
+  partials_.resize(n, static_cast<Eigen::Index>(last_block_ - first_block_));
+  std::size_t used = 0;
+  for (const auto& m : members_) {
+    if (m.empty()) continue;
+    auto out = partials_.col(static_cast<Eigen::Index>(used++));
+    out.setZero();
+    partial(std::span<const Eigen::Index>(m), out);
+  }
+  reduce(used, n, acc);
+}
+
+}  // namespace pois
