@@ -32,6 +32,12 @@ class BlockSums {
   void set_layout(const Batch& batch, Communicator* communicator);
 
   std::size_t blocks() const { return block_columns_.empty() ? 0 : block_columns_.size() - 1; }
+  // This rank's blocks [first_block(), last_block()); block b is columns
+  // [block_begin(b), block_begin(b + 1)). Work per block (a critic's predictions, say)
+  // makes the same calls for any number of ranks.
+  std::size_t first_block() const { return first_block_; }
+  std::size_t last_block() const { return last_block_; }
+  Eigen::Index block_begin(std::size_t block) const { return block_columns_[block]; }
   // The block holding column c of the batch.
   std::size_t block_of(Eigen::Index column) const;
   // This rank's columns: [first_column(), end_column()).
