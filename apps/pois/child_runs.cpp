@@ -34,6 +34,16 @@ std::string csv_number(double v) {
   return buf;
 }
 
+std::string csv_text(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 bool is_complete(const fs::path& run, std::size_t iterations) {
   std::ifstream in(run / "summary.json");
   std::stringstream s;

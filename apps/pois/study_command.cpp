@@ -457,7 +457,7 @@ int study_command(const StudyOptions& o) {
                       f.name.c_str(), c.directory.c_str());
           continue;
         }
-        table << f.name << "," << c.label << "," << r.seeds << "," << r.iterations << ","
+        table << csv_text(f.name) << "," << csv_text(c.label) << "," << r.seeds << "," << r.iterations << ","
               << csv_number(r.trajectories) << "," << csv_number(r.mean) << "," << csv_number(r.low) << ","
               << csv_number(r.high) << "," << (c.paper ? csv_number(*c.paper) : "") << ","
               << csv_number(cost.wall_s) << "," << csv_number(cost.cpu_s) << "\n";

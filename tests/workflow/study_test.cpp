@@ -203,4 +203,18 @@ TEST_F(Study, RefusesBadStudyFilesAtTheirKey) {
   EXPECT_NE(r.err.find("was started from a different manifest or set"), std::string::npos) << r.err;
 }
 
+TEST_F(Study, QuotesLabelsInFinalCsv) {
+  // A label with a comma and a quote stays one CSV cell (RFC 4180).
+  const fs::path file = dir_ / "labels.toml", out = dir_ / "labels";
+  std::ofstream(file) << "[study]\niterations = 1\n[[figure]]\nname = \"f\"\n[[figure.curve]]\n"
+                         "label = 'PPO, \"clip\" 0.2'\nmanifest = \""
+                      << POIS_MANIFEST_DIR << "/cartpole-classic-ppois.toml\"\n";
+  const Result r = run({"study", file.string(), "--out", out.string(), "--set", "run.episodes=4", "--set",
+                        "run.horizon=10", "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto table = lines(slurp(out / "final.csv"));
+  ASSERT_EQ(table.size(), 2u) << slurp(out / "final.csv");
+  EXPECT_EQ(table[1].rfind("f,\"PPO, \"\"clip\"\" 0.2\",1,1,4,", 0), 0u) << table[1];
+}
+
 }  // namespace workflow
