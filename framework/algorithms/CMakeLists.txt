@@ -9,6 +9,7 @@ target_sources(pois_framework PRIVATE
   shared/parallel_policy.cpp
   shared/block_sums.cpp
   shared/advantages.cpp
+  shared/value_fit.cpp
   shared/conjugate_gradient.cpp
   shared/fisher_vector_product.cpp
   shared/adam.cpp

@@ -1,14 +1,64 @@
 // Value functions: finite predictions, fits reproducible from the generator, state()
-// restoring a fit exactly, and each prediction from its own column only.
+// restoring a fit exactly, each prediction from its own column only, fit rounds additive
+// over any split of the batch into blocks (what distributed runs rely on), and a
+// non-finite round sum reported, not a crash.
 #include <Eigen/Core>
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "conformance/checks.hpp"
 #include "conformance/finite_difference.hpp"
 #include "pois/rng.hpp"
 #include "pois/value_function.hpp"
+#include "pois/value_function_fit.hpp"
 
 namespace pois::conformance {
+
+namespace {
+
+// The current round's sum over the batch cut into blocks at `starts` (each block's
+// members in one add_partial call, the partials added in block order), as the host adds it.
+Eigen::VectorXd round_sum(ValueFunction& v, const FitRound& round, const Eigen::MatrixXd& states,
+                          const Eigen::VectorXd& steps, const Eigen::VectorXd& targets,
+                          const std::vector<Eigen::Index>& starts) {
+  const Eigen::Index columns = states.cols();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(round.sum_size), partial(round.sum_size);
+  for (std::size_t b = 0; b < starts.size(); ++b) {
+    const Eigen::Index first = starts[b], end = b + 1 < starts.size() ? starts[b + 1] : columns;
+    std::vector<Eigen::Index> members;
+    if (round.all_columns) {
+      for (Eigen::Index c = first; c < end; ++c) members.push_back(c);
+    } else {
+      for (const Eigen::Index c : round.columns) {
+        if (c < 0 || c >= columns)
+          throw std::out_of_range("next_round() listed column " + std::to_string(c) + " of a batch of " +
+                                  std::to_string(columns));
+        if (c >= first && c < end) members.push_back(c);
+      }
+    }
+    if (members.empty()) continue;
+    const auto n = static_cast<Eigen::Index>(members.size());
+    Eigen::MatrixXd s(states.rows(), n);
+    Eigen::VectorXd t(n), y(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::Index c = members[static_cast<std::size_t>(k)];
+      s.col(k) = states.col(c);
+      t(k) = steps(c);
+      y(k) = targets(c);
+    }
+    partial.setZero();
+    v.add_partial(s, t, y, partial);
+    sum += partial;
+  }
+  return sum;
+}
+
+}  // namespace
 
 CheckResults check_value_function(const ComponentMaker& maker, const CheckOptions& options) {
   CheckResults out;
@@ -32,7 +82,7 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
     Eigen::VectorXd before(columns), after(columns);
     v->predict(states, steps, before);
     Rng r = fit_seed();
-    v->fit(states, steps, targets, r);
+    pois::fit_in_one_block(*v, states, steps, targets, r);
     v->predict(states, steps, after);
     if (!all_finite(before))
       return out.push_back(failed(finite, "a prediction before the first fit is not finite"));
@@ -46,8 +96,8 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
     Eigen::VectorXd pa(columns), pb(columns);
     for (int round = 0; round < 2; ++round) {
       Rng ra = fit_seed(), rb = fit_seed();
-      a->fit(states, steps, targets, ra);
-      b->fit(states, steps, targets, rb);
+      pois::fit_in_one_block(*a, states, steps, targets, ra);
+      pois::fit_in_one_block(*b, states, steps, targets, rb);
     }
     a->predict(states, steps, pa);
     b->predict(states, steps, pb);
@@ -63,7 +113,7 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
   guarded_check(out, restore, [&] {
     auto a = maker.make_as<ValueFunction>(context), b = maker.make_as<ValueFunction>(context);
     Rng r = fit_seed();
-    a->fit(states, steps, targets, r);
+    pois::fit_in_one_block(*a, states, steps, targets, r);
     b->restore(a->state());
     Eigen::VectorXd pa(columns), pb(columns);
     a->predict(states, steps, pa);
@@ -75,8 +125,8 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
                                                  std::to_string(t)));
     Rng ra = fit_seed(), rb = fit_seed();
     const Eigen::VectorXd shifted = targets.array() + 1.0;
-    a->fit(states, steps, shifted, ra);
-    b->fit(states, steps, shifted, rb);
+    pois::fit_in_one_block(*a, states, steps, shifted, ra);
+    pois::fit_in_one_block(*b, states, steps, shifted, rb);
     a->predict(states, steps, pa);
     b->predict(states, steps, pb);
     for (Eigen::Index t = 0; t < columns; ++t)
@@ -87,11 +137,79 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
     out.push_back(passed(restore, "bit for bit, before and after another fit"));
   });
 
+  const char* additive = "fit rounds additive over blocks and repeatable";
+  guarded_check(out, additive, [&] {
+    // Every round of two fits: the sum over the batch in one block, then over uneven
+    // blocks (one of them a single column), then in one block again.
+    const std::vector<Eigen::Index> one = {0}, split = {0, 1, 9, 10, 23, 31};
+    auto v = maker.make_as<ValueFunction>(context);
+    FitRound round;
+    int rounds = 0;
+    double worst = 0.0;
+    for (int fit = 0; fit < 2; ++fit) {
+      Rng r = fit_seed();
+      v->begin_fit(columns, r);
+      while (v->next_round(round)) {
+        if (++rounds > 100000) return out.push_back(failed(additive, "more than 100000 rounds in two fits"));
+        if (round.sum_size < 0) return out.push_back(failed(additive, "a round with a negative sum size"));
+        const Eigen::VectorXd whole = round_sum(*v, round, states, steps, targets, one);
+        const Eigen::VectorXd parts = round_sum(*v, round, states, steps, targets, split);
+        const Eigen::VectorXd again = round_sum(*v, round, states, steps, targets, one);
+        for (Eigen::Index i = 0; i < whole.size(); ++i) {
+          if (std::bit_cast<std::uint64_t>(whole(i)) != std::bit_cast<std::uint64_t>(again(i)))
+            return out.push_back(failed(additive, "round " + std::to_string(rounds) + ", entry " +
+                                                      std::to_string(i) + ": the same columns sum to " +
+                                                      format_real(whole(i)) + ", then " +
+                                                      format_real(again(i))));
+          const double scale = 1.0 + std::abs(whole(i));
+          const double error = std::abs(whole(i) - parts(i)) / scale;
+          if (!(error <= 1e-9))
+            return out.push_back(failed(additive, "round " + std::to_string(rounds) + ", entry " +
+                                                      std::to_string(i) + ": one block sums to " +
+                                                      format_real(whole(i)) + ", six blocks to " +
+                                                      format_real(parts(i))));
+          worst = std::max(worst, error);
+        }
+        v->finish_round(parts);
+      }
+    }
+    if (rounds == 0) return out.push_back(failed(additive, "a fit of no rounds"));
+    out.push_back(passed(
+        additive,
+        std::to_string(rounds) + " rounds of two fits, one block vs six: relative " + format_real(worst)));
+  });
+
+  const char* non_finite = "a non-finite round sum is an error, not a crash";
+  guarded_check(out, non_finite, [&] {
+    auto v = maker.make_as<ValueFunction>(context);
+    Rng r = fit_seed();
+    v->begin_fit(columns, r);
+    FitRound round;
+    if (!v->next_round(round)) return out.push_back(failed(non_finite, "a fit of no rounds"));
+    std::string outcome = "finish_round() accepted it";
+    try {
+      v->finish_round(Eigen::VectorXd::Constant(round.sum_size, std::numeric_limits<double>::quiet_NaN()));
+    } catch (const std::exception& e) {
+      outcome = std::string("finish_round() threw: ") + e.what();
+    }
+    // A later fit starts afresh and predicts finite values.
+    auto fresh = maker.make_as<ValueFunction>(context);
+    v->restore(fresh->state());
+    Rng again = fit_seed();
+    fit_in_one_block(*v, states, steps, targets, again);
+    Eigen::VectorXd values(columns);
+    v->predict(states, steps, values);
+    if (!all_finite(values))
+      return out.push_back(failed(non_finite, "after a NaN sum (" + outcome +
+                                                  ") and a restore, a new fit predicts non-finite values"));
+    out.push_back(passed(non_finite, outcome));
+  });
+
   const char* columns_check = "each prediction from its own state only";
   guarded_check(out, columns_check, [&] {
     auto v = maker.make_as<ValueFunction>(context);
     Rng r = fit_seed();
-    v->fit(states, steps, targets, r);
+    pois::fit_in_one_block(*v, states, steps, targets, r);
     Eigen::VectorXd batch(columns), single(1), perturbed(columns);
     v->predict(states, steps, batch);
     for (Eigen::Index t = 0; t < columns; t += 7) {
@@ -118,7 +236,7 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
           failed(allocation_check, "malloc is not interposed: allocations cannot be counted"));
     auto v = maker.make_as<ValueFunction>(context);
     Rng r = fit_seed();
-    v->fit(states, steps, targets, r);
+    pois::fit_in_one_block(*v, states, steps, targets, r);
     Eigen::VectorXd values(columns);
     v->predict(states, steps, values);
     counter.start();

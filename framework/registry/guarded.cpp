@@ -231,10 +231,20 @@ class GuardedValueFunction final : public ValueFunction, public Origin {
  public:
   GuardedValueFunction(std::shared_ptr<Component> inner, std::string origin)
       : Origin{std::move(origin)}, keep_(std::move(inner)), v_(static_cast<ValueFunction&>(*keep_)) {}
-  void fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-           const Eigen::Ref<const Eigen::VectorXd>& time_steps,
-           const Eigen::Ref<const Eigen::VectorXd>& targets, Rng& rng) override {
-    forward_call(origin, "fit", [&] { v_.fit(observations, time_steps, targets, rng); });
+  void begin_fit(Eigen::Index columns_total, Rng& rng) override {
+    forward_call(origin, "begin_fit", [&] { v_.begin_fit(columns_total, rng); });
+  }
+  bool next_round(FitRound& round) override {
+    return forward_call(origin, "next_round", [&] { return v_.next_round(round); });
+  }
+  void add_partial(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                   const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                   Eigen::Ref<Eigen::VectorXd> out) override {
+    forward_call(origin, "add_partial", [&] { v_.add_partial(observations, time_steps, targets, out); });
+  }
+  void finish_round(const Eigen::Ref<const Eigen::VectorXd>& sum) override {
+    forward_call(origin, "finish_round", [&] { v_.finish_round(sum); });
   }
   void predict(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                const Eigen::Ref<const Eigen::VectorXd>& time_steps,

@@ -88,9 +88,10 @@ double MlpValueFunction::target_std() const {
   return normalize_targets_ ? std::sqrt(std::max(target_moments_.variance()(0), target_variance_floor)) : 1.0;
 }
 
-void MlpValueFunction::update_target_moments(const Eigen::Ref<const Eigen::VectorXd>& targets) {
+void MlpValueFunction::update_target_moments(double count, double batch_mean, double batch_variance) {
   const double old_mean = target_moments_.mean()(0), old_std = target_std();
-  target_moments_.add(Eigen::Map<const Eigen::MatrixXd>(targets.data(), 1, targets.size()));
+  target_moments_.add(count, Eigen::VectorXd::Constant(1, batch_mean),
+                      Eigen::VectorXd::Constant(1, batch_variance));
   if (!fitted_) return;  // nothing learnt yet to preserve
   const double new_mean = target_moments_.mean()(0), new_std = target_std();
   // The output unit y = w . h + b predicts mean + std y; keep that value for every h.
@@ -118,6 +119,23 @@ void MlpValueFunction::network_inputs(const Eigen::Ref<const Eigen::MatrixXd>& o
   }
 }
 
+double MlpValueFunction::add_squared_error(const double* weights,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& inputs,
+                                           const Eigen::Ref<const Eigen::VectorXd>& z, double* gradient) {
+  const Eigen::Index n = inputs.cols();
+  if (outputs_.cols() < n) outputs_.resize(1, n);
+  auto out = outputs_.leftCols(n);
+  net_.forward(weights, inputs, out);
+  double sum = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double r = out(0, k) - z(k);
+    sum += r * r;
+    out(0, k) = 2.0 * r;  // becomes the upstream gradient
+  }
+  net_.backward(weights, inputs, out, gradient);
+  return sum;
+}
+
 double MlpValueFunction::loss(const Eigen::Ref<const Eigen::VectorXd>& weights,
                               const Eigen::Ref<const Eigen::MatrixXd>& inputs,
                               const Eigen::Ref<const Eigen::VectorXd>& z,
@@ -128,17 +146,9 @@ double MlpValueFunction::loss(const Eigen::Ref<const Eigen::VectorXd>& weights,
     throw std::invalid_argument("mlp: loss() expects " + std::to_string(p) +
                                 " weights and gradient entries and " + std::to_string(input_dim_) +
                                 " x n inputs with n > 0 targets");
-  if (outputs_.cols() < n) outputs_.resize(1, n);
-  auto out = outputs_.leftCols(n);
-  net_.forward(weights.data(), inputs, out);
-  double sum = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double r = out(0, k) - z(k);
-    sum += r * r;
-    out(0, k) = 2.0 * r / static_cast<double>(n);  // becomes the upstream gradient
-  }
   gradient.setZero();
-  net_.backward(weights.data(), inputs, out, gradient.data());
+  const double sum = add_squared_error(weights.data(), inputs, z, gradient.data());
+  gradient /= static_cast<double>(n);
   return sum / static_cast<double>(n);
 }
 
@@ -152,47 +162,123 @@ void MlpValueFunction::adam_step() {
   theta_.array() -= step * m_.array() / (v_.array().sqrt() + adam_epsilon_);
 }
 
-void MlpValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                           const Eigen::Ref<const Eigen::VectorXd>& time_steps,
-                           const Eigen::Ref<const Eigen::VectorXd>& targets, Rng& rng) {
-  check_fit_inputs("mlp", obs_dim_, observations, time_steps, targets);
-  const Eigen::Index t = observations.cols();
+void MlpValueFunction::begin_fit(Eigen::Index columns_total, Rng& rng) {
+  check_fit_size("mlp", columns_total);
+  rng_ = &rng;
+  columns_ = columns_total;
   if (!fitted_) initialize(rng);
-  if (normalize_observations_) input_moments_.add(observations);
-  if (normalize_targets_) update_target_moments(targets);
-  fitted_ = true;
-
-  if (inputs_.cols() < t) {
-    inputs_.resize(input_dim_, t);
-    z_.resize(t);
-  }
-  network_inputs(observations, time_steps, inputs_.leftCols(t));
-  const double mean = normalize_targets_ ? target_moments_.mean()(0) : 0.0, std = target_std();
-  z_.head(t) = (targets.array() - mean) / std;
-
   // floor(T / minibatch) full minibatches, or one of all T samples when T < minibatch.
-  const Eigen::Index size = std::min<Eigen::Index>(minibatch_, t), batches = t / size;
-  if (batch_inputs_.cols() < size) {
-    batch_inputs_.resize(input_dim_, size);
-    batch_z_.resize(size);
+  minibatch_size_ = std::min<Eigen::Index>(minibatch_, columns_total);
+  minibatches_ = columns_total / minibatch_size_;
+  epoch_ = 0;
+  next_minibatch_ = 0;
+  in_round_ = false;
+  if (normalize_observations_ || normalize_targets_) {
+    stage_ = Stage::means;
+  } else {
+    fitted_ = true;
+    stage_ = Stage::minibatches;
   }
-  order_.resize(static_cast<std::size_t>(t));
-  for (std::int64_t epoch = 0; epoch < epochs_; ++epoch) {
-    std::iota(order_.begin(), order_.end(), Eigen::Index{0});
-    for (Eigen::Index i = t - 1; i > 0; --i) {  // Fisher-Yates
-      const auto j = std::min(i, static_cast<Eigen::Index>(rng.uniform() * static_cast<double>(i + 1)));
-      std::swap(order_[static_cast<std::size_t>(i)], order_[static_cast<std::size_t>(j)]);
+}
+
+bool MlpValueFunction::next_round(FitRound& round) {
+  if (stage_ == Stage::idle || in_round_)
+    throw std::logic_error("mlp: next_round() outside a fit or before the round's finish_round()");
+  if (stage_ == Stage::means || stage_ == Stage::squares) {
+    round.over_all_columns(moments_size());
+  } else {
+    if (epoch_ == epochs_) {
+      stage_ = Stage::idle;
+      rng_ = nullptr;
+      return false;
     }
-    for (Eigen::Index b = 0; b < batches; ++b) {
-      for (Eigen::Index c = 0; c < size; ++c) {
-        const Eigen::Index k = order_[static_cast<std::size_t>(b * size + c)];
-        batch_inputs_.col(c) = inputs_.col(k);
-        batch_z_(c) = z_(k);
+    if (next_minibatch_ == 0) {  // a fresh permutation per epoch (Fisher-Yates)
+      order_.resize(static_cast<std::size_t>(columns_));
+      std::iota(order_.begin(), order_.end(), Eigen::Index{0});
+      for (Eigen::Index i = columns_ - 1; i > 0; --i) {
+        const auto j = std::min(i, static_cast<Eigen::Index>(rng_->uniform() * static_cast<double>(i + 1)));
+        std::swap(order_[static_cast<std::size_t>(i)], order_[static_cast<std::size_t>(j)]);
       }
-      loss(theta_, batch_inputs_.leftCols(size), batch_z_.head(size), gradient_);
-      adam_step();
     }
+    round.over_listed_columns(theta_.size());
+    const auto first = order_.begin() + next_minibatch_ * minibatch_size_;
+    round.columns.insert(round.columns.end(), first, first + minibatch_size_);
   }
+  in_round_ = true;
+  return true;
+}
+
+void MlpValueFunction::add_partial(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                   const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+                                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                                   Eigen::Ref<Eigen::VectorXd> out) {
+  if (!in_round_) throw std::logic_error("mlp: add_partial() outside a round");
+  const Eigen::Index n = observations.cols();
+  switch (stage_) {
+    case Stage::means:
+      check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, moments_size());
+      out.head(obs_dim_) += observations.rowwise().sum();
+      out(obs_dim_) += targets.sum();
+      return;
+    case Stage::squares:
+      check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, moments_size());
+      out.head(obs_dim_) +=
+          (observations.colwise() - batch_mean_.head(obs_dim_)).array().square().rowwise().sum().matrix();
+      out(obs_dim_) += (targets.array() - batch_mean_(obs_dim_)).square().sum();
+      return;
+    case Stage::minibatches: {
+      check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, theta_.size());
+      if (block_inputs_.cols() < n) {
+        block_inputs_.resize(input_dim_, n);
+        block_z_.resize(n);
+      }
+      network_inputs(observations, time_steps, block_inputs_.leftCols(n));
+      const double mean = normalize_targets_ ? target_moments_.mean()(0) : 0.0, std = target_std();
+      block_z_.head(n) = (targets.array() - mean) / std;
+      add_squared_error(theta_.data(), block_inputs_.leftCols(n), block_z_.head(n), out.data());
+      return;
+    }
+    case Stage::idle:
+      break;
+  }
+  throw std::logic_error("mlp: add_partial() outside a fit");
+}
+
+void MlpValueFunction::finish_round(const Eigen::Ref<const Eigen::VectorXd>& sum) {
+  if (!in_round_) throw std::logic_error("mlp: finish_round() outside a round");
+  in_round_ = false;
+  const Stage stage = stage_;
+  stage_ = Stage::idle;  // an error below ends the fit
+  const auto t = static_cast<double>(columns_);
+  if (stage == Stage::means || stage == Stage::squares) {
+    check_sum_size("mlp", sum, moments_size());
+    if (!sum.allFinite())
+      throw std::runtime_error(std::string("mlp: the batch's ") +
+                               (stage == Stage::means ? "sums" : "squared deviations") +
+                               " of observations and targets are not finite (values too large)");
+    if (stage == Stage::means) {
+      batch_mean_ = sum / t;
+      stage_ = Stage::squares;
+      return;
+    }
+    if (normalize_observations_) input_moments_.add(t, batch_mean_.head(obs_dim_), sum.head(obs_dim_) / t);
+    if (normalize_targets_) update_target_moments(t, batch_mean_(obs_dim_), sum(obs_dim_) / t);
+    fitted_ = true;
+    stage_ = Stage::minibatches;
+    return;
+  }
+  check_sum_size("mlp", sum, theta_.size());
+  if (!sum.allFinite())
+    throw std::runtime_error("mlp: the squared error's gradient over minibatch " +
+                             std::to_string(next_minibatch_) + " of epoch " + std::to_string(epoch_) +
+                             " is not finite; the weights are left as before this step");
+  gradient_ = sum / static_cast<double>(minibatch_size_);
+  adam_step();
+  if (++next_minibatch_ == minibatches_) {
+    next_minibatch_ = 0;
+    ++epoch_;
+  }
+  stage_ = Stage::minibatches;
 }
 
 void MlpValueFunction::predict(const Eigen::Ref<const Eigen::MatrixXd>& observations,

@@ -16,10 +16,16 @@ void RunningMoments::add(const Eigen::Ref<const Eigen::MatrixXd>& samples) {
   // Two passes over the batch, then the pairwise combination with the running moments.
   batch_mean_ = samples.rowwise().sum() / nb;
   batch_variance_ = (samples.colwise() - batch_mean_).array().square().rowwise().sum().matrix() / nb;
-  const double na = count_, total = na + nb;
+  add(nb, batch_mean_, batch_variance_);
+}
+
+void RunningMoments::add(double n, const Eigen::Ref<const Eigen::VectorXd>& batch_mean,
+                         const Eigen::Ref<const Eigen::VectorXd>& batch_variance) {
+  if (n <= 0.0) return;
+  const double na = count_, nb = n, total = na + nb;
   for (Eigen::Index i = 0; i < dim(); ++i) {
-    const double delta = batch_mean_(i) - mean_(i);
-    const double m2 = variance_(i) * na + batch_variance_(i) * nb + delta * delta * na * nb / total;
+    const double delta = batch_mean(i) - mean_(i);
+    const double m2 = variance_(i) * na + batch_variance(i) * nb + delta * delta * na * nb / total;
     mean_(i) += delta * nb / total;
     variance_(i) = m2 / total;
   }

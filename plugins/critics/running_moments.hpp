@@ -16,6 +16,9 @@ class RunningMoments {
 
   // Adds the columns of `samples` (dim x n).
   void add(const Eigen::Ref<const Eigen::MatrixXd>& samples);
+  // Adds a batch of n > 0 samples given by its mean and (biased, 1/n) variance.
+  void add(double n, const Eigen::Ref<const Eigen::VectorXd>& batch_mean,
+           const Eigen::Ref<const Eigen::VectorXd>& batch_variance);
   Eigen::Index dim() const { return mean_.size(); }
   double count() const { return count_; }
   const Eigen::VectorXd& mean() const { return mean_; }

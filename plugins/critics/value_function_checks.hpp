@@ -7,10 +7,17 @@
 
 namespace pois::critics_plugin {
 
-void check_fit_inputs(const std::string& who, Eigen::Index obs_dim,
-                      const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                      const Eigen::Ref<const Eigen::VectorXd>& time_steps,
-                      const Eigen::Ref<const Eigen::VectorXd>& targets);
+// begin_fit(): at least one column.
+void check_fit_size(const std::string& who, Eigen::Index columns_total);
+// add_partial(): matching shapes, at least one column, finite inputs, `out` of the round's size.
+void check_partial_inputs(const std::string& who, Eigen::Index obs_dim,
+                          const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                          const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+                          const Eigen::Ref<const Eigen::VectorXd>& targets,
+                          const Eigen::Ref<const Eigen::VectorXd>& out, Eigen::Index sum_size);
+// finish_round(): a sum of the round's size.
+void check_sum_size(const std::string& who, const Eigen::Ref<const Eigen::VectorXd>& sum,
+                    Eigen::Index sum_size);
 void check_predict_inputs(const std::string& who, Eigen::Index obs_dim,
                           const Eigen::Ref<const Eigen::MatrixXd>& observations,
                           const Eigen::Ref<const Eigen::VectorXd>& time_steps,

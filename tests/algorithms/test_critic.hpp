@@ -10,12 +10,31 @@ namespace pois::testing {
 class LeastSquaresCritic final : public ValueFunction {
  public:
   explicit LeastSquaresCritic(Eigen::Index obs_dim) : w_(Eigen::VectorXd::Zero(obs_dim + 2)) {}
-  void fit(const Eigen::Ref<const Eigen::MatrixXd>& obs, const Eigen::Ref<const Eigen::VectorXd>& t,
-           const Eigen::Ref<const Eigen::VectorXd>& targets, Rng&) override {
-    const Eigen::MatrixXd x = features(obs, t);
-    const Eigen::MatrixXd a = x * x.transpose() + 1e-8 * Eigen::MatrixXd::Identity(x.rows(), x.rows());
-    w_ = a.ldlt().solve(x * targets);
+  // One round: the normal equations X X^T (all d x d entries) and X y.
+  void begin_fit(Eigen::Index, Rng&) override {
+    rounds_left_ = 1;
     ++fits;
+  }
+  bool next_round(FitRound& round) override {
+    if (rounds_left_ == 0) return false;
+    --rounds_left_;
+    const Eigen::Index d = w_.size();
+    round.over_all_columns(d * d + d);
+    return true;
+  }
+  void add_partial(const Eigen::Ref<const Eigen::MatrixXd>& obs, const Eigen::Ref<const Eigen::VectorXd>& t,
+                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                   Eigen::Ref<Eigen::VectorXd> out) override {
+    const Eigen::MatrixXd x = features(obs, t);
+    const Eigen::Index d = w_.size();
+    Eigen::Map<Eigen::MatrixXd>(out.data(), d, d) += x * x.transpose();
+    out.tail(d) += x * targets;
+  }
+  void finish_round(const Eigen::Ref<const Eigen::VectorXd>& sum) override {
+    const Eigen::Index d = w_.size();
+    const Eigen::MatrixXd a =
+        Eigen::Map<const Eigen::MatrixXd>(sum.data(), d, d) + 1e-8 * Eigen::MatrixXd::Identity(d, d);
+    w_ = a.ldlt().solve(sum.tail(d));
   }
   void predict(const Eigen::Ref<const Eigen::MatrixXd>& obs, const Eigen::Ref<const Eigen::VectorXd>& t,
                Eigen::Ref<Eigen::VectorXd> values) override {
@@ -35,6 +54,7 @@ class LeastSquaresCritic final : public ValueFunction {
     return x;
   }
   Eigen::VectorXd w_;
+  int rounds_left_ = 0;
 };
 
 }  // namespace pois::testing

@@ -55,7 +55,8 @@ endif()
 # it measures what a baseline algorithm pays per iteration for its value function).
 if(POIS_BUILD_BENCHMARKS)
   add_executable(critics_benchmark critics_benchmark.cpp)
-  target_link_libraries(critics_benchmark PRIVATE benchmark::benchmark pois_critics_components pois_warnings)
+  target_link_libraries(critics_benchmark PRIVATE benchmark::benchmark pois_framework pois_critics_components
+    pois_warnings)
 endif()
 
 # MuJoCo tasks end to end: a Swimmer plugin step against a raw mj_step loop, every task's

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include <pois/value_function_fit.hpp>
 #include "core/errors.hpp"
 #include "registry/guarded.hpp"
 #include "registry/registry.hpp"
@@ -276,12 +277,12 @@ TEST(Examples, TimeBaselineFitsTheMeanReturnToGoPerStepAndRestores) {
   v->predict(obs, t, values);
   EXPECT_EQ(values, Eigen::VectorXd::Zero(5));
   pois::Rng rng(1);
-  v->fit(obs, t, y, rng);
+  pois::fit_in_one_block(*v, obs, t, y, rng);
   v->predict(obs, t, values);
   Eigen::VectorXd expected(5);
   expected << 5, 1, 5, 1, 1;
   EXPECT_EQ(values, expected);
-  v->fit(obs, t, Eigen::VectorXd::Zero(5), rng);  // smoothed: half way to 0
+  pois::fit_in_one_block(*v, obs, t, Eigen::VectorXd::Zero(5), rng);  // smoothed: half way to 0
   v->predict(obs, t, values);
   EXPECT_EQ(values, expected / 2);
   auto fresh = make<pois::ValueFunction>(lib, "time-baseline", {}, p);

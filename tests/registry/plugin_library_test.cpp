@@ -5,6 +5,7 @@
 #include <pois/version.hpp>
 #include <vector>
 
+#include <pois/value_function_fit.hpp>
 #include "core/errors.hpp"
 #include "registry/guarded.hpp"
 #include "registry/plugin_library.hpp"
@@ -154,12 +155,12 @@ TEST(PluginLibrary, AValueFunctionWorksThroughItsGuard) {
   Eigen::VectorXd t = Eigen::VectorXd::Zero(3), y(3), values(3);
   y << 1, 2, 6;
   Rng rng(1);
-  v->fit(obs, t, y, rng);
+  pois::fit_in_one_block(*v, obs, t, y, rng);
   v->predict(obs, t, values);
   EXPECT_EQ(values, Eigen::VectorXd::Constant(3, 3.5));
   EXPECT_EQ(v->state(), Eigen::VectorXd::Constant(1, 3.0));
   try {
-    v->fit(Eigen::MatrixXd(1, 0), Eigen::VectorXd(), Eigen::VectorXd(), rng);
+    pois::fit_in_one_block(*v, Eigen::MatrixXd(1, 0), Eigen::VectorXd(), Eigen::VectorXd(), rng);
     FAIL() << "expected an exception";
   } catch (const ComponentError& e) {
     EXPECT_EQ(e.origin(), "testkit/mean-value");

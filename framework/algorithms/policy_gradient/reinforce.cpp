@@ -9,6 +9,7 @@
 #include "algorithms/shared/gradient_step.hpp"
 #include "algorithms/shared/packed_state.hpp"
 #include "algorithms/shared/random_streams.hpp"
+#include "algorithms/shared/value_fit.hpp"
 
 namespace pois {
 
@@ -180,17 +181,18 @@ IterationReport Reinforce::update(const Batch& batch) {
     return report;
   }
   const bool critic = settings_.baseline == BaselineKind::value;
+  BlockSums critic_sums;
   if (critic) {
     episode_time_steps(batch, time_steps_);
-    values_.resize(time_steps_.size());
-    components_.value_function->predict(batch.observations, time_steps_, values_);
+    critic_sums.set_layout(batch, nullptr);
+    predict_values(*components_.value_function, critic_sums, batch, time_steps_, values_);
   }
   estimator_.estimate(theta_, batch, critic ? &values_ : nullptr, gradient_);
   theta_ = gradient_step(*components_.step_rule, theta_, gradient_, report);
   if (critic) {
     returns_to_go(batch, components_.gamma, targets_);
     Rng rng = Rng::derive(components_.seed, updates_, 0, critic_stream);
-    components_.value_function->fit(batch.observations, time_steps_, targets_, rng);
+    fit_value_function(*components_.value_function, critic_sums, batch, time_steps_, targets_, rng);
   }
   ++updates_;
   return report;

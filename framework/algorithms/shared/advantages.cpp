@@ -2,7 +2,9 @@
 
 #include <cmath>
 
+#include "algorithms/shared/block_sums.hpp"
 #include "algorithms/shared/random_streams.hpp"
+#include "algorithms/shared/value_fit.hpp"
 
 namespace pois {
 
@@ -50,13 +52,14 @@ void standardize(Eigen::VectorXd& x) {
 void critic_advantages(ValueFunction& critic, const Batch& batch, double gamma, double lambda, bool normalize,
                        std::uint64_t seed, std::uint64_t iteration, CriticBuffers& out) {
   episode_time_steps(batch, out.time_steps);
-  out.values.resize(out.time_steps.size());
-  critic.predict(batch.observations, out.time_steps, out.values);
+  BlockSums sums;
+  sums.set_layout(batch, nullptr);
+  predict_values(critic, sums, batch, out.time_steps, out.values);
   generalized_advantages(batch, out.values, gamma, lambda, out.advantages);
   if (normalize) standardize(out.advantages);
   returns_to_go(batch, gamma, out.targets);
   Rng rng = Rng::derive(seed, iteration, 0, critic_stream);
-  critic.fit(batch.observations, out.time_steps, out.targets, rng);
+  fit_value_function(critic, sums, batch, out.time_steps, out.targets, rng);
 }
 
 }  // namespace pois

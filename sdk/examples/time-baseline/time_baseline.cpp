@@ -24,29 +24,48 @@ class TimeBaseline final : public pois::ValueFunction {
         .range(1, 10000000);
   }
   TimeBaseline(const pois::Params& p, const pois::Context&)
-      : decay_(p.real("decay")),
-        table_(Eigen::VectorXd::Zero(p.integer("max_steps"))),
-        sums_(table_.size()),
-        counts_(table_.size()) {}
+      : decay_(p.real("decay")), table_(Eigen::VectorXd::Zero(p.integer("max_steps"))) {}
 
-  // Called once per batch, after the algorithm predicted on it. `rng` is the only
-  // randomness a value function may use; this one needs none.
-  void fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-           const Eigen::Ref<const Eigen::VectorXd>& time_steps,
-           const Eigen::Ref<const Eigen::VectorXd>& targets, pois::Rng&) override {
+  // A fit is one round over every column of the batch (pois/value_function.hpp): the host
+  // has add_partial sum the targets and counts per time step over each block of columns
+  // it holds, adds the blocks' sums in block order (across processes in a distributed
+  // run) and hands the total to finish_round. `rng` is the only randomness a value
+  // function may use; this one needs none.
+  void begin_fit(Eigen::Index columns_total, pois::Rng&) override {
+    if (columns_total < 1) throw std::invalid_argument("time-baseline: nothing to fit");
+    rounds_left_ = 1;
+  }
+  bool next_round(pois::FitRound& round) override {
+    if (rounds_left_ == 0) return false;
+    --rounds_left_;
+    round.over_all_columns(2 * table_.size());  // [sums per step; counts per step]
+    return true;
+  }
+  // out += the sums and counts of these columns only: additive over any split of the batch.
+  void add_partial(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                   const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                   Eigen::Ref<Eigen::VectorXd> out) override {
     if (time_steps.size() != targets.size() || observations.cols() != targets.size())
       throw std::invalid_argument("time-baseline: observations, time steps and targets differ in length");
+    if (out.size() != 2 * table_.size())
+      throw std::invalid_argument("time-baseline: a partial of the wrong size");
     if (!targets.allFinite()) throw std::invalid_argument("time-baseline: a target is not finite");
-    sums_.setZero();
-    counts_.setZero();
     for (Eigen::Index k = 0; k < targets.size(); ++k) {
       const Eigen::Index t = bucket(time_steps(k));
-      sums_(t) += targets(k);
-      counts_(t) += 1.0;
+      out(t) += targets(k);
+      out(table_.size() + t) += 1.0;
     }
+  }
+  // The batch's sums and counts, the same on every process.
+  void finish_round(const Eigen::Ref<const Eigen::VectorXd>& sum) override {
+    if (sum.size() != 2 * table_.size())
+      throw std::invalid_argument("time-baseline: a sum of the wrong size");
+    if (!sum.allFinite()) throw std::invalid_argument("time-baseline: the batch's sums are not finite");
+    const auto sums = sum.head(table_.size()), counts = sum.tail(table_.size());
     for (Eigen::Index t = 0; t < table_.size(); ++t) {
-      if (counts_(t) == 0.0) continue;  // no episode reached t: keep what was learned
-      const double mean = sums_(t) / counts_(t);
+      if (counts(t) == 0.0) continue;  // no episode reached t: keep what was learned
+      const double mean = sums(t) / counts(t);
       table_(t) = fitted_ ? decay_ * table_(t) + (1.0 - decay_) * mean : mean;
     }
     fitted_ = true;
@@ -84,7 +103,8 @@ class TimeBaseline final : public pois::ValueFunction {
 
   double decay_;
   bool fitted_ = false;
-  Eigen::VectorXd table_, sums_, counts_;
+  int rounds_left_ = 0;
+  Eigen::VectorXd table_;
 };
 
 }  // namespace

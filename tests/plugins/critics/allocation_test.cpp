@@ -2,6 +2,7 @@
 // family in this executable only, as tests/algorithms/allocation_test).
 #include <gtest/gtest.h>
 
+#include <pois/value_function_fit.hpp>
 #include "allocation_counter.hpp"
 #include "linear_feature_baseline.hpp"
 #include "mlp_value_function.hpp"
@@ -17,7 +18,7 @@ void expect_allocation_free_predict() {
   const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(700, 0, 699);
   const Eigen::VectorXd y = obs.colwise().sum().transpose();
   pois::Rng rng(1);
-  v.fit(obs, t, y, rng);
+  pois::fit_in_one_block(v, obs, t, y, rng);
   Eigen::VectorXd values(700);
   v.predict(obs, t, values);
   EXPECT_EQ(pois::testing::count_allocations([&] {

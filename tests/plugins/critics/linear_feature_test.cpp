@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <pois/value_function_fit.hpp>
 #include "linear_feature_baseline.hpp"
 #include "ridge_regression.hpp"
 
@@ -80,12 +81,12 @@ TEST(LinearFeature, RecoversAFunctionInItsSpan) {
   const Eigen::VectorXd y = in_span(b, c);
   // A vanishing regularisation: the ridge solution is the exact least-squares one.
   auto exact = make(3, 1e-12);
-  exact.fit(b.observations, b.time_steps, y, rng);
+  pois::fit_in_one_block(exact, b.observations, b.time_steps, y, rng);
   EXPECT_EQ(exact.last_regularisation(), 1e-12) << "a well-posed design must not escalate";
   EXPECT_LT((exact.state() - c).cwiseAbs().maxCoeff(), 1e-8) << exact.state().transpose();
   // rllab's reg_coeff 1e-5 biases the coefficients only slightly; predictions on new inputs still match.
   auto rllab = make(3);
-  rllab.fit(b.observations, b.time_steps, y, rng);
+  pois::fit_in_one_block(rllab, b.observations, b.time_steps, y, rng);
   EXPECT_EQ(rllab.last_regularisation(), 1e-5);
   const Batch fresh = batch(3, 2, 200, 3.0, 4);
   const Eigen::VectorXd expected = in_span(fresh, c);
@@ -101,7 +102,7 @@ TEST(LinearFeature, ClipsObservationsToTen) {
   pois::Rng rng(6);
   Eigen::VectorXd y = b.observations.row(0).transpose() + b.time_steps / 100.0;
   auto v = make(1);
-  v.fit(b.observations, b.time_steps, y, rng);
+  pois::fit_in_one_block(v, b.observations, b.time_steps, y, rng);
   Eigen::MatrixXd far(1, 3), clipped(1, 3);
   far << -1e6, 10.5, 1e300;
   clipped << -10, 10, 10;
@@ -145,7 +146,7 @@ TEST(LinearFeature, AFitWithoutFiniteSolutionIsAClearError) {
   t << 0, 1, 1e110;
   pois::Rng rng(1);
   try {
-    v.fit(obs, t, y, rng);
+    pois::fit_in_one_block(v, obs, t, y, rng);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no finite solution"), std::string::npos) << e.what();
@@ -159,12 +160,13 @@ TEST(LinearFeature, RefusesBadShapesAndNonFiniteInputs) {
   Eigen::MatrixXd obs = Eigen::MatrixXd::Zero(2, 4);
   Eigen::VectorXd t = Eigen::VectorXd::Zero(4), y = Eigen::VectorXd::Zero(4),
                   short_y = Eigen::VectorXd::Zero(3);
-  EXPECT_THROW(v.fit(obs, t, short_y, rng), std::invalid_argument);
-  EXPECT_THROW(v.fit(Eigen::MatrixXd::Zero(3, 4), t, y, rng), std::invalid_argument);
-  EXPECT_THROW(v.fit(Eigen::MatrixXd::Zero(2, 0), Eigen::VectorXd(), Eigen::VectorXd(), rng),
-               std::invalid_argument);
+  EXPECT_THROW(pois::fit_in_one_block(v, obs, t, short_y, rng), std::invalid_argument);
+  EXPECT_THROW(pois::fit_in_one_block(v, Eigen::MatrixXd::Zero(3, 4), t, y, rng), std::invalid_argument);
+  EXPECT_THROW(
+      pois::fit_in_one_block(v, Eigen::MatrixXd::Zero(2, 0), Eigen::VectorXd(), Eigen::VectorXd(), rng),
+      std::invalid_argument);
   y(2) = std::nan("");
-  EXPECT_THROW(v.fit(obs, t, y, rng), std::invalid_argument);
+  EXPECT_THROW(pois::fit_in_one_block(v, obs, t, y, rng), std::invalid_argument);
   EXPECT_THROW(v.predict(obs, t, short_y), std::invalid_argument);
   EXPECT_THROW(v.restore(Eigen::VectorXd::Zero(5)), std::invalid_argument);
   EXPECT_THROW(
@@ -178,7 +180,7 @@ TEST(LinearFeature, PredictIsColumnIndependentAndStateRoundTrips) {
   Eigen::VectorXd y =
       (b.observations.row(0).array().sin() + b.time_steps.transpose().array() * 0.01).transpose();
   auto v = make(2);
-  v.fit(b.observations, b.time_steps, y, rng);
+  pois::fit_in_one_block(v, b.observations, b.time_steps, y, rng);
   Eigen::VectorXd all(y.size());
   v.predict(b.observations, b.time_steps, all);
   for (Eigen::Index k = 0; k < y.size(); k += 37) {
@@ -194,7 +196,7 @@ TEST(LinearFeature, PredictIsColumnIndependentAndStateRoundTrips) {
   // A later fit does not depend on anything but the batch either.
   const Batch next = batch(2, 1, 100, 12.0, 9);
   Eigen::VectorXd y2 = next.observations.row(1).transpose();
-  v.fit(next.observations, next.time_steps, y2, rng);
-  w.fit(next.observations, next.time_steps, y2, rng);
+  pois::fit_in_one_block(v, next.observations, next.time_steps, y2, rng);
+  pois::fit_in_one_block(w, next.observations, next.time_steps, y2, rng);
   EXPECT_EQ(v.state(), w.state());
 }

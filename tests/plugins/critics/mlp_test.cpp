@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <pois/value_function_fit.hpp>
 #include "mlp_value_function.hpp"
 
 namespace {
@@ -63,7 +64,7 @@ TEST(MlpCritic, ReducesItsLossOnASmoothTarget) {
   const Smooth train = smooth(1000, 1), test = smooth(300, 2);
   auto v = make(1, params({{"epochs", std::int64_t{100}}, {"learning_rate", 1e-3}}));
   pois::Rng rng(3);
-  v.fit(train.x, train.t, train.y, rng);
+  pois::fit_in_one_block(v, train.x, train.t, train.y, rng);
   // Against the best constant predictor (the loss of "no critic" after centring).
   EXPECT_LT(mse(v, test), 0.01 * variance(test.y)) << mse(v, test) << " vs " << variance(test.y);
 }
@@ -75,11 +76,11 @@ TEST(MlpCritic, RepeatedFitsKeepImproving) {
   pois::Rng rng(4);
   const Smooth test = smooth(300, 5);
   const Smooth b0 = smooth(1000, 10);
-  v.fit(b0.x, b0.t, b0.y, rng);
+  pois::fit_in_one_block(v, b0.x, b0.t, b0.y, rng);
   const double first = mse(v, test);
   for (std::uint64_t i = 11; i < 30; ++i) {
     const Smooth b = smooth(1000, i);
-    v.fit(b.x, b.t, b.y, rng);
+    pois::fit_in_one_block(v, b.x, b.t, b.y, rng);
   }
   EXPECT_LT(mse(v, test), 0.5 * first);
   EXPECT_LT(mse(v, test), 0.01 * variance(test.y));
@@ -89,9 +90,9 @@ TEST(MlpCritic, IsBitIdenticalForTheSameRng) {
   const Smooth s = smooth(500, 6);
   auto a = make(1), b = make(1), c = make(1);
   pois::Rng ra(7), rb(7), rc(8);
-  a.fit(s.x, s.t, s.y, ra);
-  b.fit(s.x, s.t, s.y, rb);
-  c.fit(s.x, s.t, s.y, rc);
+  pois::fit_in_one_block(a, s.x, s.t, s.y, ra);
+  pois::fit_in_one_block(b, s.x, s.t, s.y, rb);
+  pois::fit_in_one_block(c, s.x, s.t, s.y, rc);
   EXPECT_EQ(a.state(), b.state());
   EXPECT_NE(a.state(), c.state());
   Eigen::VectorXd va(500), vb(500);
@@ -105,7 +106,7 @@ TEST(MlpCritic, StateRoundTripsPredictionsAndTheNextFit) {
   const auto p = params({{"time_input", true}});
   auto a = make(1, p);
   pois::Rng rng(11);
-  a.fit(s.x, s.t, s.y, rng);
+  pois::fit_in_one_block(a, s.x, s.t, s.y, rng);
   auto b = make(1, p);
   b.restore(a.state());
   EXPECT_EQ(b.state(), a.state());
@@ -114,8 +115,8 @@ TEST(MlpCritic, StateRoundTripsPredictionsAndTheNextFit) {
   b.predict(s.x, s.t, vb);
   EXPECT_EQ(va, vb);
   pois::Rng r1 = rng, r2 = rng;
-  a.fit(next.x, next.t, next.y, r1);
-  b.fit(next.x, next.t, next.y, r2);
+  pois::fit_in_one_block(a, next.x, next.t, next.y, r1);
+  pois::fit_in_one_block(b, next.x, next.t, next.y, r2);
   EXPECT_EQ(a.state(), b.state());
   // A state from before the first fit restores "unfitted" (predictions 0, weights drawn at the next fit).
   auto fresh = make(1, p);
@@ -142,7 +143,7 @@ TEST(MlpCritic, PredictIsColumnIndependent) {
   const Eigen::VectorXd y = obs.colwise().squaredNorm().transpose();
   auto v = make(3, params({{"time_input", true}}));
   pois::Rng rng(13);
-  v.fit(obs, t, y, rng);
+  pois::fit_in_one_block(v, obs, t, y, rng);
   Eigen::VectorXd all(600);
   v.predict(obs, t, all);
   for (Eigen::Index k : {0, 1, 255, 256, 257, 511, 599}) {
@@ -167,7 +168,7 @@ TEST(MlpCritic, LossGradientMatchesCentralDifferences) {
   Eigen::VectorXd z(40);
   for (Eigen::Index k = 0; k < 40; ++k) z(k) = data.normal();
   pois::Rng rng(15);
-  v.fit(obs, t, z, rng);  // draws the weights and the input moments
+  pois::fit_in_one_block(v, obs, t, z, rng);  // draws the weights and the input moments
   Eigen::MatrixXd inputs(v.input_dim(), 40);
   v.network_inputs(obs, t, inputs);
   const Eigen::VectorXd w = v.weights();
@@ -191,11 +192,11 @@ TEST(MlpCritic, MovingTargetStatisticsKeepThePredictions) {
   const Smooth s = smooth(300, 16);
   auto v = make(1, params({{"learning_rate", 1e-300}, {"normalize_observations", false}}));
   pois::Rng rng(17);
-  v.fit(s.x, s.t, s.y, rng);
+  pois::fit_in_one_block(v, s.x, s.t, s.y, rng);
   Eigen::VectorXd before(300), after(300);
   v.predict(s.x, s.t, before);
   const Eigen::VectorXd shifted = (10.0 * s.y.array() + 100.0).matrix();
-  v.fit(s.x, s.t, shifted, rng);
+  pois::fit_in_one_block(v, s.x, s.t, shifted, rng);
   v.predict(s.x, s.t, after);
   EXPECT_LT((after - before).cwiseAbs().maxCoeff(), 1e-9 * before.cwiseAbs().maxCoeff());
 }
@@ -203,7 +204,8 @@ TEST(MlpCritic, MovingTargetStatisticsKeepThePredictions) {
 TEST(MlpCritic, RefusesBadShapesAndHiddenSizes) {
   auto v = make(2);
   pois::Rng rng(1);
-  EXPECT_THROW(v.fit(Eigen::MatrixXd::Zero(3, 4), Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), rng),
+  EXPECT_THROW(pois::fit_in_one_block(v, Eigen::MatrixXd::Zero(3, 4), Eigen::VectorXd::Zero(4),
+                                      Eigen::VectorXd::Zero(4), rng),
                std::invalid_argument);
   Eigen::VectorXd three(3);
   EXPECT_THROW(v.predict(Eigen::MatrixXd::Zero(2, 4), Eigen::VectorXd::Zero(4), three),
@@ -217,8 +219,8 @@ TEST(MlpCritic, EachEpochTakesFloorOfTOverMinibatchStepsAndAtLeastOne) {
   auto v = make(1);
   pois::Rng rng(18);
   const Smooth a = smooth(130, 19), b = smooth(10, 20);
-  v.fit(a.x, a.t, a.y, rng);
+  pois::fit_in_one_block(v, a.x, a.t, a.y, rng);
   EXPECT_EQ(v.state()(1), 20.0);
-  v.fit(b.x, b.t, b.y, rng);
+  pois::fit_in_one_block(v, b.x, b.t, b.y, rng);
   EXPECT_EQ(v.state()(1), 30.0);
 }

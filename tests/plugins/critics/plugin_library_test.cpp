@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include <pois/value_function_fit.hpp>
 #include "core/errors.hpp"
 #include "registry/guarded.hpp"
 #include "registry/registry.hpp"
@@ -28,7 +29,7 @@ TEST(CriticsPluginLibrary, ListsAndCreatesEveryValueFunction) {
     Eigen::MatrixXd obs = Eigen::MatrixXd::Random(3, 200);
     Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(200, 0, 199), y = Eigen::VectorXd::Constant(200, 2.5);
     pois::Rng rng(1);
-    v->fit(obs, t, y, rng);
+    pois::fit_in_one_block(*v, obs, t, y, rng);
     Eigen::VectorXd values(200);
     v->predict(obs, t, values);
     EXPECT_NEAR(values.mean(), 2.5, 0.05) << info.name;

@@ -93,10 +93,25 @@ class MeanValue final : public pois::ValueFunction {
     return pois::ParamSchema().real("offset", 0.0, "added to every prediction");
   }
   MeanValue(const pois::Params& p, const pois::Context&) : offset_(p.real("offset")) {}
-  void fit(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
-           const Eigen::Ref<const Eigen::VectorXd>& targets, pois::Rng&) override {
-    if (targets.size() == 0) throw std::invalid_argument("mean-value: nothing to fit");
-    mean_ = targets.mean();
+  // One round: the sum of the targets.
+  void begin_fit(Eigen::Index columns, pois::Rng&) override {
+    if (columns == 0) throw std::invalid_argument("mean-value: nothing to fit");
+    columns_ = columns;
+    rounds_left_ = 1;
+  }
+  bool next_round(pois::FitRound& round) override {
+    if (rounds_left_ == 0) return false;
+    --rounds_left_;
+    round.over_all_columns(1);
+    return true;
+  }
+  void add_partial(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                   Eigen::Ref<Eigen::VectorXd> out) override {
+    out(0) += targets.sum();
+  }
+  void finish_round(const Eigen::Ref<const Eigen::VectorXd>& sum) override {
+    mean_ = sum(0) / static_cast<double>(columns_);
   }
   void predict(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
                Eigen::Ref<Eigen::VectorXd> values) override {
@@ -107,6 +122,8 @@ class MeanValue final : public pois::ValueFunction {
 
  private:
   double offset_, mean_ = 0.0;
+  Eigen::Index columns_ = 0;
+  int rounds_left_ = 0;
 };
 
 }  // namespace
