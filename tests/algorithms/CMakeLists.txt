@@ -18,3 +18,7 @@ add_dependencies(deep_learning_test pois-plugin-gaussian pois-plugin-box2d pois-
 pois_add_test(NAME baselines_test
   SOURCES baselines_test.cpp policy_gradient_test.cpp
   LINK pois_framework pois_gaussian_components pois_analytic_components)
+# The host's critic fit by summed rounds: identical for any number of (simulated) ranks.
+pois_add_test(NAME value_fit_test
+  SOURCES value_fit_test.cpp
+  LINK pois_framework pois_critics_components)

@@ -61,6 +61,8 @@ pois_check_plugin_test(defect.unlimited_step ${defects} 1 ONLY FAIL "keeps to it
   ARGS --component unlimited-step)
 pois_check_plugin_test(defect.endless_optimizer ${defects} 1 ONLY FAIL "keeps to its iteration limits"
   ARGS --component endless)
+pois_check_plugin_test(defect.block_mean ${defects} 1 ONLY FAIL "fit rounds additive over blocks and repeatable"
+  ARGS --component block-mean)
 
 # Bad input: exit 2 with a message naming the flag or file.
 pois_check_plugin_test(input.missing_library /nonexistent/pois-none.so 2 ERROR "/nonexistent/pois-none.so")

@@ -257,6 +257,37 @@ class EndlessOptimizer final : public Optimizer {
   }
 };
 
+// V = the mean target, fitted in one round whose partial is the block's mean instead of
+// its sum (the defect: not additive over blocks, so a distributed fit would differ).
+class BlockMeanValue final : public ValueFunction {
+ public:
+  static ParamSchema schema() { return ParamSchema(); }
+  BlockMeanValue(const Params&, const Context&) {}
+  void begin_fit(Eigen::Index, Rng&) override { rounds_left_ = 1; }
+  bool next_round(FitRound& round) override {
+    if (rounds_left_ == 0) return false;
+    --rounds_left_;
+    round.over_all_columns(1);
+    return true;
+  }
+  void add_partial(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                   Eigen::Ref<Eigen::VectorXd> out) override {
+    out(0) += targets.mean();
+  }
+  void finish_round(const Eigen::Ref<const Eigen::VectorXd>& sum) override { mean_ = sum(0); }
+  void predict(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+               Eigen::Ref<Eigen::VectorXd> values) override {
+    values.setConstant(mean_);
+  }
+  Eigen::VectorXd state() const override { return Eigen::VectorXd::Constant(1, mean_); }
+  void restore(const Eigen::Ref<const Eigen::VectorXd>& s) override { mean_ = s(0); }
+
+ private:
+  double mean_ = 0.0;
+  int rounds_left_ = 0;
+};
+
 }  // namespace pois::defects_plugin
 
 POIS_ENVIRONMENT(nondeterministic, pois::defects_plugin::Nondeterministic, "defect: non-determinism")
@@ -271,4 +302,6 @@ POIS_ACTION_POLICY(wrong_gradient, pois::defects_plugin::WrongGradientPolicy, "d
 POIS_CONTROLLER(coupled_columns, pois::defects_plugin::CoupledColumnsController, "defect: column coupling")
 POIS_STEP_RULE(blind_step, pois::defects_plugin::BlindStep, "defect: a step that lowers the surrogate")
 POIS_STEP_RULE(unlimited_step, pois::defects_plugin::UnlimitedStep, "defect: ignores max_iterations")
+POIS_VALUE_FUNCTION(block_mean, pois::defects_plugin::BlockMeanValue,
+                    "defect: fit round not additive over blocks")
 POIS_OPTIMIZER(endless, pois::defects_plugin::EndlessOptimizer, "defect: ignores the phase's max_iterations")
