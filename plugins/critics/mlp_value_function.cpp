@@ -7,10 +7,22 @@
 #include <string>
 
 #include "value_function_checks.hpp"
+#include "vector_tanh.hpp"
 
 namespace pois::critics_plugin {
 
 namespace {
+
+// tanh in place over `size` contiguous doubles: the gaussian plugin's SIMD tanh (within
+// 1.5 ulp), packets then a scalar tail, so the same call gives the same bits.
+void apply_tanh(double* x, Eigen::Index size) {
+  using Packet = Eigen::internal::packet_traits<double>::type;
+  constexpr Eigen::Index width = Eigen::internal::packet_traits<double>::size;
+  Eigen::Index i = 0;
+  for (; i + width <= size; i += width)
+    Eigen::internal::pstoreu(x + i, gaussian_plugin::vector_tanh(Eigen::internal::ploadu<Packet>(x + i)));
+  for (; i < size; ++i) x[i] = gaussian_plugin::vector_tanh(x[i]);
+}
 
 constexpr double beta1 = 0.9, beta2 = 0.999;   // Adam's (Kingma and Ba) and baselines' defaults
 constexpr double prior_count = 1e-2;           // baselines' RunningMeanStd epsilon
@@ -122,17 +134,70 @@ void MlpValueFunction::network_inputs(const Eigen::Ref<const Eigen::MatrixXd>& o
 double MlpValueFunction::add_squared_error(const double* weights,
                                            const Eigen::Ref<const Eigen::MatrixXd>& inputs,
                                            const Eigen::Ref<const Eigen::VectorXd>& z, double* gradient) {
+  // Eigen's matrix products, vectorised over a layer's units: a block's share of a
+  // minibatch is often one or two columns, which the column-lane kernel of predict()
+  // (gaussian_plugin::Mlp) would run at a fraction of its width. Every buffer is this
+  // critic's own, so a call's bits depend on its inputs only; `gradient` is only added to.
   const Eigen::Index n = inputs.cols();
-  if (outputs_.cols() < n) outputs_.resize(1, n);
-  auto out = outputs_.leftCols(n);
-  net_.forward(weights, inputs, out);
-  double sum = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double r = out(0, k) - z(k);
-    sum += r * r;
-    out(0, k) = 2.0 * r;  // becomes the upstream gradient
+  const std::size_t layers = net_.layers();
+  const auto& sizes = net_.sizes();
+  if (activations_.size() != layers) activations_.resize(layers);
+  for (std::size_t l = 0; l < layers; ++l) {
+    Eigen::MatrixXd& a = activations_[l];
+    const auto rows = static_cast<Eigen::Index>(sizes[l + 1]);
+    if (a.rows() != rows || a.cols() < n) a.resize(rows, n);
   }
-  net_.backward(weights, inputs, out, gradient);
+  const auto weight = [&](std::size_t l) {
+    return Eigen::Map<const Eigen::MatrixXd>(weights + net_.weight_offset(l),
+                                             static_cast<Eigen::Index>(sizes[l + 1]),
+                                             static_cast<Eigen::Index>(sizes[l]));
+  };
+  const auto bias = [&](std::size_t l) {
+    return Eigen::Map<const Eigen::VectorXd>(weights + net_.weight_offset(l) + sizes[l + 1] * sizes[l],
+                                             static_cast<Eigen::Index>(sizes[l + 1]));
+  };
+  for (std::size_t l = 0; l < layers; ++l) {
+    auto a = activations_[l].leftCols(n);
+    if (l == 0)
+      a.noalias() = weight(l) * inputs;
+    else
+      a.noalias() = weight(l) * activations_[l - 1].leftCols(n);
+    a.colwise() += bias(l);
+    if (l + 1 < layers) apply_tanh(a.data(), a.size());
+  }
+  const auto p = static_cast<Eigen::Index>(net_.parameter_count());
+  if (block_gradient_.size() != p) block_gradient_.resize(p);
+  // Each layer's weights and biases are assigned once below: no zeroing needed.
+  if (delta_.cols() < n) {
+    const auto widest = static_cast<Eigen::Index>(*std::max_element(sizes.begin(), sizes.end()));
+    delta_.resize(widest, n);
+    delta_below_.resize(widest, n);
+  }
+  double sum = 0.0;
+  auto top = activations_[layers - 1].leftCols(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double r = top(0, k) - z(k);
+    sum += r * r;
+    delta_(0, k) = 2.0 * r;
+  }
+  for (std::size_t l = layers; l-- > 0;) {
+    const auto rows = static_cast<Eigen::Index>(sizes[l + 1]), cols = static_cast<Eigen::Index>(sizes[l]);
+    const auto delta = delta_.topLeftCorner(rows, n);
+    Eigen::Map<Eigen::MatrixXd> gw(block_gradient_.data() + net_.weight_offset(l), rows, cols);
+    Eigen::Map<Eigen::VectorXd> gb(block_gradient_.data() + net_.weight_offset(l) + rows * cols, rows);
+    if (l == 0)
+      gw.noalias() = delta * inputs.transpose();
+    else
+      gw.noalias() = delta * activations_[l - 1].leftCols(n).transpose();
+    gb = delta.rowwise().sum();
+    if (l == 0) break;
+    // delta below = W^T delta times tanh' = 1 - a^2 at the layer below's activations.
+    auto below = delta_below_.topLeftCorner(cols, n);
+    below.noalias() = weight(l).transpose() * delta;
+    below.array() *= 1.0 - activations_[l - 1].leftCols(n).array().square();
+    delta_.topLeftCorner(cols, n) = below;
+  }
+  Eigen::Map<Eigen::VectorXd>(gradient, p) += block_gradient_;
   return sum;
 }
 

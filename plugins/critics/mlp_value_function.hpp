@@ -105,6 +105,10 @@ class MlpValueFunction final : public ValueFunction {
   Eigen::MatrixXd block_inputs_, chunk_inputs_;
   Eigen::VectorXd block_z_;
   Eigen::MatrixXd outputs_;
+  // add_squared_error's, grow-only: each layer's activations, deltas, a block's gradient.
+  std::vector<Eigen::MatrixXd> activations_;
+  Eigen::MatrixXd delta_, delta_below_;
+  Eigen::VectorXd block_gradient_;
 };
 
 }  // namespace pois::critics_plugin
