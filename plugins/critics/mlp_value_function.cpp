@@ -7,10 +7,22 @@
 #include <string>
 
 #include "value_function_checks.hpp"
+#include "vector_tanh.hpp"
 
 namespace pois::critics_plugin {
 
 namespace {
+
+// tanh in place over `size` contiguous doubles: the gaussian plugin's SIMD tanh (within
+// 1.5 ulp), packets then a scalar tail, so the same call gives the same bits.
+void apply_tanh(double* x, Eigen::Index size) {
+  using Packet = Eigen::internal::packet_traits<double>::type;
+  constexpr Eigen::Index width = Eigen::internal::packet_traits<double>::size;
+  Eigen::Index i = 0;
+  for (; i + width <= size; i += width)
+    Eigen::internal::pstoreu(x + i, gaussian_plugin::vector_tanh(Eigen::internal::ploadu<Packet>(x + i)));
+  for (; i < size; ++i) x[i] = gaussian_plugin::vector_tanh(x[i]);
+}
 
 constexpr double beta1 = 0.9, beta2 = 0.999;   // Adam's (Kingma and Ba) and baselines' defaults
 constexpr double prior_count = 1e-2;           // baselines' RunningMeanStd epsilon
@@ -88,9 +100,10 @@ double MlpValueFunction::target_std() const {
   return normalize_targets_ ? std::sqrt(std::max(target_moments_.variance()(0), target_variance_floor)) : 1.0;
 }
 
-void MlpValueFunction::update_target_moments(const Eigen::Ref<const Eigen::VectorXd>& targets) {
+void MlpValueFunction::update_target_moments(double count, double batch_mean, double batch_variance) {
   const double old_mean = target_moments_.mean()(0), old_std = target_std();
-  target_moments_.add(Eigen::Map<const Eigen::MatrixXd>(targets.data(), 1, targets.size()));
+  target_moments_.add(count, Eigen::VectorXd::Constant(1, batch_mean),
+                      Eigen::VectorXd::Constant(1, batch_variance));
   if (!fitted_) return;  // nothing learnt yet to preserve
   const double new_mean = target_moments_.mean()(0), new_std = target_std();
   // The output unit y = w . h + b predicts mean + std y; keep that value for every h.
@@ -118,6 +131,76 @@ void MlpValueFunction::network_inputs(const Eigen::Ref<const Eigen::MatrixXd>& o
   }
 }
 
+double MlpValueFunction::add_squared_error(const double* weights,
+                                           const Eigen::Ref<const Eigen::MatrixXd>& inputs,
+                                           const Eigen::Ref<const Eigen::VectorXd>& z, double* gradient) {
+  // Eigen's matrix products, vectorised over a layer's units: a block's share of a
+  // minibatch is often one or two columns, which the column-lane kernel of predict()
+  // (gaussian_plugin::Mlp) would run at a fraction of its width. Every buffer is this
+  // critic's own, so a call's bits depend on its inputs only; `gradient` is only added to.
+  const Eigen::Index n = inputs.cols();
+  const std::size_t layers = net_.layers();
+  const auto& sizes = net_.sizes();
+  if (activations_.size() != layers) activations_.resize(layers);
+  for (std::size_t l = 0; l < layers; ++l) {
+    Eigen::MatrixXd& a = activations_[l];
+    const auto rows = static_cast<Eigen::Index>(sizes[l + 1]);
+    if (a.rows() != rows || a.cols() < n) a.resize(rows, n);
+  }
+  const auto weight = [&](std::size_t l) {
+    return Eigen::Map<const Eigen::MatrixXd>(weights + net_.weight_offset(l),
+                                             static_cast<Eigen::Index>(sizes[l + 1]),
+                                             static_cast<Eigen::Index>(sizes[l]));
+  };
+  const auto bias = [&](std::size_t l) {
+    return Eigen::Map<const Eigen::VectorXd>(weights + net_.weight_offset(l) + sizes[l + 1] * sizes[l],
+                                             static_cast<Eigen::Index>(sizes[l + 1]));
+  };
+  for (std::size_t l = 0; l < layers; ++l) {
+    auto a = activations_[l].leftCols(n);
+    if (l == 0)
+      a.noalias() = weight(l) * inputs;
+    else
+      a.noalias() = weight(l) * activations_[l - 1].leftCols(n);
+    a.colwise() += bias(l);
+    if (l + 1 < layers) apply_tanh(a.data(), a.size());
+  }
+  const auto p = static_cast<Eigen::Index>(net_.parameter_count());
+  if (block_gradient_.size() != p) block_gradient_.resize(p);
+  // Each layer's weights and biases are assigned once below: no zeroing needed.
+  if (delta_.cols() < n) {
+    const auto widest = static_cast<Eigen::Index>(*std::max_element(sizes.begin(), sizes.end()));
+    delta_.resize(widest, n);
+    delta_below_.resize(widest, n);
+  }
+  double sum = 0.0;
+  auto top = activations_[layers - 1].leftCols(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double r = top(0, k) - z(k);
+    sum += r * r;
+    delta_(0, k) = 2.0 * r;
+  }
+  for (std::size_t l = layers; l-- > 0;) {
+    const auto rows = static_cast<Eigen::Index>(sizes[l + 1]), cols = static_cast<Eigen::Index>(sizes[l]);
+    const auto delta = delta_.topLeftCorner(rows, n);
+    Eigen::Map<Eigen::MatrixXd> gw(block_gradient_.data() + net_.weight_offset(l), rows, cols);
+    Eigen::Map<Eigen::VectorXd> gb(block_gradient_.data() + net_.weight_offset(l) + rows * cols, rows);
+    if (l == 0)
+      gw.noalias() = delta * inputs.transpose();
+    else
+      gw.noalias() = delta * activations_[l - 1].leftCols(n).transpose();
+    gb = delta.rowwise().sum();
+    if (l == 0) break;
+    // delta below = W^T delta times tanh' = 1 - a^2 at the layer below's activations.
+    auto below = delta_below_.topLeftCorner(cols, n);
+    below.noalias() = weight(l).transpose() * delta;
+    below.array() *= 1.0 - activations_[l - 1].leftCols(n).array().square();
+    delta_.topLeftCorner(cols, n) = below;
+  }
+  Eigen::Map<Eigen::VectorXd>(gradient, p) += block_gradient_;
+  return sum;
+}
+
 double MlpValueFunction::loss(const Eigen::Ref<const Eigen::VectorXd>& weights,
                               const Eigen::Ref<const Eigen::MatrixXd>& inputs,
                               const Eigen::Ref<const Eigen::VectorXd>& z,
@@ -128,17 +211,9 @@ double MlpValueFunction::loss(const Eigen::Ref<const Eigen::VectorXd>& weights,
     throw std::invalid_argument("mlp: loss() expects " + std::to_string(p) +
                                 " weights and gradient entries and " + std::to_string(input_dim_) +
                                 " x n inputs with n > 0 targets");
-  if (outputs_.cols() < n) outputs_.resize(1, n);
-  auto out = outputs_.leftCols(n);
-  net_.forward(weights.data(), inputs, out);
-  double sum = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double r = out(0, k) - z(k);
-    sum += r * r;
-    out(0, k) = 2.0 * r / static_cast<double>(n);  // becomes the upstream gradient
-  }
   gradient.setZero();
-  net_.backward(weights.data(), inputs, out, gradient.data());
+  const double sum = add_squared_error(weights.data(), inputs, z, gradient.data());
+  gradient /= static_cast<double>(n);
   return sum / static_cast<double>(n);
 }
 
@@ -152,47 +227,123 @@ void MlpValueFunction::adam_step() {
   theta_.array() -= step * m_.array() / (v_.array().sqrt() + adam_epsilon_);
 }
 
-void MlpValueFunction::fit(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                           const Eigen::Ref<const Eigen::VectorXd>& time_steps,
-                           const Eigen::Ref<const Eigen::VectorXd>& targets, Rng& rng) {
-  check_fit_inputs("mlp", obs_dim_, observations, time_steps, targets);
-  const Eigen::Index t = observations.cols();
+void MlpValueFunction::begin_fit(Eigen::Index columns_total, Rng& rng) {
+  check_fit_size("mlp", columns_total);
+  rng_ = &rng;
+  columns_ = columns_total;
   if (!fitted_) initialize(rng);
-  if (normalize_observations_) input_moments_.add(observations);
-  if (normalize_targets_) update_target_moments(targets);
-  fitted_ = true;
-
-  if (inputs_.cols() < t) {
-    inputs_.resize(input_dim_, t);
-    z_.resize(t);
-  }
-  network_inputs(observations, time_steps, inputs_.leftCols(t));
-  const double mean = normalize_targets_ ? target_moments_.mean()(0) : 0.0, std = target_std();
-  z_.head(t) = (targets.array() - mean) / std;
-
   // floor(T / minibatch) full minibatches, or one of all T samples when T < minibatch.
-  const Eigen::Index size = std::min<Eigen::Index>(minibatch_, t), batches = t / size;
-  if (batch_inputs_.cols() < size) {
-    batch_inputs_.resize(input_dim_, size);
-    batch_z_.resize(size);
+  minibatch_size_ = std::min<Eigen::Index>(minibatch_, columns_total);
+  minibatches_ = columns_total / minibatch_size_;
+  epoch_ = 0;
+  next_minibatch_ = 0;
+  in_round_ = false;
+  if (normalize_observations_ || normalize_targets_) {
+    stage_ = Stage::means;
+  } else {
+    fitted_ = true;
+    stage_ = Stage::minibatches;
   }
-  order_.resize(static_cast<std::size_t>(t));
-  for (std::int64_t epoch = 0; epoch < epochs_; ++epoch) {
-    std::iota(order_.begin(), order_.end(), Eigen::Index{0});
-    for (Eigen::Index i = t - 1; i > 0; --i) {  // Fisher-Yates
-      const auto j = std::min(i, static_cast<Eigen::Index>(rng.uniform() * static_cast<double>(i + 1)));
-      std::swap(order_[static_cast<std::size_t>(i)], order_[static_cast<std::size_t>(j)]);
+}
+
+bool MlpValueFunction::next_round(FitRound& round) {
+  if (stage_ == Stage::idle || in_round_)
+    throw std::logic_error("mlp: next_round() outside a fit or before the round's finish_round()");
+  if (stage_ == Stage::means || stage_ == Stage::squares) {
+    round.over_all_columns(moments_size());
+  } else {
+    if (epoch_ == epochs_) {
+      stage_ = Stage::idle;
+      rng_ = nullptr;
+      return false;
     }
-    for (Eigen::Index b = 0; b < batches; ++b) {
-      for (Eigen::Index c = 0; c < size; ++c) {
-        const Eigen::Index k = order_[static_cast<std::size_t>(b * size + c)];
-        batch_inputs_.col(c) = inputs_.col(k);
-        batch_z_(c) = z_(k);
+    if (next_minibatch_ == 0) {  // a fresh permutation per epoch (Fisher-Yates)
+      order_.resize(static_cast<std::size_t>(columns_));
+      std::iota(order_.begin(), order_.end(), Eigen::Index{0});
+      for (Eigen::Index i = columns_ - 1; i > 0; --i) {
+        const auto j = std::min(i, static_cast<Eigen::Index>(rng_->uniform() * static_cast<double>(i + 1)));
+        std::swap(order_[static_cast<std::size_t>(i)], order_[static_cast<std::size_t>(j)]);
       }
-      loss(theta_, batch_inputs_.leftCols(size), batch_z_.head(size), gradient_);
-      adam_step();
     }
+    round.over_listed_columns(theta_.size());
+    const auto first = order_.begin() + next_minibatch_ * minibatch_size_;
+    round.columns.insert(round.columns.end(), first, first + minibatch_size_);
   }
+  in_round_ = true;
+  return true;
+}
+
+void MlpValueFunction::add_partial(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                   const Eigen::Ref<const Eigen::VectorXd>& time_steps,
+                                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                                   Eigen::Ref<Eigen::VectorXd> out) {
+  if (!in_round_) throw std::logic_error("mlp: add_partial() outside a round");
+  const Eigen::Index n = observations.cols();
+  switch (stage_) {
+    case Stage::means:
+      check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, moments_size());
+      out.head(obs_dim_) += observations.rowwise().sum();
+      out(obs_dim_) += targets.sum();
+      return;
+    case Stage::squares:
+      check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, moments_size());
+      out.head(obs_dim_) +=
+          (observations.colwise() - batch_mean_.head(obs_dim_)).array().square().rowwise().sum().matrix();
+      out(obs_dim_) += (targets.array() - batch_mean_(obs_dim_)).square().sum();
+      return;
+    case Stage::minibatches: {
+      check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, theta_.size());
+      if (block_inputs_.cols() < n) {
+        block_inputs_.resize(input_dim_, n);
+        block_z_.resize(n);
+      }
+      network_inputs(observations, time_steps, block_inputs_.leftCols(n));
+      const double mean = normalize_targets_ ? target_moments_.mean()(0) : 0.0, std = target_std();
+      block_z_.head(n) = (targets.array() - mean) / std;
+      add_squared_error(theta_.data(), block_inputs_.leftCols(n), block_z_.head(n), out.data());
+      return;
+    }
+    case Stage::idle:
+      break;
+  }
+  throw std::logic_error("mlp: add_partial() outside a fit");
+}
+
+void MlpValueFunction::finish_round(const Eigen::Ref<const Eigen::VectorXd>& sum) {
+  if (!in_round_) throw std::logic_error("mlp: finish_round() outside a round");
+  in_round_ = false;
+  const Stage stage = stage_;
+  stage_ = Stage::idle;  // an error below ends the fit
+  const auto t = static_cast<double>(columns_);
+  if (stage == Stage::means || stage == Stage::squares) {
+    check_sum_size("mlp", sum, moments_size());
+    if (!sum.allFinite())
+      throw std::runtime_error(std::string("mlp: the batch's ") +
+                               (stage == Stage::means ? "sums" : "squared deviations") +
+                               " of observations and targets are not finite (values too large)");
+    if (stage == Stage::means) {
+      batch_mean_ = sum / t;
+      stage_ = Stage::squares;
+      return;
+    }
+    if (normalize_observations_) input_moments_.add(t, batch_mean_.head(obs_dim_), sum.head(obs_dim_) / t);
+    if (normalize_targets_) update_target_moments(t, batch_mean_(obs_dim_), sum(obs_dim_) / t);
+    fitted_ = true;
+    stage_ = Stage::minibatches;
+    return;
+  }
+  check_sum_size("mlp", sum, theta_.size());
+  if (!sum.allFinite())
+    throw std::runtime_error("mlp: the squared error's gradient over minibatch " +
+                             std::to_string(next_minibatch_) + " of epoch " + std::to_string(epoch_) +
+                             " is not finite; the weights are left as before this step");
+  gradient_ = sum / static_cast<double>(minibatch_size_);
+  adam_step();
+  if (++next_minibatch_ == minibatches_) {
+    next_minibatch_ = 0;
+    ++epoch_;
+  }
+  stage_ = Stage::minibatches;
 }
 
 void MlpValueFunction::predict(const Eigen::Ref<const Eigen::MatrixXd>& observations,
