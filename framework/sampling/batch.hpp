@@ -24,7 +24,7 @@ struct Batch {
   // The episodes [local_first, local_last) whose steps this process holds: all of them,
   // except in a distributed run whose algorithm keeps the steps on the ranks that sampled
   // them (Algorithm::distribute; distributed/batch_layout.hpp). There the other episodes'
-  // columns of observations, actions and rewards are left unset; offsets and the
+  // columns of observations, actions and rewards are quiet NaN; offsets and the
   // per-episode arrays always cover every episode.
   std::size_t local_first = 0, local_last = static_cast<std::size_t>(-1);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -114,6 +115,7 @@ void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& 
   batch.offsets[0] = 0;
   for (std::size_t i = 0; i < N; ++i) batch.offsets[i + 1] = batch.offsets[i] + slot_lengths_[i];
   const auto T = static_cast<Eigen::Index>(batch.offsets[N]);
+  const bool local_steps = communicator_ && !exchange_steps_;
   if (settings_.record_steps) {
     batch.observations.resize(static_cast<Eigen::Index>(observation_dim_), T);
     batch.actions.resize(static_cast<Eigen::Index>(action_dim_), T);
@@ -121,6 +123,15 @@ void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& 
     for (std::size_t i = 0; i < N; ++i) {
       const auto from = static_cast<Eigen::Index>(i * H), to = static_cast<Eigen::Index>(batch.offsets[i]);
       const auto len = static_cast<Eigen::Index>(slot_lengths_[i]);
+      if (local_steps && (i < mine.first_episode || i >= mine.last_episode)) {
+        // Another rank's steps: quiet NaN, so that an algorithm reading one (it must not)
+        // poisons its result and the distributed tests see it.
+        constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+        batch.observations.middleCols(to, len).setConstant(nan);
+        batch.actions.middleCols(to, len).setConstant(nan);
+        batch.rewards.segment(to, len).setConstant(nan);
+        continue;
+      }
       batch.observations.middleCols(to, len) = slot_observations_.middleCols(from, len);
       batch.actions.middleCols(to, len) = slot_actions_.middleCols(from, len);
       batch.rewards.segment(to, len) = slot_rewards_.segment(from, len);
@@ -134,7 +145,6 @@ void Sampler::collect(std::uint64_t iteration, const Eigen::VectorXd& x, Batch& 
   batch.returns = slot_returns_;
   batch.undiscounted_returns = slot_undiscounted_;
   batch.terminated = slot_terminated_;
-  const bool local_steps = communicator_ && !exchange_steps_;
   batch.local_first = local_steps ? mine.first_episode : 0;
   batch.local_last = local_steps ? mine.last_episode : N;
 }

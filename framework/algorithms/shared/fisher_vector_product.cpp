@@ -5,8 +5,11 @@
 namespace pois {
 
 void GaussianFisherProduct::prepare(const Eigen::VectorXd& theta, const Eigen::MatrixXd& observations,
-                                    const Eigen::MatrixXd& distribution) {
+                                    const Eigen::MatrixXd& distribution, Eigen::Index first_column,
+                                    Eigen::Index end_column) {
   theta_ = theta;
+  first_ = first_column;
+  end_ = end_column < 0 ? distribution.cols() : end_column;
   observations_ = &observations;
   distribution_ = &distribution;
   plus_.resize(distribution.rows(), distribution.cols());
@@ -31,7 +34,7 @@ void GaussianFisherProduct::product(const Eigen::VectorXd& v, double damping, Ei
   // plus_ := M_t (J_t v) / T.
   const Eigen::Index a = distribution_->rows() / 2;
   const double scale = 1.0 / (2.0 * h * static_cast<double>(t));
-  for (Eigen::Index c = 0; c < t; ++c)
+  for (Eigen::Index c = first_; c < end_; ++c)
     for (Eigen::Index j = 0; j < a; ++j) {
       const double inv_var = std::exp(-2.0 * (*distribution_)(a + j, c));
       plus_(j, c) = (plus_(j, c) - minus_(j, c)) * scale * inv_var;

@@ -22,9 +22,12 @@ class GaussianFisherProduct {
   explicit GaussianFisherProduct(ParallelPolicy& policy) : policy_(policy) {}
 
   // Fixes theta, the states and the distributions at theta (2A x T); they must outlive
-  // the products.
+  // the products. Only columns [first_column, end_column) are read (end_column < 0: to
+  // the end): a distributed run's own columns, those the policy's layout covers
+  // (ParallelPolicy::set_layout), whose backward pass then sums F v over every rank.
   void prepare(const Eigen::VectorXd& theta, const Eigen::MatrixXd& observations,
-               const Eigen::MatrixXd& distribution);
+               const Eigen::MatrixXd& distribution, Eigen::Index first_column = 0,
+               Eigen::Index end_column = -1);
   void product(const Eigen::VectorXd& v, double damping, Eigen::VectorXd& out);
 
  private:
@@ -32,6 +35,7 @@ class GaussianFisherProduct {
   Eigen::VectorXd theta_, shifted_;
   const Eigen::MatrixXd* observations_ = nullptr;
   const Eigen::MatrixXd* distribution_ = nullptr;
+  Eigen::Index first_ = 0, end_ = 0;
   Eigen::MatrixXd plus_, minus_;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <pois/gaussian.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -47,12 +48,12 @@ PpoSettings read_ppo_settings(const Params& p) {
   return s;
 }
 
-double clipped_objective(const Eigen::MatrixXd& dist, const Eigen::MatrixXd& actions,
-                         const Eigen::VectorXd& log_old, const Eigen::VectorXd& advantages, double clip,
-                         Eigen::MatrixXd* upstream) {
+double clipped_sum(const Eigen::Ref<const Eigen::MatrixXd>& dist,
+                   const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                   const Eigen::Ref<const Eigen::VectorXd>& log_old,
+                   const Eigen::Ref<const Eigen::VectorXd>& advantages, double clip, double weight,
+                   Eigen::Ref<Eigen::MatrixXd>* upstream) {
   const Eigen::Index m = dist.cols(), a = actions.rows();
-  if (m == 0) return 0.0;
-  const double inv_m = 1.0 / static_cast<double>(m);
   double sum = 0.0;
   for (Eigen::Index c = 0; c < m; ++c) {
     const double r =
@@ -64,10 +65,21 @@ double clipped_objective(const Eigen::MatrixXd& dist, const Eigen::MatrixXd& act
     // left the interval in the direction the advantage rewards.
     const bool active = adv >= 0.0 ? r < 1.0 + clip : r > 1.0 - clip;
     if (upstream && active && adv != 0.0)
-      gaussian::add_log_density_gradient(dist.col(c).data(), actions.col(c).data(), a, adv * r * inv_m,
+      gaussian::add_log_density_gradient(dist.col(c).data(), actions.col(c).data(), a, adv * r * weight,
                                          upstream->col(c).data());
   }
-  return sum * inv_m;
+  return sum;
+}
+
+double clipped_objective(const Eigen::MatrixXd& dist, const Eigen::MatrixXd& actions,
+                         const Eigen::VectorXd& log_old, const Eigen::VectorXd& advantages, double clip,
+                         Eigen::MatrixXd* upstream) {
+  const Eigen::Index m = dist.cols();
+  if (m == 0) return 0.0;
+  const double inv_m = 1.0 / static_cast<double>(m);
+  if (!upstream) return clipped_sum(dist, actions, log_old, advantages, clip, inv_m, nullptr) * inv_m;
+  Eigen::Ref<Eigen::MatrixXd> up(*upstream);
+  return clipped_sum(dist, actions, log_old, advantages, clip, inv_m, &up) * inv_m;
 }
 
 namespace {
@@ -92,6 +104,19 @@ void Ppo::set_parameters(const Eigen::VectorXd& x) {
   theta_ = x;
 }
 
+double Ppo::objective(const Batch& b) {
+  Eigen::VectorXd total = Eigen::VectorXd::Zero(1);
+  sums_.sum_all(
+      1,
+      [&](Eigen::Index first, Eigen::Index count, Eigen::Ref<Eigen::VectorXd> out) {
+        out(0) += clipped_sum(dist_.middleCols(first, count), b.actions.middleCols(first, count),
+                              log_old_.segment(first, count), critic_.advantages.segment(first, count),
+                              settings_.clip, 0.0, nullptr);
+      },
+      total);
+  return total(0) / static_cast<double>(b.timesteps());
+}
+
 IterationReport Ppo::update(const Batch& b) {
   IterationReport report;
   if (b.episodes() == 0) {
@@ -99,9 +124,10 @@ IterationReport Ppo::update(const Batch& b) {
     return report;
   }
   const std::uint64_t iteration = updates_++;
-  critic_advantages(*components_.value_function, b, components_.gamma, settings_.gae_lambda,
+  sums_.set_layout(b, communicator_);
+  critic_advantages(*components_.value_function, sums_, b, components_.gamma, settings_.gae_lambda,
                     settings_.normalize_advantages, components_.seed, iteration, critic_);
-  if (!critic_.advantages.allFinite()) {
+  if (!all_finite(sums_, critic_.advantages)) {
     ++report.rollbacks;
     report.events.push_back("non-finite advantages (critic predictions); policy unchanged");
     return report;
@@ -109,21 +135,28 @@ IterationReport Ppo::update(const Batch& b) {
   const Eigen::Index t = static_cast<Eigen::Index>(b.timesteps()), a = b.actions.rows(),
                      s = b.observations.rows();
   policy_.reserve(t);
+  policy_.set_layout(b, communicator_);
   dist_.resize(2 * a, t);
   policy_.forward(theta_, b.observations, dist_);
   log_old_.resize(t);
-  for (Eigen::Index c = 0; c < t; ++c)
+  for (Eigen::Index c = sums_.first_column(); c < sums_.end_column(); ++c)
     log_old_(c) = gaussian::log_density(dist_.col(c).data(), b.actions.col(c).data(), a);
-  report.bound_start =
-      clipped_objective(dist_, b.actions, log_old_, critic_.advantages, settings_.clip, nullptr);
+  report.bound_start = objective(b);
 
   const Eigen::VectorXd theta0 = theta_;
   order_.resize(static_cast<std::size_t>(t));
+  const Eigen::Index capacity = std::min<Eigen::Index>(settings_.minibatch, t);
+  mb_obs_.resize(s, capacity);
+  mb_actions_.resize(a, capacity);
+  mb_dist_.resize(2 * a, capacity);
+  mb_upstream_.resize(2 * a, capacity);
+  mb_log_old_.resize(capacity);
+  mb_adv_.resize(capacity);
   ActionPolicy& policy = *components_.policy;
   int steps = 0;
   for (int epoch = 0; epoch < settings_.epochs; ++epoch) {
     for (Eigen::Index c = 0; c < t; ++c) order_[static_cast<std::size_t>(c)] = c;
-    // Fisher-Yates from the run's seed: the same shuffles for any threads or lanes.
+    // Fisher-Yates from the run's seed: the same shuffles for any threads, lanes or ranks.
     Rng rng = Rng::derive(components_.seed, iteration, static_cast<std::uint64_t>(epoch), minibatch_stream);
     for (std::size_t i = order_.size(); i > 1; --i) {
       const auto j = static_cast<std::size_t>(rng.next() % i);
@@ -131,23 +164,29 @@ IterationReport Ppo::update(const Batch& b) {
     }
     for (Eigen::Index start = 0; start < t; start += settings_.minibatch) {
       const Eigen::Index m = std::min<Eigen::Index>(settings_.minibatch, t - start);
-      mb_obs_.resize(s, m);
-      mb_actions_.resize(a, m);
-      mb_dist_.resize(2 * a, m);
-      mb_log_old_.resize(m);
-      mb_adv_.resize(m);
-      for (Eigen::Index k = 0; k < m; ++k) {
-        const Eigen::Index c = order_[static_cast<std::size_t>(start + k)];
-        mb_obs_.col(k) = b.observations.col(c);
-        mb_actions_.col(k) = b.actions.col(c);
-        mb_log_old_(k) = log_old_(c);
-        mb_adv_(k) = critic_.advantages(c);
-      }
-      policy.forward(theta_, mb_obs_, mb_dist_);
-      mb_upstream_.setZero(2 * a, m);
-      clipped_objective(mb_dist_, mb_actions_, mb_log_old_, mb_adv_, settings_.clip, &mb_upstream_);
+      const double inv_m = 1.0 / static_cast<double>(m);
+      // The gradient of the minibatch's objective: each block's members (this rank's
+      // blocks only) in one forward and backward pass, the blocks' partials in block order.
       gradient_.setZero(theta_.size());
-      policy.backward(theta_, mb_obs_, mb_upstream_, gradient_);
+      sums_.sum_over(
+          std::span<const Eigen::Index>(order_.data() + start, static_cast<std::size_t>(m)), theta_.size(),
+          [&](std::span<const Eigen::Index> members, Eigen::Ref<Eigen::VectorXd> out) {
+            const auto k = static_cast<Eigen::Index>(members.size());
+            for (Eigen::Index j = 0; j < k; ++j) {
+              const Eigen::Index c = members[static_cast<std::size_t>(j)];
+              mb_obs_.col(j) = b.observations.col(c);
+              mb_actions_.col(j) = b.actions.col(c);
+              mb_log_old_(j) = log_old_(c);
+              mb_adv_(j) = critic_.advantages(c);
+            }
+            policy.forward(theta_, mb_obs_.leftCols(k), mb_dist_.leftCols(k));
+            Eigen::Ref<Eigen::MatrixXd> upstream = mb_upstream_.leftCols(k);
+            upstream.setZero();
+            clipped_sum(mb_dist_.leftCols(k), mb_actions_.leftCols(k), mb_log_old_.head(k), mb_adv_.head(k),
+                        settings_.clip, inv_m, &upstream);
+            policy.backward(theta_, mb_obs_.leftCols(k), upstream, out);
+          },
+          gradient_);
       if (!gradient_.allFinite()) {
         ++report.rollbacks;
         report.events.push_back("non-finite minibatch gradient; the batch's update was rolled back");
@@ -159,16 +198,15 @@ IterationReport Ppo::update(const Batch& b) {
     }
   }
   policy_.forward(theta_, b.observations, dist_);
-  const double objective =
-      clipped_objective(dist_, b.actions, log_old_, critic_.advantages, settings_.clip, nullptr);
-  if (!std::isfinite(objective) || !theta_.allFinite()) {
+  const double objective_after = objective(b);
+  if (!std::isfinite(objective_after) || !theta_.allFinite()) {
     ++report.rollbacks;
     report.events.push_back("non-finite objective after the epochs; the batch's update was rolled back");
     theta_ = theta0;
     return report;
   }
-  report.bound = objective;
-  report.estimate = objective;
+  report.bound = objective_after;
+  report.estimate = objective_after;
   report.step_size = (theta_ - theta0).norm();
   report.offline_iterations = settings_.epochs;
   report.evaluations = steps;

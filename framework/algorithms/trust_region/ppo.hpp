@@ -15,6 +15,7 @@
 #include "algorithms/algorithm.hpp"
 #include "algorithms/shared/adam.hpp"
 #include "algorithms/shared/advantages.hpp"
+#include "algorithms/shared/block_sums.hpp"
 #include "algorithms/shared/parallel_policy.hpp"
 
 namespace pois {
@@ -31,9 +32,17 @@ struct PpoSettings {
 ParamSchema ppo_schema();
 PpoSettings read_ppo_settings(const Params& params);
 
-// The clipped objective over columns with old log-densities `log_old` and advantages
-// `advantages` at the distributions `dist` (2A x m); adds its gradient with respect to
-// `dist` (2A x m) to `upstream` when non-null. Public for the tests.
+// The sum over columns of min(r_t A_t, clip(r_t, 1 - clip, 1 + clip) A_t) with old
+// log-densities `log_old` and advantages `advantages` at the distributions `dist`
+// (2A x m); adds `weight` times its gradient with respect to `dist` to `upstream` (2A x m)
+// when non-null.
+double clipped_sum(const Eigen::Ref<const Eigen::MatrixXd>& dist,
+                   const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                   const Eigen::Ref<const Eigen::VectorXd>& log_old,
+                   const Eigen::Ref<const Eigen::VectorXd>& advantages, double clip, double weight,
+                   Eigen::Ref<Eigen::MatrixXd>* upstream);
+// Its mean over the m columns (the clipped objective), the gradient's weight 1/m. Public
+// for the tests.
 double clipped_objective(const Eigen::MatrixXd& dist, const Eigen::MatrixXd& actions,
                          const Eigen::VectorXd& log_old, const Eigen::VectorXd& advantages, double clip,
                          Eigen::MatrixXd* upstream);
@@ -58,10 +67,16 @@ class Ppo final : public Algorithm {
   Eigen::VectorXd theta_;
   std::uint64_t updates_ = 0;
 
+  // The clipped objective over the whole batch at dist_, by block sums.
+  double objective(const Batch& batch);
+
+  Communicator* communicator_ = nullptr;
+  BlockSums sums_;
   CriticBuffers critic_;
-  Eigen::MatrixXd dist_;  // 2A x T at the behavioural theta
+  Eigen::MatrixXd dist_;  // 2A x T at the behavioural theta (this rank's columns)
   Eigen::VectorXd log_old_, gradient_;
   std::vector<Eigen::Index> order_;
+  // A minibatch's members in one block, gathered (capacity: the minibatch's size).
   Eigen::MatrixXd mb_obs_, mb_actions_, mb_dist_, mb_upstream_;
   Eigen::VectorXd mb_log_old_, mb_adv_;
 };

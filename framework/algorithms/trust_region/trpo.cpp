@@ -71,15 +71,20 @@ void Trpo::prepare(const Batch& b, const Eigen::VectorXd& advantages) {
   batch_ = &b;
   advantages_ = advantages;
   const Eigen::Index t = static_cast<Eigen::Index>(b.timesteps()), a = b.actions.rows();
+  sums_.set_layout(b, communicator_);
+  first_ = sums_.first_column();
+  end_ = sums_.end_column();
   policy_.reserve(t);
+  policy_.set_layout(b, communicator_);
   old_dist_.resize(2 * a, t);
   new_dist_.resize(2 * a, t);
   kl_.resize(t);
   log_old_.resize(t);
   policy_.forward(theta_, b.observations, old_dist_);
-  upstream_.setZero(2 * a, t);
+  upstream_.resize(2 * a, t);
+  upstream_.middleCols(first_, end_ - first_).setZero();
   const double inv_t = 1.0 / static_cast<double>(t);
-  for (Eigen::Index c = 0; c < t; ++c) {
+  for (Eigen::Index c = first_; c < end_; ++c) {
     log_old_(c) = gaussian::log_density(old_dist_.col(c).data(), b.actions.col(c).data(), a);
     // At theta' = theta the ratio is 1: dL/d dist_t = A_t / T * d log pi / d dist_t.
     gaussian::add_log_density_gradient(old_dist_.col(c).data(), b.actions.col(c).data(), a,
@@ -87,21 +92,35 @@ void Trpo::prepare(const Batch& b, const Eigen::VectorXd& advantages) {
   }
   gradient_.setZero(theta_.size());
   policy_.backward(theta_, b.observations, upstream_, gradient_);
-  fisher_.prepare(theta_, b.observations, old_dist_);
+  fisher_.prepare(theta_, b.observations, old_dist_, first_, end_);
 }
 
 double Trpo::surrogate(const Eigen::VectorXd& candidate) {
   const Batch& b = *batch_;
   const Eigen::Index t = old_dist_.cols(), a = b.actions.rows();
   policy_.forward(candidate, b.observations, new_dist_);
-  double sum = 0.0;
-  for (Eigen::Index c = 0; c < t; ++c)
-    sum +=
-        std::exp(gaussian::log_density(new_dist_.col(c).data(), b.actions.col(c).data(), a) - log_old_(c)) *
-        advantages_(c);
-  components_.divergence->evaluate(old_dist_, new_dist_, kl_);
-  last_kl_ = kl_.mean();
-  return sum / static_cast<double>(t);
+  if (end_ > first_)
+    components_.divergence->evaluate(old_dist_.middleCols(first_, end_ - first_),
+                                     new_dist_.middleCols(first_, end_ - first_),
+                                     kl_.segment(first_, end_ - first_));
+  // [sum_t ratio_t A_t; sum_t KL_t], block by block.
+  Eigen::VectorXd totals = Eigen::VectorXd::Zero(2);
+  sums_.sum_all(
+      2,
+      [&](Eigen::Index first, Eigen::Index count, Eigen::Ref<Eigen::VectorXd> out) {
+        double gain = 0.0, kl = 0.0;
+        for (Eigen::Index c = first; c < first + count; ++c) {
+          gain += std::exp(gaussian::log_density(new_dist_.col(c).data(), b.actions.col(c).data(), a) -
+                           log_old_(c)) *
+                  advantages_(c);
+          kl += kl_(c);
+        }
+        out(0) += gain;
+        out(1) += kl;
+      },
+      totals);
+  last_kl_ = totals(1) / static_cast<double>(t);
+  return totals(0) / static_cast<double>(t);
 }
 
 void Trpo::fisher_product(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
@@ -156,10 +175,11 @@ IterationReport Trpo::update(const Batch& batch) {
     report.events.push_back("empty batch; parameters unchanged");
     return report;
   }
-  critic_advantages(*components_.value_function, batch, components_.gamma, settings_.gae_lambda,
+  sums_.set_layout(batch, communicator_);
+  critic_advantages(*components_.value_function, sums_, batch, components_.gamma, settings_.gae_lambda,
                     settings_.normalize_advantages, components_.seed, updates_, critic_);
   ++updates_;
-  if (!critic_.advantages.allFinite()) {
+  if (!all_finite(sums_, critic_.advantages)) {
     ++report.rollbacks;
     report.events.push_back("non-finite advantages (critic predictions); policy unchanged");
     return report;

@@ -14,6 +14,7 @@
 
 #include "algorithms/algorithm.hpp"
 #include "algorithms/shared/advantages.hpp"
+#include "algorithms/shared/block_sums.hpp"
 #include "algorithms/shared/fisher_vector_product.hpp"
 #include "algorithms/shared/parallel_policy.hpp"
 
@@ -63,6 +64,9 @@ class Trpo final : public Algorithm {
   Eigen::VectorXd theta_;
   std::uint64_t updates_ = 0;
 
+  Communicator* communicator_ = nullptr;
+  BlockSums sums_;
+  Eigen::Index first_ = 0, end_ = 0;  // this rank's columns of the batch
   const Batch* batch_ = nullptr;
   CriticBuffers critic_;
   Eigen::VectorXd advantages_, log_old_, gradient_, kl_;
