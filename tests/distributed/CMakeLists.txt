@@ -28,10 +28,18 @@ pois_distributed_test(identity_deep_apois identity ${bin} ${work}/deep-apois
   --set run.horizon=100 --set algorithm.max_offline_iterations=3)
 pois_distributed_test(identity_classic_apois_natural identity ${bin} ${work}/classic-apois-natural
   ${manifests}/cartpole-classic-apois.toml "2 3" ${small} --set algorithm.natural_gradient=true)
+# TRPO and PPO keep the steps on their ranks (only sums cross; other ranks' steps are NaN):
+# TRPO with rllab's linear-feature critic, PPO with its mlp critic, a deep TRPO.
+pois_distributed_test(identity_trpo identity ${bin} ${work}/trpo ${manifests}/baselines/cartpole-classic-trpo.toml
+  "1 2 3" ${small})
+pois_distributed_test(identity_ppo identity ${bin} ${work}/ppo ${manifests}/baselines/cartpole-classic-ppo.toml
+  "1 2 3" ${small} --set value_function.component=mlp --set algorithm.epochs=3)
+pois_distributed_test(identity_deep_trpo identity ${bin} ${work}/deep-trpo ${manifests}/paper/cartpole-trpo-deep.toml
+  "1 2 3" --set run.iterations=3 --set run.episodes=10 --set run.horizon=100)
+pois_distributed_test(resume_ppo resume ${bin} ${work}/resume-ppo ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppo.toml)
 # Every other algorithm on 2 ranks (the gathered batch makes each update the same bytes).
 foreach(case npois:paper/cartpole-npois-deep pgpe:baselines/cartpole-classic-pgpe
-             reinforce:baselines/cartpole-classic-reinforce trpo:baselines/cartpole-classic-trpo
-             ppo:baselines/cartpole-classic-ppo)
+             reinforce:baselines/cartpole-classic-reinforce)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 algorithm)
   list(GET parts 1 file)
