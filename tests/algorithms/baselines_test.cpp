@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <pois/gaussian.hpp>
 
 #include "algorithms/algorithm.hpp"
@@ -72,6 +73,47 @@ TEST(Advantages, GaeByHandOnAShortEpisode) {
   Eigen::VectorXd td(5);
   td << d0, d1, d2, d3, d4;
   EXPECT_LT((a - td).norm(), 1e-13);
+}
+
+// A distributed rank holding episode 1 only: the per-step quantities cover its columns and
+// leave the others NaN (another rank's steps, which the sampler fills with NaN too).
+TEST(Advantages, OnlyThisRanksEpisodes) {
+  pois::Batch b = two_episodes();
+  b.local_first = 1;
+  b.local_last = 2;
+  b.rewards.head(3).setConstant(std::nan(""));
+  Eigen::VectorXd g, t, a;
+  pois::returns_to_go(b, 0.5, g);
+  pois::episode_time_steps(b, t);
+  pois::generalized_advantages(b, Eigen::VectorXd::Zero(5), 0.5, 1.0, a);
+  for (Eigen::Index c = 0; c < 3; ++c) {
+    EXPECT_TRUE(std::isnan(g(c)) && std::isnan(t(c)) && std::isnan(a(c))) << "column " << c;
+  }
+  EXPECT_EQ(g.tail(2), Eigen::Vector2d(6.5, 5.0));
+  EXPECT_EQ(t.tail(2), Eigen::Vector2d(0.0, 1.0));
+  EXPECT_EQ(a.tail(2), g.tail(2));
+}
+
+// Standardisation by block sums: mean 0 and spread 1 over the batch, close to the plain
+// formula (the sums' order differs), and a non-finite entry found wherever it is.
+TEST(Advantages, StandardizedByBlockSums) {
+  pois::Batch b;
+  b.offsets = {0};
+  for (int i = 0; i < 100; ++i) b.offsets.push_back(b.offsets.back() + 1 + static_cast<std::size_t>(i % 7));
+  const auto t = static_cast<Eigen::Index>(b.timesteps());
+  pois::Rng rng(4);
+  Eigen::VectorXd x(t);
+  for (Eigen::Index c = 0; c < t; ++c) x(c) = 3.0 + 2.0 * rng.normal();
+  const double mean = x.mean(), sd = std::sqrt((x.array() - mean).square().mean());
+  const Eigen::VectorXd plain = (x.array() - mean) / (sd + 1e-8);
+  pois::BlockSums sums;
+  sums.set_layout(b, nullptr);
+  EXPECT_TRUE(pois::all_finite(sums, x));
+  pois::standardize(sums, x);
+  EXPECT_LT((x - plain).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(x.mean(), 0.0, 1e-12);
+  x(t - 1) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(pois::all_finite(sums, x));
 }
 
 TEST(Ppo, ClippedObjectiveAndGradientByHand) {
