@@ -101,8 +101,6 @@ void critic_advantages(ValueFunction& critic, BlockSums& sums, const Batch& batc
                        double lambda, bool normalize, std::uint64_t seed, std::uint64_t iteration,
                        CriticBuffers& out) {
   episode_time_steps(batch, out.time_steps);
-  BlockSums sums;
-  sums.set_layout(batch, nullptr);
   predict_values(critic, sums, batch, out.time_steps, out.values);
   generalized_advantages(batch, out.values, gamma, lambda, out.advantages);
   if (normalize) standardize(sums, out.advantages);
