@@ -58,6 +58,14 @@ class Ppo final : public Algorithm {
   // [updates; Adam state; value-function state].
   Eigen::VectorXd state() const override;
   void restore(const Eigen::VectorXd& state) override;
+  // A distributed run: the batch's steps stay on their ranks; the advantages'
+  // standardisation, the objective and each minibatch's gradient are block sums (a
+  // minibatch's members gathered block by block), the critic's fit summed rounds, so every
+  // rank takes the same Adam steps.
+  bool distribute(Communicator* communicator) override {
+    communicator_ = communicator;
+    return true;
+  }
 
  private:
   PpoSettings settings_;

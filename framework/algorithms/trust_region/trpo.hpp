@@ -44,6 +44,14 @@ class Trpo final : public Algorithm {
   // [updates; value-function state].
   Eigen::VectorXd state() const override;
   void restore(const Eigen::VectorXd& state) override;
+  // A distributed run: every pass over the batch covers this rank's blocks of steps and
+  // only sums cross the network (the surrogate and mean KL, the gradient, each
+  // Fisher-vector product, the critic's fit), added in block order; every rank then runs
+  // the same conjugate gradient and line search on the same numbers.
+  bool distribute(Communicator* communicator) override {
+    communicator_ = communicator;
+    return true;
+  }
 
   // The pieces of an update, public for the tests. After prepare(): the surrogate and
   // mean KL at a candidate, the gradient of L at theta, and Fisher-vector products.
