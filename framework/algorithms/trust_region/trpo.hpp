@@ -14,6 +14,7 @@
 
 #include "algorithms/algorithm.hpp"
 #include "algorithms/shared/advantages.hpp"
+#include "algorithms/shared/block_sums.hpp"
 #include "algorithms/shared/fisher_vector_product.hpp"
 #include "algorithms/shared/parallel_policy.hpp"
 
@@ -43,6 +44,14 @@ class Trpo final : public Algorithm {
   // [updates; value-function state].
   Eigen::VectorXd state() const override;
   void restore(const Eigen::VectorXd& state) override;
+  // A distributed run: every pass over the batch covers this rank's blocks of steps and
+  // only sums cross the network (the surrogate and mean KL, the gradient, each
+  // Fisher-vector product, the critic's fit), added in block order; every rank then runs
+  // the same conjugate gradient and line search on the same numbers.
+  bool distribute(Communicator* communicator) override {
+    communicator_ = communicator;
+    return true;
+  }
 
   // The pieces of an update, public for the tests. After prepare(): the surrogate and
   // mean KL at a candidate, the gradient of L at theta, and Fisher-vector products.
@@ -63,6 +72,9 @@ class Trpo final : public Algorithm {
   Eigen::VectorXd theta_;
   std::uint64_t updates_ = 0;
 
+  Communicator* communicator_ = nullptr;
+  BlockSums sums_;
+  Eigen::Index first_ = 0, end_ = 0;  // this rank's columns of the batch
   const Batch* batch_ = nullptr;
   CriticBuffers critic_;
   Eigen::VectorXd advantages_, log_old_, gradient_, kl_;
