@@ -16,5 +16,5 @@ pois_add_test(NAME deep_learning_test
 add_dependencies(deep_learning_test pois-plugin-gaussian pois-plugin-box2d pois-plugin-linesearch)
 # The baselines: building blocks against hand computations, estimators against closed forms.
 pois_add_test(NAME baselines_test
-  SOURCES baselines_test.cpp policy_gradient_test.cpp
+  SOURCES baselines_test.cpp policy_gradient_test.cpp policy_gradient_ranks_test.cpp
   LINK pois_framework pois_gaussian_components pois_analytic_components)

@@ -1,6 +1,8 @@
 #include "algorithms/policy_gradient/reinforce.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <pois/gaussian.hpp>
 #include <stdexcept>
 #include <string>
@@ -64,89 +66,238 @@ void leave_out_baselines(BaselineKind kind, const Eigen::MatrixXd& scores, const
 PolicyGradientEstimator::PolicyGradientEstimator(ActionPolicy& policy, const ReinforceSettings& settings,
                                                  double gamma, ParallelPolicy::Factory make_policy,
                                                  WorkerPool* pool)
-    : settings_(settings), gamma_(gamma), policy_(policy, std::move(make_policy), pool) {}
+    : settings_(settings), gamma_(gamma), policy_(policy, std::move(make_policy), pool), pool_(pool) {}
+
+void PolicyGradientEstimator::sum_blocks(const Batch& b, Eigen::Index length, const BlockPartial& partial,
+                                         Eigen::VectorXd& acc) {
+  const std::size_t n = b.episodes(), blocks = layout_.last_block - layout_.first_block;
+  partials_.setZero(length, static_cast<Eigen::Index>(blocks));
+  const auto block = [&](std::size_t k, std::size_t /*worker*/) {
+    const std::size_t index = layout_.first_block + k;
+    partial(block_start(n, index), block_start(n, index + 1), partials_.col(static_cast<Eigen::Index>(k)));
+  };
+  if (pool_ && pool_->size() > 1 && blocks > 1)
+    pool_->for_each(blocks, block);
+  else
+    for (std::size_t k = 0; k < blocks; ++k) block(k, 0);
+  acc.setZero(length);
+  if (communicator_)
+    communicator_->ordered_sum(partials_.data(), static_cast<std::size_t>(length), blocks, acc.data());
+  else
+    for (std::size_t k = 0; k < blocks; ++k) acc += partials_.col(static_cast<Eigen::Index>(k));
+}
+
+void PolicyGradientEstimator::upstream(const Batch& b, bool weighted) {
+  const Eigen::Index a = b.actions.rows();
+  upstream_.resize(2 * a, static_cast<Eigen::Index>(b.timesteps()));
+  for (Eigen::Index c = first_column_; c < end_column_; ++c) {
+    upstream_.col(c).setZero();
+    gaussian::add_log_density_gradient(distribution_.col(c).data(), b.actions.col(c).data(), a,
+                                       weighted ? weights_(c) : 1.0, upstream_.col(c).data());
+  }
+}
 
 void PolicyGradientEstimator::estimate(const Eigen::VectorXd& theta, const Batch& b,
                                        const Eigen::VectorXd* values, Eigen::VectorXd& g) {
-  const Eigen::Index p = theta.size(), t_total = static_cast<Eigen::Index>(b.timesteps());
   const std::size_t n = b.episodes();
-  const Eigen::Index a = b.actions.rows();
-  g.setZero(p);
+  g.setZero(theta.size());
   if (n == 0) return;
-  // Per-step scores s_t (P x T): the backward pass of d log pi / d dist at each column alone.
-  policy_.reserve(t_total);
-  distribution_.resize(2 * a, t_total);
+  layout_ =
+      communicator_ ? batch_layout(n, communicator_->rank(), communicator_->size()) : batch_layout(n, 0, 1);
+  if (b.local_first != layout_.first_episode || b.local_end() != layout_.last_episode)
+    throw std::logic_error("policy gradient: the batch's local episodes are not this rank's blocks");
+  first_column_ = static_cast<Eigen::Index>(b.offsets[layout_.first_episode]);
+  end_column_ = static_cast<Eigen::Index>(b.offsets[layout_.last_episode]);
+  longest_ = 0;
+  for (std::size_t i = 0; i < n; ++i) longest_ = std::max(longest_, b.length(i));
+  // pi_theta at this rank's columns, chunked within its blocks.
+  policy_.set_layout(b, communicator_);
+  distribution_.resize(2 * b.actions.rows(), static_cast<Eigen::Index>(b.timesteps()));
   policy_.forward(theta, b.observations, distribution_);
-  upstream_.setZero(2 * a, t_total);
-  for (Eigen::Index c = 0; c < t_total; ++c)
-    gaussian::add_log_density_gradient(distribution_.col(c).data(), b.actions.col(c).data(), a, 1.0,
-                                       upstream_.col(c).data());
-  unit_segments_.resize(static_cast<std::size_t>(t_total) + 1);
-  for (std::size_t k = 0; k < unit_segments_.size(); ++k) unit_segments_[k] = k;
-  scores_.setZero(p, t_total);
-  policy_.backward_segments(theta, b.observations, upstream_, unit_segments_, scores_);
-  const double inv_n = 1.0 / static_cast<double>(n);
+  if (settings_.baseline != BaselineKind::optimal)
+    weighted_steps(theta, b, values, g);
+  else if (settings_.estimator == GradientEstimator::reinforce)
+    reinforce_optimal(theta, b, g);
+  else
+    gpomdp_optimal(theta, b, g);
+  g *= 1.0 / static_cast<double>(n);
+}
 
-  if (settings_.baseline == BaselineKind::value) {
-    // Reward-to-go form: the state-dependent baseline keeps the estimate unbiased.
-    Eigen::VectorXd to_go;
-    returns_to_go(b, gamma_, to_go);
-    for (std::size_t i = 0; i < n; ++i) {
+template <class Terms>
+void PolicyGradientEstimator::leave_one_out_sums(const Batch& b, Eigen::Index cells, const Terms& terms) {
+  cells_ = cells;
+  sum_blocks(
+      b, 2 * cells,
+      [&](std::size_t first, std::size_t end, Eigen::Ref<Eigen::VectorXd> out) {
+        for (std::size_t i = first; i < end; ++i)
+          terms(i, [&](Eigen::Index q, double a) {
+            out(q) += a;
+            out(cells + q) += std::abs(a);
+          });
+      },
+      totals_);
+  sum_blocks(
+      b, cells,
+      [&](std::size_t first, std::size_t end, Eigen::Ref<Eigen::VectorXd> out) {
+        for (std::size_t i = first; i < end; ++i)
+          terms(i, [&](Eigen::Index q, double a) {
+            if (!dominates(q, a)) out(q) += a;
+          });
+      },
+      rest_);
+}
+
+// Every baseline but the optimal one is a scalar per step that does not depend on the
+// scores, so g = sum_t weight_t s_t is one backward pass with weighted upstreams:
+//   reinforce: weight = R_i - b_i over episode i (b_i: 0, the leave-one-out mean, V(s_0, 0))
+//   gpomdp:    weight_k = sum_{t >= k} (gamma^t r_t - b_t) (none, mean; t up to H' with the
+//              padding of ended episodes, whose b_t still counts) or gamma^k (G_k - V_k) (value).
+void PolicyGradientEstimator::weighted_steps(const Eigen::VectorXd& theta, const Batch& b,
+                                             const Eigen::VectorXd* values, Eigen::VectorXd& g) {
+  const std::size_t n = b.episodes();
+  const bool gpomdp = settings_.estimator == GradientEstimator::gpomdp;
+  const BaselineKind kind = settings_.baseline;
+  const bool mean = kind == BaselineKind::mean && n > 1;
+  weights_.resize(static_cast<Eigen::Index>(b.timesteps()));
+  const auto h = static_cast<Eigen::Index>(longest_);
+  if (mean && gpomdp)  // cell t: gamma^t r_{i,t}, ended episodes adding zero
+    leave_one_out_sums(b, h, [&](std::size_t i, const auto& visit) {
       double discount = 1.0;
-      const auto first = static_cast<Eigen::Index>(b.offsets[i]);
-      for (std::size_t k = b.offsets[i]; k < b.offsets[i + 1]; ++k, discount *= gamma_) {
-        const auto c = static_cast<Eigen::Index>(k);
-        if (settings_.estimator == GradientEstimator::gpomdp)
-          g += (discount * (to_go(c) - (*values)(c))) * scores_.col(c);
-        else
-          g += (b.returns(static_cast<Eigen::Index>(i)) - (*values)(first)) * scores_.col(c);
-      }
+      for (std::size_t t = 0; t < b.length(i); ++t, discount *= gamma_)
+        visit(static_cast<Eigen::Index>(t),
+              discount * b.rewards(static_cast<Eigen::Index>(b.offsets[i] + t)));
+    });
+  else if (mean)  // one cell: R_i (on every rank; summed in block order all the same)
+    leave_one_out_sums(
+        b, 1, [&](std::size_t i, const auto& visit) { visit(0, b.returns(static_cast<Eigen::Index>(i))); });
+  if (gpomdp && kind == BaselineKind::value) returns_to_go(b, gamma_, to_go_);
+  const double others = static_cast<double>(n - 1);
+  for (std::size_t i = layout_.first_episode; i < layout_.last_episode; ++i) {
+    const auto first = static_cast<Eigen::Index>(b.offsets[i]), len = static_cast<Eigen::Index>(b.length(i));
+    if (len == 0) continue;
+    if (!gpomdp) {
+      const double r = b.returns(static_cast<Eigen::Index>(i));
+      double baseline = 0.0;
+      if (mean) baseline = leave_out(0, r) / others;
+      if (kind == BaselineKind::value) baseline = (*values)(first);
+      weights_.segment(first, len).setConstant(r - baseline);
+      continue;
     }
-    g *= inv_n;
-    return;
+    if (kind == BaselineKind::value) {
+      double discount = 1.0;
+      for (Eigen::Index t = 0; t < len; ++t, discount *= gamma_)
+        weights_(first + t) = discount * (to_go_(first + t) - (*values)(first + t));
+      continue;
+    }
+    // The discounted rewards, then their suffix sums minus the baselines' (mean: b_t of
+    // the others' rewards, over every t < H').
+    double discount = 1.0;
+    for (Eigen::Index t = 0; t < len; ++t, discount *= gamma_)
+      weights_(first + t) = discount * b.rewards(first + t);
+    double suffix = 0.0;
+    for (Eigen::Index t = (mean ? h : len) - 1; t >= 0; --t) {
+      const double r = t < len ? weights_(first + t) : 0.0;
+      suffix += mean ? r - leave_out(t, r) / others : r;
+      if (t < len) weights_(first + t) = suffix;
+    }
   }
+  upstream(b, true);
+  policy_.backward(theta, b.observations, upstream_, g);
+}
 
-  if (settings_.estimator == GradientEstimator::reinforce) {
-    Eigen::MatrixXd total(p, static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i)
-      total.col(static_cast<Eigen::Index>(i)) =
-          scores_.middleCols(static_cast<Eigen::Index>(b.offsets[i]), static_cast<Eigen::Index>(b.length(i)))
-              .rowwise()
-              .sum();
-    const Eigen::VectorXd& r = b.returns;
-    leave_out_baselines(settings_.baseline, total, r, 1, baselines_);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto c = static_cast<Eigen::Index>(i);
-      g.array() += total.col(c).array() * (r(c) - baselines_.col(c).array());
-    }
-    g *= inv_n;
-    return;
-  }
-
-  // G(PO)MDP: cumulative scores c_i (P x N), advanced one step at a time over all episodes.
-  std::size_t longest = 0;
-  for (std::size_t i = 0; i < n; ++i) longest = std::max(longest, b.length(i));
-  Eigen::MatrixXd cumulative = Eigen::MatrixXd::Zero(p, static_cast<Eigen::Index>(n));
-  Eigen::VectorXd reward(static_cast<Eigen::Index>(n));
-  double discount = 1.0;
-  for (std::size_t t = 0; t < longest; ++t, discount *= gamma_) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto col = static_cast<Eigen::Index>(i);
-      if (t < b.length(i)) {
-        const auto c = static_cast<Eigen::Index>(b.offsets[i] + t);
-        cumulative.col(col) += scores_.col(c);
-        reward(col) = discount * b.rewards(c);
-      } else {
-        reward(col) = 0.0;  // absorbed: no reward, scores frozen
+void PolicyGradientEstimator::reinforce_optimal(const Eigen::VectorXd& theta, const Batch& b,
+                                                Eigen::VectorXd& g) {
+  const Eigen::Index p = theta.size();
+  const std::size_t n = b.episodes(), first_episode = layout_.first_episode;
+  // S_i = sum_t s_t for this rank's episodes.
+  upstream(b, false);
+  segments_.assign(b.offsets.begin() + static_cast<std::ptrdiff_t>(first_episode),
+                   b.offsets.begin() + static_cast<std::ptrdiff_t>(layout_.last_episode) + 1);
+  scores_.setZero(p, static_cast<Eigen::Index>(layout_.last_episode - first_episode));
+  policy_.backward_segments(theta, b.observations, upstream_, segments_, scores_);
+  const auto score = [&](std::size_t i, Eigen::Index j) {
+    return scores_(j, static_cast<Eigen::Index>(i - first_episode));
+  };
+  // b_j for episode i = (sum_{k != i} S_kj^2 R_k) / (sum_{k != i} S_kj^2): cells j, p + j.
+  if (n > 1)
+    leave_one_out_sums(b, 2 * p, [&](std::size_t i, const auto& visit) {
+      const double r = b.returns(static_cast<Eigen::Index>(i));
+      for (Eigen::Index j = 0; j < p; ++j) {
+        const double sq = score(i, j) * score(i, j);
+        visit(j, sq * r);
+        visit(p + j, sq);
       }
+    });
+  sum_blocks(
+      b, p,
+      [&](std::size_t first, std::size_t end, Eigen::Ref<Eigen::VectorXd> out) {
+        for (std::size_t i = first; i < end; ++i) {
+          const double r = b.returns(static_cast<Eigen::Index>(i));
+          for (Eigen::Index j = 0; j < p; ++j) {
+            const double s = score(i, j), sq = s * s;
+            double baseline = 0.0;
+            if (n > 1) {
+              const double d = leave_out(p + j, sq);
+              baseline = d > 0.0 ? leave_out(j, sq * r) / d : 0.0;
+            }
+            out(j) += s * (r - baseline);
+          }
+        }
+      },
+      g);
+}
+
+void PolicyGradientEstimator::gpomdp_optimal(const Eigen::VectorXd& theta, const Batch& b,
+                                             Eigen::VectorXd& g) {
+  const Eigen::Index p = theta.size(), h = static_cast<Eigen::Index>(longest_);
+  const std::size_t n = b.episodes();
+  // Per-step scores s_t at this rank's columns: the backward pass of each column alone.
+  upstream(b, false);
+  segments_.resize(static_cast<std::size_t>(end_column_ - first_column_) + 1);
+  for (std::size_t k = 0; k < segments_.size(); ++k)
+    segments_[k] = static_cast<std::size_t>(first_column_) + k;
+  scores_.setZero(p, end_column_ - first_column_);
+  policy_.backward_segments(theta, b.observations, upstream_, segments_, scores_);
+  // Walks component j of episode i's cumulative scores c_t = sum_{k<=t} s_k and its rewards
+  // gamma^t r_t over t < H', ended episodes absorbed (scores frozen, no reward).
+  const auto walk = [&](std::size_t i, Eigen::Index j, const auto& visit) {
+    const auto first = static_cast<Eigen::Index>(b.offsets[i]), len = static_cast<Eigen::Index>(b.length(i));
+    double c = 0.0, discount = 1.0;
+    for (Eigen::Index t = 0; t < h; ++t, discount *= gamma_) {
+      double r = 0.0;
+      if (t < len) {
+        c += scores_(j, first + t - first_column_);
+        r = discount * b.rewards(first + t);
+      }
+      visit(t, c, r);
     }
-    leave_out_baselines(settings_.baseline, cumulative, reward, 1, baselines_);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto col = static_cast<Eigen::Index>(i);
-      g.array() += cumulative.col(col).array() * (reward(col) - baselines_.col(col).array());
-    }
-  }
-  g *= inv_n;
+  };
+  // Cells t p + j: c_{t,j}^2 gamma^t r_t; cells P H' + t p + j: c_{t,j}^2.
+  const Eigen::Index half = p * h;
+  if (n > 1)
+    leave_one_out_sums(b, 2 * half, [&](std::size_t i, const auto& visit) {
+      for (Eigen::Index j = 0; j < p; ++j)
+        walk(i, j, [&](Eigen::Index t, double c, double r) {
+          visit(t * p + j, c * c * r);
+          visit(half + t * p + j, c * c);
+        });
+    });
+  sum_blocks(
+      b, p,
+      [&](std::size_t first, std::size_t end, Eigen::Ref<Eigen::VectorXd> out) {
+        for (std::size_t i = first; i < end; ++i)
+          for (Eigen::Index j = 0; j < p; ++j)
+            walk(i, j, [&](Eigen::Index t, double c, double r) {
+              const double sq = c * c;
+              double baseline = 0.0;
+              if (n > 1) {
+                const double d = leave_out(half + t * p + j, sq);
+                baseline = d > 0.0 ? leave_out(t * p + j, sq * r) / d : 0.0;
+              }
+              out(j) += c * (r - baseline);
+            });
+      },
+      g);
 }
 
 namespace {
@@ -157,6 +308,14 @@ const AlgorithmComponents& checked(const ReinforceSettings& s, const AlgorithmCo
   return c;
 }
 }  // namespace
+
+bool Reinforce::distribute(Communicator* communicator) {
+  // The critic still fits on the whole batch (baseline = value): it receives every step.
+  if (settings_.baseline == BaselineKind::value) return false;
+  communicator_ = communicator;
+  estimator_.set_communicator(communicator);
+  return true;
+}
 
 Reinforce::Reinforce(const ReinforceSettings& settings, const AlgorithmComponents& components)
     : settings_(settings),

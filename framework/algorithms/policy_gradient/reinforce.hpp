@@ -19,10 +19,15 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include "algorithms/algorithm.hpp"
 #include "algorithms/shared/parallel_policy.hpp"
+#include "distributed/batch_layout.hpp"
 
 namespace pois {
 
@@ -44,22 +49,66 @@ void leave_out_baselines(BaselineKind kind, const Eigen::MatrixXd& scores, const
 ReinforceSettings read_reinforce_settings(const Params& params);
 
 // The gradient estimate of the batch (collected at theta), without any step: exposed for
-// the tests against closed forms.
+// the tests against closed forms. Every sum over the batch is a sum of per-block partials
+// (distributed/batch_layout.hpp) added in block order, each partial computed from its
+// block's steps alone, so the estimate is the same bits for any number of ranks and
+// threads. In a distributed run (set_communicator) it reads only this rank's episodes'
+// steps (Batch::local_first, local_end) and the ranks exchange only those sums:
+//   optimal baseline, reinforce: [sum_i a_i; sum_i |a_i|], then [the sums without a
+//                                dominating term], for a = (S^2 R, S^2): 4P, 2P doubles;
+//                                then g: P doubles
+//   optimal baseline, gpomdp:    the same per time step t < H': 4 P H', 2 P H', then P
+//   mean baseline:               the same for a = gamma^t r_t per t < H' (gpomdp: 2 H',
+//                                H') or a = R_i (reinforce: 2, 1), then P
+//   none, value:                 g (P), from one backward pass weighted per step
+// (S_i: episode i's summed scores; per-episode returns are on every rank already). The
+// leave-one-out sums stay exact leave-one-out: see leave_one_out_sums.
 class PolicyGradientEstimator {
  public:
   PolicyGradientEstimator(ActionPolicy& policy, const ReinforceSettings& settings, double gamma,
                           ParallelPolicy::Factory make_policy = {}, WorkerPool* pool = nullptr);
-  // `values`: V at every column (baseline = value only, else ignored).
+  // The ranks of a distributed run whose batches keep each rank's steps (null: one process).
+  void set_communicator(Communicator* communicator) { communicator_ = communicator; }
+  // `values`: V at this rank's columns (baseline = value only, else ignored).
   void estimate(const Eigen::VectorXd& theta, const Batch& batch, const Eigen::VectorXd* values,
                 Eigen::VectorXd& gradient);
 
  private:
+  // out (length `length`, zero on entry) += the summand over episodes [first, end), one block.
+  using BlockPartial =
+      std::function<void(std::size_t first, std::size_t end, Eigen::Ref<Eigen::VectorXd> out)>;
+  // acc = the blocks' partials added in block order over every rank, on every rank.
+  void sum_blocks(const Batch& batch, Eigen::Index length, const BlockPartial& partial, Eigen::VectorXd& acc);
+  // Baselines that do not depend on the scores: g = sum_t weight_t s_t, one backward pass.
+  void weighted_steps(const Eigen::VectorXd& theta, const Batch& batch, const Eigen::VectorXd* values,
+                      Eigen::VectorXd& g);
+  void reinforce_optimal(const Eigen::VectorXd& theta, const Batch& batch, Eigen::VectorXd& g);
+  void gpomdp_optimal(const Eigen::VectorXd& theta, const Batch& batch, Eigen::VectorXd& g);
+  // Leave-one-out sums over the episodes: terms(i, visit) calls visit(q, a_{i,q}) for the
+  // cells q < `cells` of episode i, then leave_out(q, a_{i,q}) = sum_{k != i} a_{k,q}. The
+  // totals minus a_{i,q} lose nothing beyond the sum's own conditioning unless a_{i,q}
+  // dominates the cell (|a| > 3/4 of sum |a|, one term at most); that term gets the sum of
+  // the others from a second round instead. Rounds: [sum a; sum |a|], then [rest].
+  template <class Terms>
+  void leave_one_out_sums(const Batch& batch, Eigen::Index cells, const Terms& terms);
+  bool dominates(Eigen::Index q, double a) const { return std::abs(a) > 0.75 * totals_(cells_ + q); }
+  double leave_out(Eigen::Index q, double a) const { return dominates(q, a) ? rest_(q) : totals_(q) - a; }
+  // upstream_ = d log pi / d dist at this rank's columns, times weights_ (or 1).
+  void upstream(const Batch& batch, bool weighted);
+
   ReinforceSettings settings_;
   double gamma_;
   ParallelPolicy policy_;
-  Eigen::MatrixXd distribution_, upstream_, scores_;  // scores_: P x T per-step scores
-  Eigen::MatrixXd baselines_;                         // P x N
-  std::vector<std::size_t> unit_segments_;
+  WorkerPool* pool_;
+  Communicator* communicator_ = nullptr;
+  BatchLayout layout_;
+  Eigen::Index first_column_ = 0, end_column_ = 0;    // this rank's columns
+  std::size_t longest_ = 0;                           // H': the batch's longest episode
+  Eigen::MatrixXd distribution_, upstream_, scores_;  // scores_: P x this rank's steps or episodes
+  Eigen::VectorXd weights_, totals_, rest_, to_go_;
+  Eigen::Index cells_ = 0;
+  Eigen::MatrixXd partials_;  // per local block
+  std::vector<std::size_t> segments_;
 };
 
 class Reinforce final : public Algorithm {
@@ -70,6 +119,8 @@ class Reinforce final : public Algorithm {
   const Eigen::VectorXd& parameters() const override { return theta_; }
   void set_parameters(const Eigen::VectorXd& x) override;
   IterationReport update(const Batch& batch) override;
+  // Each rank's steps stay on it: the estimate exchanges only block sums.
+  bool distribute(Communicator* communicator) override;
   // [updates; step-rule state size; step-rule state; value-function state].
   Eigen::VectorXd state() const override;
   void restore(const Eigen::VectorXd& state) override;
@@ -78,6 +129,7 @@ class Reinforce final : public Algorithm {
   ReinforceSettings settings_;
   AlgorithmComponents components_;
   PolicyGradientEstimator estimator_;
+  Communicator* communicator_ = nullptr;
   Eigen::VectorXd theta_, gradient_, time_steps_, values_, targets_;
   std::uint64_t updates_ = 0;
 };
