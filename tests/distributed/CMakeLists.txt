@@ -30,7 +30,7 @@ pois_distributed_test(identity_classic_apois_natural identity ${bin} ${work}/cla
   ${manifests}/cartpole-classic-apois.toml "2 3" ${small} --set algorithm.natural_gradient=true)
 # Every other algorithm on 2 ranks (the gathered batch makes each update the same bytes).
 foreach(case npois:paper/cartpole-npois-deep pgpe:baselines/cartpole-classic-pgpe
-             reinforce:baselines/cartpole-classic-reinforce trpo:baselines/cartpole-classic-trpo
+             trpo:baselines/cartpole-classic-trpo
              ppo:baselines/cartpole-classic-ppo)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 algorithm)
@@ -38,6 +38,19 @@ foreach(case npois:paper/cartpole-npois-deep pgpe:baselines/cartpole-classic-pgp
   pois_distributed_test(identity_${algorithm} identity ${bin} ${work}/${algorithm} ${manifests}/${file}.toml
     "2" ${small})
 endforeach()
+# REINFORCE / G(PO)MDP keep each rank's steps (Algorithm::distribute): every baseline's sums
+# in block order.
+foreach(case reinforce:optimal reinforce:mean reinforce:value gpomdp:optimal gpomdp:mean gpomdp:none
+             gpomdp:value)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 estimator)
+  list(GET parts 1 baseline)
+  pois_distributed_test(identity_${estimator}_${baseline} identity ${bin} ${work}/${estimator}-${baseline}
+    ${CMAKE_CURRENT_SOURCE_DIR}/cartpole-reinforce.toml "1 2 3" --set algorithm.estimator=${estimator}
+    --set algorithm.baseline=${baseline})
+endforeach()
+pois_distributed_test(resume_other_ranks_reinforce resume ${bin} ${work}/resume-reinforce
+  ${CMAKE_CURRENT_SOURCE_DIR}/walk-reinforce.toml)
 pois_distributed_test(resume_other_ranks resume ${bin} ${work}/resume ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
 pois_distributed_test(failing_rank failure ${bin} ${work}/failure ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
 pois_distributed_test(sweep sweep ${bin} ${work}/sweep ${manifests}/cartpole-classic-ppois.toml
