@@ -258,44 +258,53 @@ void PolicyGradientEstimator::gpomdp_optimal(const Eigen::VectorXd& theta, const
     segments_[k] = static_cast<std::size_t>(first_column_) + k;
   scores_.setZero(p, end_column_ - first_column_);
   policy_.backward_segments(theta, b.observations, upstream_, segments_, scores_);
-  // Walks component j of episode i's cumulative scores c_t = sum_{k<=t} s_k and its rewards
-  // gamma^t r_t over t < H', ended episodes absorbed (scores frozen, no reward).
-  const auto walk = [&](std::size_t i, Eigen::Index j, const auto& visit) {
+  // scores_ becomes the cumulative scores c_t = sum_{k<=t} s_k within each episode, and
+  // weights_ the discounted rewards gamma^t r_t, at this rank's columns.
+  weights_.resize(static_cast<Eigen::Index>(b.timesteps()));
+  for (std::size_t i = layout_.first_episode; i < layout_.last_episode; ++i) {
     const auto first = static_cast<Eigen::Index>(b.offsets[i]), len = static_cast<Eigen::Index>(b.length(i));
-    double c = 0.0, discount = 1.0;
-    for (Eigen::Index t = 0; t < h; ++t, discount *= gamma_) {
-      double r = 0.0;
-      if (t < len) {
-        c += scores_(j, first + t - first_column_);
-        r = discount * b.rewards(first + t);
-      }
-      visit(t, c, r);
+    double discount = 1.0;
+    for (Eigen::Index t = 0; t < len; ++t, discount *= gamma_) {
+      if (t > 0) scores_.col(first + t - first_column_) += scores_.col(first + t - 1 - first_column_);
+      weights_(first + t) = discount * b.rewards(first + t);
+    }
+  }
+  // Walks episode i over t < H': visit(t, c_t, gamma^t r_t), ended episodes absorbed
+  // (scores frozen, no reward).
+  const auto walk = [&](std::size_t i, const auto& visit) {
+    const auto first = static_cast<Eigen::Index>(b.offsets[i]), len = static_cast<Eigen::Index>(b.length(i));
+    if (len == 0) return;
+    for (Eigen::Index t = 0; t < h; ++t) {
+      const Eigen::Index col = first + std::min(t, len - 1);
+      visit(t, &scores_(0, col - first_column_), t < len ? weights_(col) : 0.0);
     }
   };
   // Cells t p + j: c_{t,j}^2 gamma^t r_t; cells P H' + t p + j: c_{t,j}^2.
   const Eigen::Index half = p * h;
   if (n > 1)
     leave_one_out_sums(b, 2 * half, [&](std::size_t i, const auto& visit) {
-      for (Eigen::Index j = 0; j < p; ++j)
-        walk(i, j, [&](Eigen::Index t, double c, double r) {
-          visit(t * p + j, c * c * r);
-          visit(half + t * p + j, c * c);
-        });
+      walk(i, [&](Eigen::Index t, const double* c, double r) {
+        for (Eigen::Index j = 0; j < p; ++j) {
+          visit(t * p + j, c[j] * c[j] * r);
+          visit(half + t * p + j, c[j] * c[j]);
+        }
+      });
     });
   sum_blocks(
       b, p,
       [&](std::size_t first, std::size_t end, Eigen::Ref<Eigen::VectorXd> out) {
         for (std::size_t i = first; i < end; ++i)
-          for (Eigen::Index j = 0; j < p; ++j)
-            walk(i, j, [&](Eigen::Index t, double c, double r) {
-              const double sq = c * c;
+          walk(i, [&](Eigen::Index t, const double* c, double r) {
+            for (Eigen::Index j = 0; j < p; ++j) {
+              const double sq = c[j] * c[j];
               double baseline = 0.0;
               if (n > 1) {
                 const double d = leave_out(half + t * p + j, sq);
                 baseline = d > 0.0 ? leave_out(t * p + j, sq * r) / d : 0.0;
               }
-              out(j) += c * (r - baseline);
-            });
+              out(j) += c[j] * (r - baseline);
+            }
+          });
       },
       g);
 }
