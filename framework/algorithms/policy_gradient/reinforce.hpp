@@ -86,9 +86,10 @@ class PolicyGradientEstimator {
   void gpomdp_optimal(const Eigen::VectorXd& theta, const Batch& batch, Eigen::VectorXd& g);
   // Leave-one-out sums over the episodes: terms(i, visit) calls visit(q, a_{i,q}) for the
   // cells q < `cells` of episode i, then leave_out(q, a_{i,q}) = sum_{k != i} a_{k,q}. The
-  // totals minus a_{i,q} lose nothing beyond the sum's own conditioning unless a_{i,q}
-  // dominates the cell (|a| > 3/4 of sum |a|, one term at most); that term gets the sum of
-  // the others from a second round instead. Rounds: [sum a; sum |a|], then [rest].
+  // total minus a_{i,q} errs by about eps (|total| + |a_{i,q}|), within 7 eps sum_{k != i}
+  // |a_{k,q}| (the sum's own conditioning) unless a_{i,q} dominates the cell (|a| > 3/4 of
+  // sum |a|, one term at most): that term gets the sum of the others from a second round
+  // instead. Rounds: [sum a; sum |a|] (2 cells), then that sum (cells).
   template <class Terms>
   void leave_one_out_sums(const Batch& batch, Eigen::Index cells, const Terms& terms);
   bool dominates(Eigen::Index q, double a) const { return std::abs(a) > 0.75 * totals_(cells_ + q); }
