@@ -71,10 +71,14 @@ PolicyGradientEstimator::PolicyGradientEstimator(ActionPolicy& policy, const Rei
 void PolicyGradientEstimator::sum_blocks(const Batch& b, Eigen::Index length, const BlockPartial& partial,
                                          Eigen::VectorXd& acc) {
   const std::size_t n = b.episodes(), blocks = layout_.last_block - layout_.first_block;
-  partials_.setZero(length, static_cast<Eigen::Index>(blocks));
+  // One buffer for every round, grown only: no fresh pages to fault in each iteration.
+  const std::size_t size = static_cast<std::size_t>(length) * blocks;
+  if (partials_.size() < size) partials_.resize(size);
+  std::fill_n(partials_.begin(), size, 0.0);
+  Eigen::Map<Eigen::MatrixXd> partials(partials_.data(), length, static_cast<Eigen::Index>(blocks));
   const auto block = [&](std::size_t k, std::size_t /*worker*/) {
     const std::size_t index = layout_.first_block + k;
-    partial(block_start(n, index), block_start(n, index + 1), partials_.col(static_cast<Eigen::Index>(k)));
+    partial(block_start(n, index), block_start(n, index + 1), partials.col(static_cast<Eigen::Index>(k)));
   };
   if (pool_ && pool_->size() > 1 && blocks > 1)
     pool_->for_each(blocks, block);
@@ -84,7 +88,7 @@ void PolicyGradientEstimator::sum_blocks(const Batch& b, Eigen::Index length, co
   if (communicator_)
     communicator_->ordered_sum(partials_.data(), static_cast<std::size_t>(length), blocks, acc.data());
   else
-    for (std::size_t k = 0; k < blocks; ++k) acc += partials_.col(static_cast<Eigen::Index>(k));
+    for (std::size_t k = 0; k < blocks; ++k) acc += partials.col(static_cast<Eigen::Index>(k));
 }
 
 void PolicyGradientEstimator::upstream(const Batch& b, bool weighted) {

@@ -108,7 +108,7 @@ class PolicyGradientEstimator {
   Eigen::MatrixXd distribution_, upstream_, scores_;  // scores_: P x this rank's steps or episodes
   Eigen::VectorXd weights_, totals_, rest_, to_go_;
   Eigen::Index cells_ = 0;
-  Eigen::MatrixXd partials_;  // per local block
+  std::vector<double> partials_;  // length x local blocks
   std::vector<std::size_t> segments_;
 };
 
