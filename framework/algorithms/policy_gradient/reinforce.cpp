@@ -324,8 +324,6 @@ const AlgorithmComponents& checked(const ReinforceSettings& s, const AlgorithmCo
 }  // namespace
 
 bool Reinforce::distribute(Communicator* communicator) {
-  // The critic still fits on the whole batch (baseline = value): it receives every step.
-  if (settings_.baseline == BaselineKind::value) return false;
   communicator_ = communicator;
   estimator_.set_communicator(communicator);
   return true;
@@ -353,18 +351,18 @@ IterationReport Reinforce::update(const Batch& batch) {
     return report;
   }
   const bool critic = settings_.baseline == BaselineKind::value;
-  BlockSums critic_sums;
   if (critic) {
+    // V at this rank's steps; the fit after the step sums its rounds over the ranks.
     episode_time_steps(batch, time_steps_);
-    critic_sums.set_layout(batch, nullptr);
-    predict_values(*components_.value_function, critic_sums, batch, time_steps_, values_);
+    critic_sums_.set_layout(batch, communicator_);
+    predict_values(*components_.value_function, critic_sums_, batch, time_steps_, values_);
   }
   estimator_.estimate(theta_, batch, critic ? &values_ : nullptr, gradient_);
   theta_ = gradient_step(*components_.step_rule, theta_, gradient_, report);
   if (critic) {
     returns_to_go(batch, components_.gamma, targets_);
     Rng rng = Rng::derive(components_.seed, updates_, 0, critic_stream);
-    fit_value_function(*components_.value_function, critic_sums, batch, time_steps_, targets_, rng);
+    fit_value_function(*components_.value_function, critic_sums_, batch, time_steps_, targets_, rng);
   }
   ++updates_;
   return report;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "algorithms/algorithm.hpp"
+#include "algorithms/shared/block_sums.hpp"
 #include "algorithms/shared/parallel_policy.hpp"
 #include "distributed/batch_layout.hpp"
 
@@ -131,6 +132,7 @@ class Reinforce final : public Algorithm {
   AlgorithmComponents components_;
   PolicyGradientEstimator estimator_;
   Communicator* communicator_ = nullptr;
+  BlockSums critic_sums_;  // the critic's predictions and fit rounds
   Eigen::VectorXd theta_, gradient_, time_steps_, values_, targets_;
   std::uint64_t updates_ = 0;
 };
