@@ -179,8 +179,8 @@ TEST(PolicyGradientBlocks, EqualTheDirectLeaveOneOutFormulas) {
         const Eigen::VectorXd exact = reference(check, c.estimator, c.baseline, theta, b, values);
         ASSERT_TRUE(g.allFinite());
         // Totals minus the episode's own term would lose digits in proportion to the
-        // term's share of the sum (the outlier's, up to 1e12 here: errors of 1e-10 to 1e-6
-        // relative); the dominating term's sum of the others keeps every case at rounding.
+        // term's share of the sum (the outlier's, up to 1e12 here: errors up to 1e-8 of
+        // max |g|); the dominating term's sum of the others keeps every case at rounding.
         const double tolerance = 1e-13 * exact.cwiseAbs().maxCoeff();
         EXPECT_LE((g - exact).cwiseAbs().maxCoeff(), tolerance)
             << g.transpose() << " vs " << exact.transpose();
