@@ -37,15 +37,27 @@ pois_distributed_test(identity_ppo identity ${bin} ${work}/ppo ${manifests}/base
 pois_distributed_test(identity_deep_trpo identity ${bin} ${work}/deep-trpo ${manifests}/paper/cartpole-trpo-deep.toml
   "1 2 3" --set run.iterations=3 --set run.episodes=10 --set run.horizon=100)
 pois_distributed_test(resume_ppo resume ${bin} ${work}/resume-ppo ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppo.toml)
-# Every other algorithm on 2 ranks (the gathered batch makes each update the same bytes).
-foreach(case npois:paper/cartpole-npois-deep pgpe:baselines/cartpole-classic-pgpe
-             reinforce:baselines/cartpole-classic-reinforce)
+# The parameter-based algorithms on 2 ranks (they exchange (theta, R) per episode).
+foreach(case npois:paper/cartpole-npois-deep pgpe:baselines/cartpole-classic-pgpe)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 algorithm)
   list(GET parts 1 file)
   pois_distributed_test(identity_${algorithm} identity ${bin} ${work}/${algorithm} ${manifests}/${file}.toml
     "2" ${small})
 endforeach()
+# REINFORCE / G(PO)MDP keep each rank's steps (Algorithm::distribute): every baseline's sums
+# in block order.
+foreach(case reinforce:optimal reinforce:mean reinforce:value gpomdp:optimal gpomdp:mean gpomdp:none
+             gpomdp:value)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 estimator)
+  list(GET parts 1 baseline)
+  pois_distributed_test(identity_${estimator}_${baseline} identity ${bin} ${work}/${estimator}-${baseline}
+    ${CMAKE_CURRENT_SOURCE_DIR}/cartpole-reinforce.toml "1 2 3" --set algorithm.estimator=${estimator}
+    --set algorithm.baseline=${baseline})
+endforeach()
+pois_distributed_test(resume_other_ranks_reinforce resume ${bin} ${work}/resume-reinforce
+  ${CMAKE_CURRENT_SOURCE_DIR}/walk-reinforce.toml)
 pois_distributed_test(resume_other_ranks resume ${bin} ${work}/resume ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
 pois_distributed_test(failing_rank failure ${bin} ${work}/failure ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
 pois_distributed_test(sweep sweep ${bin} ${work}/sweep ${manifests}/cartpole-classic-ppois.toml
