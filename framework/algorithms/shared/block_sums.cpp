@@ -29,24 +29,31 @@ std::size_t BlockSums::block_of(Eigen::Index column) const {
   return static_cast<std::size_t>(it - block_columns_.begin()) - 1;
 }
 
+Eigen::Map<Eigen::MatrixXd> BlockSums::partials(Eigen::Index n) {
+  // One process adds each block's partial as soon as it is made (the same additions in
+  // the same order as the ranks' chain), so one cache-resident vector serves every block.
+  const std::size_t columns = communicator_ ? last_block_ - first_block_ : 1;
+  const std::size_t size = static_cast<std::size_t>(n) * columns;
+  if (buffer_.size() < size) buffer_.resize(size);  // grow-only: rounds of several lengths
+  return Eigen::Map<Eigen::MatrixXd>(buffer_.data(), n, static_cast<Eigen::Index>(columns));
+}
+
 void BlockSums::reduce(std::size_t partials, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> acc) {
-  if (communicator_) {
-    communicator_->ordered_sum(partials_.data(), static_cast<std::size_t>(n), partials, acc.data());
-    return;
-  }
-  for (std::size_t j = 0; j < partials; ++j) acc += partials_.col(static_cast<Eigen::Index>(j));
+  if (communicator_)
+    communicator_->ordered_sum(buffer_.data(), static_cast<std::size_t>(n), partials, acc.data());
 }
 
 void BlockSums::sum_all(Eigen::Index n, const RangePartial& partial, Eigen::Ref<Eigen::VectorXd> acc) {
   if (acc.size() != n) throw std::invalid_argument("block sums: the accumulator's length is not the sum's");
-  partials_.resize(n, static_cast<Eigen::Index>(last_block_ - first_block_));
+  Eigen::Map<Eigen::MatrixXd> p = partials(n);
   std::size_t used = 0;
   for (std::size_t b = first_block_; b < last_block_; ++b) {
     const Eigen::Index first = block_columns_[b], count = block_columns_[b + 1] - first;
     if (count == 0) continue;
-    auto out = partials_.col(static_cast<Eigen::Index>(used++));
+    auto out = p.col(communicator_ ? static_cast<Eigen::Index>(used++) : 0);
     out.setZero();
     partial(first, count, out);
+    if (!communicator_) acc += out;
   }
   reduce(used, n, acc);
 }
@@ -59,13 +66,14 @@ void BlockSums::sum_over(std::span<const Eigen::Index> columns, Eigen::Index n, 
     const std::size_t b = block_of(c);
     if (b >= first_block_ && b < last_block_) members_[b - first_block_].push_back(c);
   }
-  partials_.resize(n, static_cast<Eigen::Index>(last_block_ - first_block_));
+  Eigen::Map<Eigen::MatrixXd> p = partials(n);
   std::size_t used = 0;
   for (const auto& m : members_) {
     if (m.empty()) continue;
-    auto out = partials_.col(static_cast<Eigen::Index>(used++));
+    auto out = p.col(communicator_ ? static_cast<Eigen::Index>(used++) : 0);
     out.setZero();
     partial(std::span<const Eigen::Index>(m), out);
+    if (!communicator_) acc += out;
   }
   reduce(used, n, acc);
 }

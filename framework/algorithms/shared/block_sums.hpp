@@ -54,12 +54,13 @@ class BlockSums {
                 Eigen::Ref<Eigen::VectorXd> acc);
 
  private:
+  Eigen::Map<Eigen::MatrixXd> partials(Eigen::Index n);
   void reduce(std::size_t partials, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> acc);
 
   Communicator* communicator_ = nullptr;
   std::vector<Eigen::Index> block_columns_;  // blocks + 1 column boundaries
   std::size_t first_block_ = 0, last_block_ = 0;
-  Eigen::MatrixXd partials_;                        // n x (this rank's non-empty blocks)
+  std::vector<double> buffer_;  // n x (this rank's non-empty blocks), one block in one process
   std::vector<std::vector<Eigen::Index>> members_;  // per local block, the listed columns
 };
 
