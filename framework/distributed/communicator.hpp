@@ -29,6 +29,10 @@ class Communicator {
   // first, on every rank. The same bits as one process adding all the partials in turn,
   // for any number of ranks. `acc` must be the same on every rank on entry.
   virtual void ordered_sum(const double* partials, std::size_t n, std::size_t count, double* acc) = 0;
+  // This rank failed where the others may be waiting for it inside a collective (an
+  // update whose steps stay on their ranks): name the rank and the error, and end every
+  // rank (exit 1), since no agreement can be reached. One process: throws RankFailure.
+  [[noreturn]] virtual void abandon(const std::string& error);
 };
 
 // One process: rank 0 of 1.

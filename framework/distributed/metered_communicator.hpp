@@ -32,6 +32,7 @@ class MeteredCommunicator final : public Communicator {
     const Timer t(*this, n * sizeof(double));
     inner_.ordered_sum(partials, n, count, acc);
   }
+  void abandon(const std::string& error) override { inner_.abandon(error); }  // never returns
 
   double seconds() const { return seconds_; }
   std::size_t calls() const { return calls_; }

@@ -29,8 +29,13 @@ class Experiment {
   Sampler& sampler() { return *sampler_; }
   // The ranks of a distributed run (null: one process); must outlive the experiment.
   void set_communicator(Communicator* communicator) {
-    sampler_->set_communicator(communicator, !algorithm_->distribute(communicator));
+    const bool keeps_steps = algorithm_->distribute(communicator);
+    collective_update_ = keeps_steps && communicator && communicator->size() > 1;
+    sampler_->set_communicator(communicator, !keeps_steps);
   }
+  // The algorithm's update exchanges sums with the other ranks as it goes (its steps stay
+  // on their ranks), so a rank that fails inside it cannot wait for an agreement.
+  bool collective_update() const { return collective_update_; }
   Batch& batch() { return batch_; }
   std::size_t threads() const { return pool_->size(); }
   // Single-lane instances for evaluation (`pois eval`); the sampler has its own.
@@ -45,6 +50,7 @@ class Experiment {
   std::shared_ptr<Component> create(const ComponentChoice& choice, const Context& context) const;
 
   ResolvedManifest manifest_;
+  bool collective_update_ = false;
   std::unique_ptr<WorkerPool> pool_;  // the run's threads: sampling and batched offline work
   std::shared_ptr<Environment> probe_environment_;
   std::vector<std::shared_ptr<Component>> components_;  // one per slot of the algorithm

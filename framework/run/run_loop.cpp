@@ -96,6 +96,7 @@ IterationReport update_agreed(Experiment& experiment, Communicator* communicator
   try {
     report = experiment.algorithm().update(experiment.batch());
   } catch (const std::exception& e) {
+    if (experiment.collective_update()) communicator->abandon(e.what());
     error = e.what();
   }
   agree(*communicator, error);

@@ -95,6 +95,26 @@ case $mode in
     ls "$work"/run/checkpoints/*.ckpt > /dev/null || fail "no checkpoint before the failure"
     echo "ok: rank 1's failure stopped every rank"
     ;;
+  update-failure)
+    # Rank 1's critic throws inside a fit round of iteration 4 while ranks 0 and 2 wait for
+    # it in the round's ordered sum: no agreement is possible, so the rank ends every rank.
+    sets=(--set run.checkpoint_every=1 --set run.iterations=10 --set run.threads=1
+          --set value_function.plugin=mpitest --set value_function.component=rank-failing-critic
+          --set value_function.fail_rank=1 --set value_function.fail_after=3)
+    rc=0
+    timeout 120 "${mpirun[@]}" -n 3 "$bin/pois-mpi" run "$manifest" --out "$work/run" "${sets[@]}" \
+      > "$work/out.log" 2> "$work/err.log" || rc=$?
+    cat "$work/err.log"
+    [[ $rc -ne 124 ]] || fail "a rank hung (timeout)"
+    [[ $rc -eq 1 ]] || fail "exit code $rc, not 1"
+    grep -q "rank 1: .*rank-failing-critic: failing on purpose in fit 3" "$work/err.log" ||
+      fail "the error does not name rank 1 and its error"
+    ls "$work"/run/checkpoints/*.ckpt > /dev/null || fail "no checkpoint before the failure"
+    for c in "$work"/run/checkpoints/*.ckpt; do
+      tail -n 1 "$c" | grep -q '^end ' || fail "$c is not whole"
+    done
+    echo "ok: rank 1's failure inside a collective update stopped every rank"
+    ;;
   sweep)
     "$bin/pois" sweep "$manifest" --seeds 3 --jobs 2 --out "$work/processes" "$@" > /dev/null
     "${mpirun[@]}" -n 2 "$bin/pois-mpi" sweep "$manifest" --seeds 3 --out "$work/ranks" "$@"

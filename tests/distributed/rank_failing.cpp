@@ -54,3 +54,54 @@ struct RankFailingWalk {
 
 POIS_ENVIRONMENT(rank_failing_walk, pois::mpitest_plugin::RankFailingWalk,
                  "1-D walk that throws in one MPI rank (tests)")
+
+namespace pois::mpitest_plugin {
+
+// A critic for the distributed tests: V = 0, fitted by one round of one number, whose
+// add_partial throws in rank `fail_rank` from its `fail_after`-th fit on, while the other
+// ranks wait for that rank inside the round's ordered sum.
+class RankFailingCritic final : public ValueFunction {
+ public:
+  static ParamSchema schema() {
+    return ParamSchema()
+        .integer("fail_rank", -1, "rank whose add_partial throws (-1: none)")
+        .at_least(-1)
+        .integer("fail_after", 0, "fits that rank completes before it throws")
+        .at_least(0);
+  }
+  RankFailingCritic(const Params& p, const Context&) : fail_after_(p.integer("fail_after")) {
+    const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+    failing_ = p.integer("fail_rank") >= 0 && rank && std::stoll(rank) == p.integer("fail_rank");
+  }
+  void begin_fit(Eigen::Index, Rng&) override { rounds_left_ = 1; }
+  bool next_round(FitRound& round) override {
+    if (rounds_left_ == 0) return false;
+    --rounds_left_;
+    round.over_all_columns(1);
+    return true;
+  }
+  void add_partial(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+                   const Eigen::Ref<const Eigen::VectorXd>& targets, Eigen::Ref<Eigen::VectorXd> out) override {
+    if (failing_ && fits_ >= fail_after_)
+      throw std::runtime_error("rank-failing-critic: failing on purpose in fit " + std::to_string(fits_));
+    out(0) += targets.sum();
+  }
+  void finish_round(const Eigen::Ref<const Eigen::VectorXd>&) override { ++fits_; }
+  void predict(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
+               Eigen::Ref<Eigen::VectorXd> values) override {
+    values.setZero();
+  }
+  Eigen::VectorXd state() const override { return Eigen::VectorXd::Constant(1, static_cast<double>(fits_)); }
+  void restore(const Eigen::Ref<const Eigen::VectorXd>& state) override {
+    fits_ = static_cast<std::int64_t>(state(0));
+  }
+
+ private:
+  std::int64_t fail_after_, fits_ = 0, rounds_left_ = 0;
+  bool failing_ = false;
+};
+
+}  // namespace pois::mpitest_plugin
+
+POIS_VALUE_FUNCTION(rank_failing_critic, pois::mpitest_plugin::RankFailingCritic,
+                    "V = 0 critic whose fit throws in one MPI rank (tests)")

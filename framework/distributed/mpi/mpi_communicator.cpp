@@ -1,3 +1,4 @@
+#include <cstdio>
 #include "mpi_communicator.hpp"
 
 #include <mpi.h>
@@ -103,6 +104,15 @@ void MpiCommunicator::ordered_sum(const double* partials, std::size_t n, std::si
     for (std::size_t i = 0; i < n; ++i) acc[i] += partials[j * n + i];
   if (rank_ + 1 < size_) check(MPI_Send(acc, length, MPI_DOUBLE, rank_ + 1, 0, MPI_COMM_WORLD), "MPI_Send");
   check(MPI_Bcast(acc, length, MPI_DOUBLE, size_ - 1, MPI_COMM_WORLD), "MPI_Bcast");
+}
+
+void MpiCommunicator::abandon(const std::string& error) {
+  std::fprintf(stderr,
+               "pois-mpi: rank %d: %s\npois-mpi: rank %d failed inside a collective update; stopping every rank "
+               "(the last checkpoint is whole)\n",
+               rank_, error.c_str(), rank_);
+  std::fflush(stderr);
+  MpiSession::abort(1);
 }
 
 }  // namespace pois

@@ -30,6 +30,7 @@ class MpiCommunicator final : public Communicator {
   // passes it on; the last rank broadcasts the total. K - 1 messages of n doubles in
   // sequence, then one broadcast.
   void ordered_sum(const double* partials, std::size_t n, std::size_t count, double* acc) override;
+  [[noreturn]] void abandon(const std::string& error) override;
 
  private:
   int rank_ = 0, size_ = 1;
