@@ -244,14 +244,9 @@ CheckResults check_environment(const ComponentMaker& maker, const CheckOptions& 
   const char* reset_allocation = "reset() allocates nothing after warm-up";
   guarded_check(out, step_allocation, [&] {
     const AllocationCounter& counter = options.allocations;
-    if (!counter.start || !counter.stop) {
-      out.push_back({step_allocation, Outcome::skip, "no allocation counter in this host"});
-      return out.push_back({reset_allocation, Outcome::skip, "no allocation counter in this host"});
-    }
-    if (counter.interposed && !counter.interposed()) {
-      out.push_back(failed(step_allocation, "malloc is not interposed: allocations cannot be counted"));
-      return out.push_back(
-          failed(reset_allocation, "malloc is not interposed: allocations cannot be counted"));
+    if (auto why = allocations_uncountable(counter, step_allocation)) {
+      out.push_back(*why);
+      return out.push_back(*allocations_uncountable(counter, reset_allocation));
     }
     Context two = one;
     two.lanes = 2;

@@ -186,11 +186,7 @@ CheckResults check_controller(const ComponentMaker& maker, const CheckOptions& o
   const char* allocation_check = "act() allocates nothing after warm-up";
   guarded_check(out, allocation_check, [&] {
     const AllocationCounter& counter = options.allocations;
-    if (!counter.start || !counter.stop)
-      return out.push_back({allocation_check, Outcome::skip, "no allocation counter in this host"});
-    if (counter.interposed && !counter.interposed())
-      return out.push_back(
-          failed(allocation_check, "malloc is not interposed: allocations cannot be counted"));
+    if (auto why = allocations_uncountable(counter, allocation_check)) return out.push_back(*why);
     controller->act(params, states, batch);
     counter.start();
     for (int i = 0; i < 10; ++i) controller->act(params, states, batch);

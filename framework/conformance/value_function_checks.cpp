@@ -229,11 +229,7 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
   const char* allocation_check = "predict() allocates nothing after warm-up";
   guarded_check(out, allocation_check, [&] {
     const AllocationCounter& counter = options.allocations;
-    if (!counter.start || !counter.stop)
-      return out.push_back({allocation_check, Outcome::skip, "no allocation counter in this host"});
-    if (counter.interposed && !counter.interposed())
-      return out.push_back(
-          failed(allocation_check, "malloc is not interposed: allocations cannot be counted"));
+    if (auto why = allocations_uncountable(counter, allocation_check)) return out.push_back(*why);
     auto v = maker.make_as<ValueFunction>(context);
     Rng r = fit_seed();
     pois::fit_in_one_block(*v, states, steps, targets, r);
