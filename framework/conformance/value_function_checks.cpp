@@ -21,42 +21,6 @@ namespace pois::conformance {
 
 namespace {
 
-// The current round's sum over the batch cut into blocks at `starts` (each block's
-// members in one add_partial call, the partials added in block order), as the host adds it.
-Eigen::VectorXd round_sum(ValueFunction& v, const FitRound& round, const Eigen::MatrixXd& states,
-                          const Eigen::VectorXd& steps, const Eigen::VectorXd& targets,
-                          const std::vector<Eigen::Index>& starts) {
-  const Eigen::Index columns = states.cols();
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(round.sum_size), partial(round.sum_size);
-  for (std::size_t b = 0; b < starts.size(); ++b) {
-    const Eigen::Index first = starts[b], end = b + 1 < starts.size() ? starts[b + 1] : columns;
-    std::vector<Eigen::Index> members;
-    if (round.all_columns) {
-      for (Eigen::Index c = first; c < end; ++c) members.push_back(c);
-    } else {
-      for (const Eigen::Index c : round.columns) {
-        if (c < 0 || c >= columns)
-          throw std::out_of_range("next_round() listed column " + std::to_string(c) + " of a batch of " +
-                                  std::to_string(columns));
-        if (c >= first && c < end) members.push_back(c);
-      }
-    }
-    if (members.empty()) continue;
-    const auto n = static_cast<Eigen::Index>(members.size());
-    Eigen::MatrixXd s(states.rows(), n);
-    Eigen::VectorXd t(n), y(n);
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const Eigen::Index c = members[static_cast<std::size_t>(k)];
-      s.col(k) = states.col(c);
-      t(k) = steps(c);
-      y(k) = targets(c);
-    }
-    partial.setZero();
-    v.add_partial(s, t, y, partial);
-    sum += partial;
-  }
-  return sum;
-}
 
 }  // namespace
 
@@ -152,9 +116,9 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
       while (v->next_round(round)) {
         if (++rounds > 100000) return out.push_back(failed(additive, "more than 100000 rounds in two fits"));
         if (round.sum_size < 0) return out.push_back(failed(additive, "a round with a negative sum size"));
-        const Eigen::VectorXd whole = round_sum(*v, round, states, steps, targets, one);
-        const Eigen::VectorXd parts = round_sum(*v, round, states, steps, targets, split);
-        const Eigen::VectorXd again = round_sum(*v, round, states, steps, targets, one);
+        const Eigen::VectorXd whole = round_sum_in_blocks(*v, round, states, steps, targets, one);
+        const Eigen::VectorXd parts = round_sum_in_blocks(*v, round, states, steps, targets, split);
+        const Eigen::VectorXd again = round_sum_in_blocks(*v, round, states, steps, targets, one);
         for (Eigen::Index i = 0; i < whole.size(); ++i) {
           if (std::bit_cast<std::uint64_t>(whole(i)) != std::bit_cast<std::uint64_t>(again(i)))
             return out.push_back(failed(additive, "round " + std::to_string(rounds) + ", entry " +
