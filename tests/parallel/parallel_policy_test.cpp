@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <memory>
@@ -147,6 +148,68 @@ TEST(ParallelPolicy, AFactoryMakingAnotherPolicyIsRefused) {
   Eigen::MatrixXd dist(4, 300);
   EXPECT_THROW(p.forward(f.theta, f.observations, dist), std::runtime_error);
   EXPECT_THROW(pois::ParallelPolicy(f.primary, {}, nullptr, 0), std::invalid_argument);
+}
+
+// An MLP policy that remembers the widest backward pass it was given: instance scratch
+// grows to that width, so it says which later calls can still allocate.
+class WidthRecordingPolicy final : public pois::ActionPolicy {
+ public:
+  WidthRecordingPolicy(const pois::Params& p, const pois::Context& c) : inner_(p, c) {}
+  std::string_view family() const override { return inner_.family(); }
+  std::size_t parameter_count() const override { return inner_.parameter_count(); }
+  Eigen::VectorXd initial_parameters(pois::Rng& rng) const override { return inner_.initial_parameters(rng); }
+  void forward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& o,
+               Eigen::Ref<Eigen::MatrixXd> d) override {
+    inner_.forward(theta, o, d);
+  }
+  void backward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& o,
+                const Eigen::Ref<const Eigen::MatrixXd>& u, Eigen::Ref<Eigen::VectorXd> g) override {
+    widest = std::max(widest, o.cols());
+    inner_.backward(theta, o, u, g);
+  }
+  Eigen::Index widest = 0;
+
+ private:
+  MlpPolicy inner_;
+};
+
+// Which worker takes which segment depends on timing. After one call every worker's
+// instance has seen the longest segment, so no later call grows a scratch buffer (the
+// allocation test of the parallel A-POIS surrogate flaked on this), and the sizing
+// passes change no score.
+TEST(ParallelPolicy, EveryWorkersInstanceSeesTheLongestSegmentInTheFirstCall) {
+  // Short segments and one long one, which only one worker can take.
+  Fixture f(600);
+  const Eigen::Index longest = 40;
+  f.offsets = {0};
+  while (f.offsets.back() < 600) {
+    const std::size_t len = f.offsets.size() == 60 ? longest : 1 + f.offsets.size() % 5;
+    f.offsets.push_back(std::min<std::size_t>(600, f.offsets.back() + len));
+  }
+  std::vector<std::shared_ptr<WidthRecordingPolicy>> made;
+  WidthRecordingPolicy primary(f.instances.params, f.instances.ctx);
+  const auto factory = [&] {
+    made.push_back(std::make_shared<WidthRecordingPolicy>(f.instances.params, f.instances.ctx));
+    return made.back();
+  };
+  for (std::size_t workers : {2u, 3u}) {
+    SCOPED_TRACE(std::to_string(workers) + " workers");
+    made.clear();
+    primary.widest = 0;
+    pois::WorkerPool pool(workers);
+    pois::ParallelPolicy p(primary, factory, &pool, 1 << 20);
+    Eigen::MatrixXd scores =
+        Eigen::MatrixXd::Zero(f.theta.size(), static_cast<Eigen::Index>(f.offsets.size() - 1));
+    p.backward_segments(f.theta, f.observations, f.upstream, f.offsets, scores);
+    ASSERT_GE(made.size() + 1, workers);
+    EXPECT_EQ(primary.widest, longest);
+    for (std::size_t w = 0; w + 1 < workers; ++w) EXPECT_EQ(made[w]->widest, longest) << "worker " << w + 1;
+    Outputs serial;
+    pois::ParallelPolicy one(f.primary, f.instances.factory(), nullptr, 1 << 20);
+    serial.scores.setZero(f.theta.size(), static_cast<Eigen::Index>(f.offsets.size() - 1));
+    one.backward_segments(f.theta, f.observations, f.upstream, f.offsets, serial.scores);
+    expect_bitwise_equal(scores, serial.scores, "segments");
+  }
 }
 
 // A whole A-POIS offline evaluation (value, all gradients, natural direction) on a batch

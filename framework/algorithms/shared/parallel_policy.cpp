@@ -138,6 +138,26 @@ void ParallelPolicy::backward_segments(const Eigen::VectorXd& theta, const Eigen
   const std::size_t n = offsets.size() - 1;
   const std::size_t workers = parallel() ? pool_->size() : 1;
   ensure_instances(workers);
+  // Which worker takes which segment depends on timing, and an instance's scratch grows
+  // to the widest call it has seen. So the longest segment goes through every worker's
+  // instance once first: later calls then allocate nothing, whoever takes what.
+  std::size_t longest = 0, at = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (offsets[i + 1] - offsets[i] <= longest) continue;
+    longest = offsets[i + 1] - offsets[i];
+    at = i;
+  }
+  if (workers > 1 && longest > segment_capacity_) {
+    const auto lo = static_cast<Eigen::Index>(offsets[at]);
+    const auto len = static_cast<Eigen::Index>(longest);
+    segment_scratch_.resize(scores.rows());
+    for (std::size_t w = 0; w < workers; ++w) {
+      segment_scratch_.setZero();
+      instance(w).backward(theta, observations.middleCols(lo, len), upstream.middleCols(lo, len),
+                           segment_scratch_);
+    }
+    segment_capacity_ = longest;
+  }
   // One instance per worker: segments are independent, each written to its own column.
   const auto segment = [&](std::size_t i, std::size_t worker) {
     const auto lo = static_cast<Eigen::Index>(offsets[i]);

@@ -67,6 +67,8 @@ class ParallelPolicy {
   Eigen::Index chunk_columns_;
   std::vector<std::shared_ptr<ActionPolicy>> instances_;  // chunks 1, 2, ...
   Eigen::MatrixXd chunk_gradients_;                       // P x chunks
+  std::size_t segment_capacity_ = 0;  // every worker's instance has seen a segment this long
+  Eigen::VectorXd segment_scratch_;   // the gradient of those sizing passes, discarded
 
   // With a layout: this rank's chunks (first column, columns, local block), the block
   // partial sums (P x local blocks) and the ranks' communicator (null: one process).
