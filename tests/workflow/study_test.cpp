@@ -203,6 +203,23 @@ TEST_F(Study, RefusesBadStudyFilesAtTheirKey) {
   EXPECT_NE(r.err.find("was started from a different manifest or set"), std::string::npos) << r.err;
 }
 
+TEST_F(Study, EveryOtherStudyFileRunsShortened) {
+  // The deep, ablation and swing-up studies, one seed of one short iteration: every
+  // manifest and override they name still resolves and runs, so a change elsewhere
+  // cannot break a documented command unnoticed.
+  const std::map<std::string, std::size_t> studies = {
+      {"paper-deep.toml", 9}, {"baseline-ablations.toml", 7}, {"swing-up-angle.toml", 4}};
+  for (const auto& [file, rows_expected] : studies) {
+    SCOPED_TRACE(file);
+    const fs::path out = dir_ / ("short-" + file);
+    const Result r = run({"study", std::string(POIS_STUDY_DIR) + "/" + file, "--out", out.string(), "--seeds",
+                          "1", "--iterations", "1", "--jobs", "2"},
+                         short_batches);
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_EQ(lines(slurp(out / "final.csv")).size(), 1 + rows_expected) << slurp(out / "final.csv");
+  }
+}
+
 TEST_F(Study, QuotesLabelsInFinalCsv) {
   // A label with a comma and a quote stays one CSV cell (RFC 4180).
   const fs::path file = dir_ / "labels.toml", out = dir_ / "labels";
