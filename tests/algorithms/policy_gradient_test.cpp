@@ -230,4 +230,42 @@ TEST(PgpeEstimator, MatchesTheClosedFormGradientWithEveryBaseline) {
   EXPECT_LT(c.variance.sum(), a.variance.sum());
 }
 
+// One episode's return a million million times the others': the baselines of that episode
+// (and of its antithetic pair) are still the others' sums to rounding, as a direct sum over
+// the other episodes in long double gives them. A total minus the episode would keep only
+// the rounding error of the large term (about 1e-4 here, against values near 1).
+TEST(PgpeEstimator, LeaveOutBaselinesAreExactWithADominatingEpisode) {
+  constexpr Eigen::Index p = 3, n = 12;
+  pois::Rng rng(19);
+  Eigen::MatrixXd scores(p, n);
+  Eigen::VectorXd values(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    values(i) = rng.uniform(-1.0, 1.0);
+    for (Eigen::Index j = 0; j < p; ++j) scores(j, i) = rng.normal();
+  }
+  values(5) = 1e12;
+  for (Eigen::Index group : {1, 2})
+    for (auto kind : {pois::BaselineKind::mean, pois::BaselineKind::optimal}) {
+      SCOPED_TRACE("group " + std::to_string(group) + ", baseline " + std::to_string(static_cast<int>(kind)));
+      Eigen::MatrixXd out;
+      pois::leave_out_baselines(kind, scores, values, group, out);
+      ASSERT_EQ(out.rows(), p);
+      ASSERT_EQ(out.cols(), n);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < p; ++j) {
+          long double num = 0, den = 0, scale = 0;
+          for (Eigen::Index k = 0; k < n; ++k) {
+            if (k / group == i / group) continue;
+            const long double w = kind == pois::BaselineKind::mean ? 1.0L : scores(j, k) * scores(j, k);
+            num += w * values(k);
+            den += w;
+            scale += w * std::abs(values(k));
+          }
+          const double expected = static_cast<double>(num / den);
+          EXPECT_NEAR(out(j, i), expected, 1e-14 * static_cast<double>(scale / den))
+              << "episode " << i << ", component " << j;
+        }
+    }
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
 #include "algorithms/policy_gradient/pgpe.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,45 @@ PgpeSettings read_pgpe_settings(const Params& p) {
   }
   if (p.contains("symmetric")) s.symmetric = p.boolean("symmetric");
   return s;
+}
+
+void leave_out_baselines(BaselineKind kind, const Eigen::MatrixXd& scores, const Eigen::VectorXd& values,
+                         Eigen::Index group, Eigen::MatrixXd& out) {
+  const Eigen::Index p = scores.rows(), n = scores.cols();
+  out.setZero(p, n);
+  if (kind != BaselineKind::optimal && kind != BaselineKind::mean) return;
+  if (group >= n) return;  // nobody left to estimate from
+  // Per group g: rows [0, p) sum_k s_jk^2 R_k, rows [p, 2p) sum_k s_jk^2 (optimal), or the
+  // one row sum_k R_k (mean); before(g) and after(g) sum the groups on either side.
+  const bool optimal = kind == BaselineKind::optimal;
+  const Eigen::Index rows = optimal ? 2 * p : 1, groups = (n + group - 1) / group;
+  Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(rows, groups);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    auto col = sums.col(i / group);
+    if (!optimal) {
+      col(0) += values(i);
+      continue;
+    }
+    for (Eigen::Index j = 0; j < p; ++j) {
+      const double sq = scores(j, i) * scores(j, i);
+      col(j) += sq * values(i);
+      col(p + j) += sq;
+    }
+  }
+  Eigen::MatrixXd after = Eigen::MatrixXd::Zero(rows, groups);
+  for (Eigen::Index g = groups - 2; g >= 0; --g) after.col(g) = after.col(g + 1) + sums.col(g + 1);
+  Eigen::VectorXd before = Eigen::VectorXd::Zero(rows), others(rows);
+  for (Eigen::Index g = 0; g < groups; ++g) {
+    others = before + after.col(g);
+    const Eigen::Index lo = g * group, size = std::min(group, n - lo);
+    if (!optimal) {
+      out.middleCols(lo, size).setConstant(others(0) / static_cast<double>(n - size));
+    } else {
+      for (Eigen::Index j = 0; j < p; ++j)
+        out.block(j, lo, 1, size).setConstant(others(p + j) > 0.0 ? others(j) / others(p + j) : 0.0);
+    }
+    before += sums.col(g);
+  }
 }
 
 void pgpe_gradient(const ParameterDistribution& hyperpolicy, const PgpeSettings& settings,

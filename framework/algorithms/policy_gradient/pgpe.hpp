@@ -25,6 +25,15 @@ struct PgpeSettings {
 ParamSchema pgpe_schema();
 PgpeSettings read_pgpe_settings(const Params& params);
 
+// out.col(i) = the baseline (`optimal` or `mean`; zero for the others) for episode i's
+// scores.col(i) and values(i), estimated on the episodes outside i's group of `group`
+// consecutive episodes (1: itself; 2: its antithetic pair). Each leave-out sum is the sum
+// of the groups before plus the sum of the groups after, never a total minus the group:
+// with one dominating episode, the subtraction would leave only rounding of that episode
+// for the others' sum.
+void leave_out_baselines(BaselineKind kind, const Eigen::MatrixXd& scores, const Eigen::VectorXd& values,
+                         Eigen::Index group, Eigen::MatrixXd& out);
+
 // g at rho for the batch's (theta_i, R_i).
 void pgpe_gradient(const ParameterDistribution& hyperpolicy, const PgpeSettings& settings,
                    const Eigen::VectorXd& rho, const Eigen::MatrixXd& thetas, const Eigen::VectorXd& returns,

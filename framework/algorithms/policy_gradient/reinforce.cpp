@@ -39,31 +39,6 @@ ReinforceSettings read_reinforce_settings(const Params& p) {
   return s;
 }
 
-void leave_out_baselines(BaselineKind kind, const Eigen::MatrixXd& scores, const Eigen::VectorXd& values,
-                         Eigen::Index group, Eigen::MatrixXd& out) {
-  const Eigen::Index p = scores.rows(), n = scores.cols();
-  out.setZero(p, n);
-  if (kind != BaselineKind::optimal && kind != BaselineKind::mean) return;
-  const Eigen::MatrixXd squares = scores.cwiseAbs2();
-  const Eigen::VectorXd num = squares * values, den = squares.rowwise().sum();
-  const double total = values.sum();
-  for (Eigen::Index lo = 0; lo < n; lo += group) {
-    const Eigen::Index size = std::min(group, n - lo);
-    if (size == n) continue;  // nobody left to estimate from
-    if (kind == BaselineKind::mean) {
-      out.middleCols(lo, size).setConstant((total - values.segment(lo, size).sum()) /
-                                           static_cast<double>(n - size));
-      continue;
-    }
-    const Eigen::VectorXd g_num = squares.middleCols(lo, size) * values.segment(lo, size);
-    const Eigen::VectorXd g_den = squares.middleCols(lo, size).rowwise().sum();
-    for (Eigen::Index j = 0; j < p; ++j) {
-      const double d = den(j) - g_den(j);
-      out.block(j, lo, 1, size).setConstant(d > 0.0 ? (num(j) - g_num(j)) / d : 0.0);
-    }
-  }
-}
-
 PolicyGradientEstimator::PolicyGradientEstimator(ActionPolicy& policy, const ReinforceSettings& settings,
                                                  double gamma, ParallelPolicy::Factory make_policy,
                                                  WorkerPool* pool)

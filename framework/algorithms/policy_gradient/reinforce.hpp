@@ -42,11 +42,6 @@ struct ReinforceSettings {
 
 ParamSchema reinforce_schema();
 
-// out.col(i) = the baseline (`optimal` or `mean`; zero for the others) for episode i's
-// scores.col(i) and values(i), estimated on the episodes outside i's group of `group`
-// consecutive episodes (1: itself; 2: its antithetic pair).
-void leave_out_baselines(BaselineKind kind, const Eigen::MatrixXd& scores, const Eigen::VectorXd& values,
-                         Eigen::Index group, Eigen::MatrixXd& out);
 ReinforceSettings read_reinforce_settings(const Params& params);
 
 // The gradient estimate of the batch (collected at theta), without any step: exposed for
