@@ -271,6 +271,10 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
   if (c.rank() == 0) {
     try {
       if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
+      for (const auto& s : o.overrides)
+        if (assignment_key(s) == "run.output")
+          throw InputError({"--set " + s, 0, 0},
+                           "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
       m = read_manifest(o.manifest);
       const auto loaded = load(m, o.overrides);  // refuses a bad manifest before anything starts
       base_seed = loaded->manifest.run.seed;

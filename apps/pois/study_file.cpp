@@ -5,6 +5,7 @@
 #include <limits>
 #include <set>
 
+#include "child_runs.hpp"
 #include "manifest/document.hpp"
 
 namespace pois::app {
@@ -77,6 +78,8 @@ class Reader {
       if (!s || s->get().find('=') == std::string::npos)
         throw InputError(at(e, path + std::string(key)),
                          "each entry of '" + std::string(key) + "' must be a string key.path=value");
+      if (const std::string why = study_owned(s->get()); !why.empty())
+        throw InputError(at(e, path + std::string(key)), why);
       out.push_back(s->get());
     }
     return out;
@@ -97,6 +100,19 @@ bool is_name(const std::string& s) {
 }
 
 }  // namespace
+
+std::string study_owned(const std::string& assignment) {
+  const std::string key = assignment_key(assignment);
+  // The study writes these for every run; an override would be silently replaced.
+  if (key == "run.seed")
+    return "run.seed is the study's to set (seed-<s> of every curve): use 'seeds' and 'first_seed', or "
+           "--seeds";
+  if (key == "run.iterations")
+    return "run.iterations is the study's to set (the curve's budget): use 'iterations', or --iterations";
+  if (key == "run.output")
+    return "run.output is the study's to set: every run goes to DIR/<figure>/<curve>/seed-<s>";
+  return "";
+}
 
 std::string slug(const std::string& label) {
   std::string out;
@@ -199,7 +215,10 @@ Study read_study(const fs::path& file, const StudyOverrides& overrides, bool man
       // The command line's changes come last and win.
       if (overrides.seeds) curve.seeds = *overrides.seeds;
       if (overrides.iterations) curve.iterations = *overrides.iterations;
-      for (const auto& s : overrides.set) curve.overrides.push_back(s);
+      for (const auto& s : overrides.set) {
+        if (const std::string why = study_owned(s); !why.empty()) throw InputError({"--set " + s, 0, 0}, why);
+        curve.overrides.push_back(s);
+      }
       if (curve.seeds > 1 && curve.first_seed > static_cast<std::uint64_t>(largest_seed - (curve.seeds - 1)))
         throw InputError(curve.where, "seeds of curve '" + curve.label + "' go past the largest seed");
       fig.curves.push_back(std::move(curve));

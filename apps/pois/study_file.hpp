@@ -51,5 +51,8 @@ Study read_study(const std::filesystem::path& file, const StudyOverrides& overri
 
 // "A-POIS (deep)" -> "a-pois-deep": a curve's directory name.
 std::string slug(const std::string& label);
+// Why a key=value override may not be given to a study (empty: it may): the study sets
+// run.seed, run.iterations and run.output of every run itself.
+std::string study_owned(const std::string& assignment);
 
 }  // namespace pois::app

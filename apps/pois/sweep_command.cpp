@@ -43,6 +43,10 @@ int sweep_command(const SweepOptions& o) {
   try {
     if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
     if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
+    for (const auto& s : o.overrides)
+      if (assignment_key(s) == "run.output")
+        throw InputError({"--set " + s, 0, 0},
+                         "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
     std::vector<std::string> check = o.overrides;
     check.push_back("run.threads=1");
     loaded = load_experiment(o.manifest, check);  // refuses a bad manifest before anything starts

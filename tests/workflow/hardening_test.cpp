@@ -316,6 +316,11 @@ TEST_F(Hardening, SweepHandsOutSeedsLazilyAndChecksTheirArithmetic) {
       << r.err;
   EXPECT_FALSE(fs::exists(top / "seed-9223372036854775807"));
 
+  // Every seed runs in OUT/seed-<s>: an override of run.output would be silently replaced.
+  r = run({"sweep", ppois_manifest, "--seeds", "2", "--out", top.string(), "--set", "run.output=elsewhere"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.err.rfind("--set run.output=elsewhere: run.output is the sweep's to set", 0), 0u) << r.err;
+
   // 2^63 - 1 seeds from seed 1 reach exactly the largest seed: a valid sweep that starts
   // at once and keeps nothing per seed (under a 4 GiB address-space limit, in case).
   const fs::path out = dir_ / "sweep";

@@ -194,6 +194,19 @@ TEST_F(Study, RefusesBadStudyFilesAtTheirKey) {
   r = study("[study]\niterations = 2\n" + curve, {"--seeds", "0"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--seeds: must be at least 1"), std::string::npos) << r.err;
+  // The study sets every run's seed, budget and directory: an override of one would be
+  // silently replaced, so the file's `set` and --set refuse them.
+  r = study("[study]\niterations = 2\n" + curve + "set = [\" run.seed = 3\"]\n");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.toml:8:8: run.seed is the study's to set"), std::string::npos) << r.err;
+  r = study("[study]\niterations = 2\nset = [\"run.iterations=9\"]\n" + curve);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.toml:3:8: run.iterations is the study's to set"), std::string::npos) << r.err;
+  r = study("[study]\niterations = 2\n" + curve, {"--set", "run.output=elsewhere"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--set run.output=elsewhere: run.output is the study's to set"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "f"));
 
   // A curve whose manifest changed after its runs started is refused, not mixed.
   r = study("[study]\niterations = 1\n" + curve, {"--set", "run.episodes=4", "--set", "run.horizon=10"});
