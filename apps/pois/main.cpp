@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "core/version.hpp"
+#include "integer_flags.hpp"
 
 int main(int argc, char** argv) {
   using namespace pois::app;
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
                "pois"};
   app.set_version_flag("--version", pois::version_text());
   app.require_subcommand(1);
+  const CLI::Validator int64_flag = integer_flag<std::int64_t>(), uint64_flag = integer_flag<std::uint64_t>();
 
   RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "Run an experiment (the default experiment without MANIFEST)");
@@ -38,21 +40,25 @@ int main(int argc, char** argv) {
   EvalOptions eval;
   auto* eval_cmd = app.add_subcommand("eval", "Evaluate a run's learned policy: mean return with a 95% interval");
   eval_cmd->add_option("source", eval.source, "Run directory (its last checkpoint) or checkpoint file")->required();
-  eval_cmd->add_option("--episodes,-n", eval.episodes, "Episodes to roll out (default 100)");
-  eval_cmd->add_option("--seed", eval.seed, "Evaluation seed (default: the run's seed)");
+  eval_cmd->add_option("--episodes,-n", eval.episodes, "Episodes to roll out (default 100)")
+      ->check(int64_flag);
+  eval_cmd->add_option("--seed", eval.seed, "Evaluation seed (default: the run's seed)")->check(uint64_flag);
   eval_cmd->add_option("--trace", eval.trace, "Write every step to this CSV file");
   eval_cmd->add_option("--render", eval.render,
                        "Write one episode as an animated SVG (the task's drawing, or its observations)");
-  eval_cmd->add_option("--episode", eval.episode,
-                       "The episode --render draws, 0 to episodes - 1 (default 0)");
+  eval_cmd->add_option("--episode", eval.episode, "The episode --render draws, 0 to episodes - 1 (default 0)")
+      ->check(int64_flag);
   eval_cmd->add_flag("--stochastic", eval.stochastic,
                      "Sample actions (action-based) or controller parameters (parameter-based) instead of the mean");
 
   SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "Run a manifest over several seeds and aggregate the learning curves");
   sweep_cmd->add_option("manifest", sweep.manifest, "Manifest file (.toml)")->required();
-  sweep_cmd->add_option("--seeds,-k", sweep.seeds, "Number of seeds: run.seed, run.seed + 1, ...")->required();
-  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "Seeds run at once (default: one per core)");
+  sweep_cmd->add_option("--seeds,-k", sweep.seeds, "Number of seeds: run.seed, run.seed + 1, ...")
+      ->required()
+      ->check(int64_flag);
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "Seeds run at once (default: one per core)")
+      ->check(int64_flag);
   sweep_cmd->add_option("--out,-o", sweep.out, "Sweep directory (seed-<s>/ per seed, aggregate.csv)")->required();
   sweep_cmd->add_option("--set", sweep.overrides, "Override a manifest value for every seed: key.path=value")
       ->take_all()
@@ -66,10 +72,13 @@ int main(int argc, char** argv) {
       ->required();
   study_cmd->add_option("--out,-o", study.out, "Study directory (FIGURE/CURVE/seed-<s>/, figures, final.csv)")
       ->required();
-  study_cmd->add_option("--jobs,-j", study.jobs, "Runs at once (default: one per core)");
-  study_cmd->add_option("--seeds", study.seeds, "Seeds per curve, instead of the study file's");
-  study_cmd->add_option("--iterations", study.iterations,
-                        "Budget of every curve in iterations, instead of the file's");
+  study_cmd->add_option("--jobs,-j", study.jobs, "Runs at once (default: one per core)")->check(int64_flag);
+  study_cmd->add_option("--seeds", study.seeds, "Seeds per curve, instead of the study file's")
+      ->check(int64_flag);
+  study_cmd
+      ->add_option("--iterations", study.iterations,
+                   "Budget of every curve in iterations, instead of the file's")
+      ->check(int64_flag);
   study_cmd->add_option("--figure", study.figures, "Only this figure (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
@@ -116,9 +125,11 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--param", check.params, "Parameter of the --component: NAME=VALUE (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
-  check_cmd->add_option("--steps", check.steps, "Steps per environment episode at most (default 100)");
-  check_cmd->add_option("--lanes", check.lanes, "Lanes of the lane-independence check (default 3)");
-  check_cmd->add_option("--seed", check.seed, "Seed of every random input (default 1)");
+  check_cmd->add_option("--steps", check.steps, "Steps per environment episode at most (default 100)")
+      ->check(int64_flag);
+  check_cmd->add_option("--lanes", check.lanes, "Lanes of the lane-independence check (default 3)")
+      ->check(int64_flag);
+  check_cmd->add_option("--seed", check.seed, "Seed of every random input (default 1)")->check(uint64_flag);
 
   try {
     app.parse(argc, argv);

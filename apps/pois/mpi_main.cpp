@@ -6,6 +6,7 @@
 
 #include "core/version.hpp"
 #include "distributed/metered_communicator.hpp"
+#include "integer_flags.hpp"
 #include "mpi_commands.hpp"
 #include "mpi_communicator.hpp"
 
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("sweep", "Run a manifest over several seeds, the seeds spread over the ranks");
   sweep_cmd->add_option("manifest", sweep.manifest, "Manifest file (.toml)")->required();
   sweep_cmd->add_option("--seeds,-k", sweep.seeds, "Number of seeds: run.seed, run.seed + 1, ...")
-      ->required();
+      ->required()
+      ->check(integer_flag<std::int64_t>());
   sweep_cmd->add_option("--out,-o", sweep.out, "Sweep directory (seed-<s>/ per seed, aggregate.csv)")
       ->required();
   sweep_cmd->add_option("--set", sweep.overrides, "Override a manifest value for every seed: key.path=value")

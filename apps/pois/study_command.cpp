@@ -245,8 +245,12 @@ int study_command(const StudyOptions& o) {
   std::optional<RunLock> lock;
   try {
     if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
-    if (o.seeds && *o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
-    if (o.iterations && *o.iterations < 1) throw InputError({"--iterations", 0, 0}, "must be at least 1");
+    // The same ranges as the study file's `seeds` and `iterations`.
+    if (o.seeds && (*o.seeds < 1 || *o.seeds > study_most_seeds))
+      throw InputError({"--seeds", 0, 0}, "must be in [1, " + std::to_string(study_most_seeds) + "]");
+    if (o.iterations && (*o.iterations < 1 || *o.iterations > study_most_iterations))
+      throw InputError({"--iterations", 0, 0},
+                       "must be in [1, " + std::to_string(study_most_iterations) + "]");
     StudyOverrides changes;
     changes.seeds = o.seeds;
     changes.iterations = o.iterations;

@@ -89,7 +89,7 @@ class Reader {
   const ManifestDocument& doc_;
 };
 
-constexpr std::int64_t most_seeds = 1000, most_iterations = 100000000;
+constexpr std::int64_t most_seeds = study_most_seeds, most_iterations = study_most_iterations;
 constexpr std::int64_t largest_seed = std::numeric_limits<std::int64_t>::max();
 
 bool is_name(const std::string& s) {

@@ -50,6 +50,9 @@ Study read_study(const std::filesystem::path& file, const StudyOverrides& overri
                  bool manifests_must_exist = true);
 
 // "A-POIS (deep)" -> "a-pois-deep": a curve's directory name.
+// The largest `seeds` and `iterations` a study (its file or --seeds, --iterations) may ask.
+inline constexpr std::int64_t study_most_seeds = 1000, study_most_iterations = 100000000;
+
 std::string slug(const std::string& label);
 // Why a key=value override may not be given to a study (empty: it may): the study sets
 // run.seed, run.iterations and run.output of every run itself.

@@ -112,6 +112,28 @@ TEST_F(Cli, BadFlagsAreBadInput) {
   EXPECT_EQ(missing.code, 2);
 }
 
+// Integer flags are checked on their text: CLI11 alone would turn --seed -1 into 2^64 - 1
+// and 99999999999999999999 into the type's largest value, and go on.
+TEST_F(Cli, IntegerFlagsOutOfTheirTypeAreRefusedNotWrapped) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"eval", "somewhere", "--seed", "-1"},
+      {"eval", "somewhere", "--seed", "18446744073709551616"},
+      {"eval", "somewhere", "--episodes", "99999999999999999999"},
+      {"eval", "somewhere", "--episodes", "1e3"},
+      {"sweep", "m.toml", "--out", "x", "--seeds", "99999999999999999999"},
+      {"study", "s.toml", "--out", "x", "--jobs", "99999999999999999999"},
+      {"check-plugin", "gaussian", "--lanes", "2.5"}};
+  for (const auto& args : cases) {
+    const auto r = run(args);
+    EXPECT_EQ(r.code, 2) << args[2] << " " << args.back();
+    EXPECT_NE(r.err.find(args[args.size() - 2] + ": must be an integer in ["), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("got " + args.back()), std::string::npos) << r.err;
+  }
+  // 2^64 - 1 itself is a seed.
+  const auto largest = run({"eval", (dir_ / "absent").string(), "--seed", "18446744073709551615"});
+  EXPECT_EQ(largest.err.find("--seed"), std::string::npos) << largest.err;
+}
+
 TEST_F(Cli, ValidateReportsFileLineAndColumn) {
   auto ok = write("ok.toml", walk_manifest());
   auto good = run({"validate", ok.string()});

@@ -193,7 +193,13 @@ TEST_F(Study, RefusesBadStudyFilesAtTheirKey) {
   EXPECT_NE(r.err.find("--figure g: the study has no such figure (it has f)"), std::string::npos) << r.err;
   r = study("[study]\niterations = 2\n" + curve, {"--seeds", "0"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--seeds: must be at least 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--seeds: must be in [1, 1000]"), std::string::npos) << r.err;
+  r = study("[study]\niterations = 2\n" + curve, {"--seeds", "1001"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--seeds: must be in [1, 1000]"), std::string::npos) << r.err;
+  r = study("[study]\niterations = 2\n" + curve, {"--iterations", "100000001"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--iterations: must be in [1, 100000000]"), std::string::npos) << r.err;
   // The study sets every run's seed, budget and directory: an override of one would be
   // silently replaced, so the file's `set` and --set refuse them.
   r = study("[study]\niterations = 2\n" + curve + "set = [\" run.seed = 3\"]\n");
