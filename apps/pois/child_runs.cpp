@@ -23,12 +23,6 @@ namespace pois::app {
 
 namespace fs = std::filesystem;
 
-std::string assignment_key(const std::string& assignment) {
-  const std::string key = assignment.substr(0, assignment.find('='));
-  const auto first = key.find_first_not_of(" \t"), last = key.find_last_not_of(" \t");
-  return first == std::string::npos ? "" : key.substr(first, last - first + 1);
-}
-
 fs::path seed_directory(const fs::path& dir, std::uint64_t seed) {
   return dir / ("seed-" + std::to_string(seed));
 }

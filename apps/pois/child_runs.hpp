@@ -14,11 +14,6 @@ namespace pois::app {
 // DIR/seed-<s>.
 std::filesystem::path seed_directory(const std::filesystem::path& dir, std::uint64_t seed);
 
-// The key of a key.path=value assignment, without surrounding blanks. Sweeps and studies
-// set some keys of every child run themselves (run.output, and the study run.seed and
-// run.iterations) and refuse overrides of them, which would be silently replaced.
-std::string assignment_key(const std::string& assignment);
-
 // A run that finished (status "complete") with at least `iterations` rows.
 bool is_complete(const std::filesystem::path& run, std::size_t iterations);
 

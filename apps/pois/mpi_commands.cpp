@@ -272,7 +272,7 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
     try {
       if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
       for (const auto& s : o.overrides)
-        if (assignment_key(s) == "run.output")
+        if (ManifestDocument::override_path(s) == "run.output")
           throw InputError({"--set " + s, 0, 0},
                            "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
       m = read_manifest(o.manifest);

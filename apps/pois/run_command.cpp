@@ -136,7 +136,7 @@ void check_resume_overrides(const std::vector<std::string>& overrides) {
   static const char* allowed[] = {"run.iterations", "run.threads", "run.lanes", "run.checkpoint_every",
                                   "run.save_batches"};
   for (const auto& o : overrides) {
-    const std::string key = o.substr(0, o.find('='));
+    const std::string key = ManifestDocument::override_path(o);
     bool ok = false;
     for (const char* a : allowed) ok = ok || key == a;
     if (!ok)

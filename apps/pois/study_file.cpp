@@ -5,7 +5,6 @@
 #include <limits>
 #include <set>
 
-#include "child_runs.hpp"
 #include "manifest/document.hpp"
 
 namespace pois::app {
@@ -102,7 +101,7 @@ bool is_name(const std::string& s) {
 }  // namespace
 
 std::string study_owned(const std::string& assignment) {
-  const std::string key = assignment_key(assignment);
+  const std::string key = ManifestDocument::override_path(assignment);
   // The study writes these for every run; an override would be silently replaced.
   if (key == "run.seed")
     return "run.seed is the study's to set (seed-<s> of every curve): use 'seeds' and 'first_seed', or "

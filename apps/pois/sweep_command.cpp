@@ -22,6 +22,7 @@
 #include "commands.hpp"
 #include "core/errors.hpp"
 #include "loading.hpp"
+#include "manifest/document.hpp"
 #include "run/run_lock.hpp"
 #include "stop_signals.hpp"
 
@@ -44,7 +45,7 @@ int sweep_command(const SweepOptions& o) {
     if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
     if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
     for (const auto& s : o.overrides)
-      if (assignment_key(s) == "run.output")
+      if (ManifestDocument::override_path(s) == "run.output")
         throw InputError({"--set " + s, 0, 0},
                          "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
     std::vector<std::string> check = o.overrides;

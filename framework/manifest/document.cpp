@@ -45,12 +45,16 @@ ManifestDocument ManifestDocument::parse_string(std::string_view text, std::stri
   return doc;
 }
 
+std::string ManifestDocument::override_path(std::string_view assignment) {
+  return std::string(assignment.substr(0, assignment.find('=')));
+}
+
 void ManifestDocument::apply_override(std::string_view assignment) {
   const std::string flag = "--set " + std::string(assignment);
   const std::size_t eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
     throw InputError({flag, 0, 0}, "expected --set key.path=value");
-  const std::string path(assignment.substr(0, eq));
+  const std::string path = override_path(assignment);
   const std::string text(assignment.substr(eq + 1));
 
   std::vector<std::string> keys;

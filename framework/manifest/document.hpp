@@ -28,6 +28,10 @@ class ManifestDocument {
   // another value than the file's) drops the parameters the file gave that table, which
   // belonged to the old component; keys given by --set flags stay. notes() says what went.
   void apply_override(std::string_view assignment);
+  // The key path an assignment sets, exactly as apply_override reads it: the text before
+  // the first '=' (all of it when there is none). Commands that set some keys themselves
+  // compare against this to refuse an override they would replace.
+  static std::string override_path(std::string_view assignment);
   const std::vector<std::string>& notes() const { return notes_; }
 
   const toml::table& root() const { return root_; }

@@ -202,7 +202,7 @@ TEST_F(Study, RefusesBadStudyFilesAtTheirKey) {
   EXPECT_NE(r.err.find("--iterations: must be in [1, 100000000]"), std::string::npos) << r.err;
   // The study sets every run's seed, budget and directory: an override of one would be
   // silently replaced, so the file's `set` and --set refuse them.
-  r = study("[study]\niterations = 2\n" + curve + "set = [\" run.seed = 3\"]\n");
+  r = study("[study]\niterations = 2\n" + curve + "set = [\"run.seed=3\"]\n");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("bad.toml:8:8: run.seed is the study's to set"), std::string::npos) << r.err;
   r = study("[study]\niterations = 2\nset = [\"run.iterations=9\"]\n" + curve);
