@@ -17,17 +17,20 @@ for plugin in analytic box2d critics gaussian linesearch mujoco nlopt; do
 done
 
 echo "== the installed app links neither Box2D, NLopt nor MuJoCo"
-if ldd "$prefix/bin/pois" | grep -Ei 'box2d|nlopt|mujoco'; then
+# ldd's output is read whole before it is searched: with pipefail, grep -q quitting at its first
+# match would SIGPIPE ldd and fail the pipe at random.
+app_libraries=$(ldd "$prefix/bin/pois")
+if grep -Ei 'box2d|nlopt|mujoco' <<<"$app_libraries"; then
   echo "FAIL: pois links a physics or optimisation library" >&2
   exit 1
 fi
 
 echo "== the installed pois links no MPI (pois-mpi does, when MPI was found)"
-if ldd "$prefix/bin/pois" | grep -Ei 'libmpi'; then
+if grep -Ei 'libmpi' <<<"$app_libraries"; then
   echo "FAIL: pois links MPI" >&2
   exit 1
 fi
-if [[ -x $prefix/bin/pois-mpi ]] && ! ldd "$prefix/bin/pois-mpi" | grep -q 'libmpi'; then
+if [[ -x $prefix/bin/pois-mpi ]] && ! grep -q 'libmpi' <<<"$(ldd "$prefix/bin/pois-mpi")"; then
   echo "FAIL: pois-mpi does not link MPI" >&2
   exit 1
 fi
@@ -46,7 +49,8 @@ cmake --install "$work/example-build" --prefix "$prefix" >>"$work/install.log"
 test -f "$prefix/lib/pois/pois-point-mass.so"
 
 echo "== list and run it with the installed pois"
-"$prefix/bin/pois" plugins | tee "$work/plugins.txt" | grep -q "point-mass"
+"$prefix/bin/pois" plugins >"$work/plugins.txt"
+grep -q "point-mass" "$work/plugins.txt"
 grep -Eq "linear-feature +value-function" "$work/plugins.txt"
 "$prefix/bin/pois" validate "$example/point-mass-ppois.toml"
 "$prefix/bin/pois" run "$example/point-mass-ppois.toml" --out "$work/run" --quiet
@@ -54,7 +58,8 @@ rows=$(($(wc -l <"$work/run/progress.csv") - 1))
 test "$rows" -eq 15 || { echo "FAIL: expected 15 progress rows, got $rows" >&2; exit 1; }
 grep -q '"status": "complete"' "$work/run/summary.json"
 # Its render hook draws an evaluation episode.
-"$prefix/bin/pois" eval "$work/run" --episodes 2 --render "$work/point-mass.svg" | grep -q "the task's drawing"
+"$prefix/bin/pois" eval "$work/run" --episodes 2 --render "$work/point-mass.svg" >"$work/eval.txt"
+grep -q "the task's drawing" "$work/eval.txt"
 test "$(grep -c 'class="frame"' "$work/point-mass.svg")" -gt 10
 # The controller learns: the last batch does better than the first.
 awk -F, 'NR==2{first=$4} END{last=$4; if (!(last > first)) {print "FAIL: no improvement " first " -> " last; exit 1}; print "mean return " first " -> " last}' "$work/run/progress.csv"
