@@ -39,6 +39,11 @@ std::string rate_text(double steps_per_s) {
 
 void ConsoleProgress::on_start(const Experiment& experiment) {
   const auto& run = experiment.manifest().run;
+  if (!resumed_directory_.empty()) {
+    const std::string on_ranks = ranks_ > 1 ? " on " + std::to_string(ranks_) + " ranks" : "";
+    std::fprintf(out_, "resuming %s after iteration %zu%s\n", resumed_directory_.c_str(), resumed_rows_,
+                 on_ranks.c_str());
+  }
   std::fprintf(out_, "%s: %lld iterations x %lld episodes, horizon %lld, %zu thread%s%s\n",
                experiment.description().c_str(), static_cast<long long>(run.iterations),
                static_cast<long long>(run.episodes), static_cast<long long>(run.horizon),

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "run/run_loop.hpp"
 
@@ -26,6 +27,13 @@ class ConsoleProgress final : public RunObserver {
   void finish();
   // The MPI ranks of the run (pois-mpi): shown on every progress line when more than one.
   void set_ranks(int ranks) { ranks_ = ranks; }
+  // A resumed run: on_start first says where it continues. on_start comes after the run
+  // loop has checked the checkpoint against the budget and the directory, so a refused
+  // resume never announces itself. `rows`: the progress.csv rows already there.
+  void set_resumed(std::string directory, std::size_t rows) {
+    resumed_directory_ = std::move(directory);
+    resumed_rows_ = rows;
+  }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -37,6 +45,8 @@ class ConsoleProgress final : public RunObserver {
   std::size_t session_first_ = 0;  // iterations done before this session (resume)
   bool first_seen_ = false;
   int ranks_ = 1;
+  std::string resumed_directory_;  // empty: a new run
+  std::size_t resumed_rows_ = 0;
 };
 
 }  // namespace pois::app

@@ -136,6 +136,7 @@ int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet
   loaded.experiment->set_output_directory(dir.string());
   ConsoleProgress progress(stdout, ::isatty(::fileno(stdout)) != 0);
   progress.set_ranks(ranks);
+  if (resume) progress.set_resumed(dir.string(), resume->measured_iterations);
   try {
     const RunOutcome o = run_experiment(*loaded.experiment, *directory, quiet ? nullptr : &progress, control);
     progress.finish();
@@ -249,14 +250,13 @@ int mpi_resume_command(Communicator& c, const ResumeOptions& options) {
   try {
     checkpoint = parse_checkpoint(checkpoint_text, latest.empty() ? "checkpoint" : latest.string());
     loaded = load(m, options.overrides);
+    // Here, where every rank can still agree on it: refused later, rank 0 alone would know.
+    check_resumable(*loaded->experiment, directory, checkpoint);
   } catch (const std::exception& e) {
     error = e.what();
     code = c.rank() == 0 ? report_error(std::current_exception()) : exit_code_of(e);
   }
   if (const int rc = agree_setup(c, code, error); rc != 0) return rc;
-  if (c.rank() == 0 && !options.quiet)
-    std::printf("resuming %s after iteration %zu on %d rank%s\n", directory.string().c_str(),
-                checkpoint.iteration, c.size(), c.size() == 1 ? "" : "s");
   return execute(c, *loaded, run_directory ? &*run_directory : nullptr, options.quiet, &checkpoint, latest);
 }
 

@@ -72,6 +72,7 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
   // The copy in the run directory names the directory it was written to.
   loaded.experiment->set_output_directory(directory.string());
   ConsoleProgress progress(stdout, ::isatty(::fileno(stdout)) != 0);
+  if (resume) progress.set_resumed(directory.string(), resume->measured_iterations);
   RunControl control;
   control.stop = &install_stop_signals();
   control.resume = resume;
@@ -177,8 +178,6 @@ int resume_command(const ResumeOptions& options) {
   } catch (...) {
     return report_error(std::current_exception());
   }
-  if (!options.quiet)
-    std::printf("resuming %s after iteration %zu\n", directory.string().c_str(), checkpoint.iteration);
   return execute(*loaded, *run_directory, options.quiet, &checkpoint, latest);
 }
 

@@ -26,6 +26,7 @@ class Experiment {
   // Recorded in the run directory's manifest copy.
   void set_output_directory(const std::string& directory) { manifest_.run.output = directory; }
   Algorithm& algorithm() { return *algorithm_; }
+  const Algorithm& algorithm() const { return *algorithm_; }
   Sampler& sampler() { return *sampler_; }
   // The ranks of a distributed run (null: one process); must outlive the experiment.
   void set_communicator(Communicator* communicator) {

@@ -17,23 +17,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-void check_belongs(Experiment& experiment, const fs::path& directory, const Checkpoint& c,
-                   std::uint64_t fingerprint, std::size_t n_iterations) {
-  const std::string where = (directory / "checkpoints").string();
-  if (c.manifest_fingerprint != fingerprint || c.algorithm != experiment.manifest().algorithm->name)
-    throw InputError({where, 0, 0}, "the checkpoint was written by a different experiment than " +
-                                        (directory / "manifest.toml").string() + " describes");
-  if (c.parameters.size() != experiment.algorithm().parameters().size())
-    throw InputError({where, 0, 0}, "the checkpoint has " + std::to_string(c.parameters.size()) +
-                                        " parameters; the experiment has " +
-                                        std::to_string(experiment.algorithm().parameters().size()));
-  if (c.measured_iterations >= n_iterations)
-    throw InputError({"run.iterations", 0, 0}, "the run already has " +
-                                                   std::to_string(c.measured_iterations) +
-                                                   " iterations; resume with --set run.iterations=N, N > " +
-                                                   std::to_string(c.measured_iterations));
-}
-
 // Samples batch `it` and measures its returns.
 IterationRecord sample(Experiment& experiment, std::size_t it, std::size_t n_iterations,
                        RunOutcome& outcome) {
@@ -152,6 +135,23 @@ RunOutcome run_experiment(Experiment& experiment, const fs::path& directory, Run
   return run_experiment(experiment, dir, observer, control);
 }
 
+void check_resumable(const Experiment& experiment, const fs::path& directory, const Checkpoint& c) {
+  const std::string where = (directory / "checkpoints").string();
+  if (c.manifest_fingerprint != manifest_fingerprint(experiment.manifest()) ||
+      c.algorithm != experiment.manifest().algorithm->name)
+    throw InputError({where, 0, 0}, "the checkpoint was written by a different experiment than " +
+                                        (directory / "manifest.toml").string() + " describes");
+  if (c.parameters.size() != experiment.algorithm().parameters().size())
+    throw InputError({where, 0, 0}, "the checkpoint has " + std::to_string(c.parameters.size()) +
+                                        " parameters; the experiment has " +
+                                        std::to_string(experiment.algorithm().parameters().size()));
+  if (c.measured_iterations >= static_cast<std::size_t>(experiment.manifest().run.iterations))
+    throw InputError({"run.iterations", 0, 0}, "the run already has " +
+                                                   std::to_string(c.measured_iterations) +
+                                                   " iterations; resume with --set run.iterations=N, N > " +
+                                                   std::to_string(c.measured_iterations));
+}
+
 RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver* observer,
                           const RunControl& control) {
   const auto& run = experiment.manifest().run;
@@ -163,7 +163,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
   double wall_before = 0;  // of the run's earlier sessions
   ResumePoint resumed;
   if (control.resume) {
-    check_belongs(experiment, dir.path(), *control.resume, fingerprint, n_iterations);
+    check_resumable(experiment, dir.path(), *control.resume);
     resumed =
         dir.resume(*control.resume, control.resume_path.empty()
                                         ? checkpoint_path(dir.path(), control.resume->measured_iterations)

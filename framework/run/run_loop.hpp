@@ -57,6 +57,13 @@ struct RunControl {
 // (iterations, threads, lanes, output, checkpoint_every, save_batches).
 std::uint64_t manifest_fingerprint(const ResolvedManifest& manifest);
 
+// Throws InputError unless `checkpoint` continues this experiment in `directory`: written by
+// the same manifest (manifest_fingerprint) and algorithm, with as many parameters, and
+// fewer measured iterations than run.iterations. run_experiment checks it when resuming;
+// the app may check it first, to refuse before it announces anything.
+void check_resumable(const Experiment& experiment, const std::filesystem::path& directory,
+                     const Checkpoint& checkpoint);
+
 // Ranks 1..K-1 of a distributed run: the same iterations as rank 0's run_experiment in
 // lockstep (sampling their episodes, the same updates), writing nothing. `control.resume`
 // is rank 0's checkpoint (the app broadcasts it); `control.stop` this rank's flag. Throws

@@ -76,6 +76,14 @@ case $mode in
     "${mpirun[@]}" -n 1 "$bin/pois-mpi" resume "$work/split" --quiet --set run.iterations=30
     same_run "$work/single" "$work/split"
     echo "ok: resumed on 3 then 1 ranks = uninterrupted"
+    # Nothing left to run: every rank refuses during setup, with exit 2 and no MPI_Abort.
+    rc=0
+    "${mpirun[@]}" -n 2 "$bin/pois-mpi" resume "$work/split" > "$work/done.log" 2> "$work/done-err.log" || rc=$?
+    [[ $rc -eq 2 ]] || fail "resuming a finished run: exit code $rc, not 2"
+    grep -q "already has 30 iterations" "$work/done-err.log" || fail "the refusal does not give the run's length"
+    ! grep -q "MPI_ABORT" "$work/done-err.log" || fail "the refusal aborted MPI_COMM_WORLD"
+    ! grep -q "resuming" "$work/done.log" || fail "a refused resume announced itself"
+    echo "ok: a finished run's resume is refused on every rank"
     ;;
   failure)
     sets=(--set run.checkpoint_every=1 --set run.iterations=10 --set environment.fail_rank=1

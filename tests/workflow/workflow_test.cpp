@@ -69,6 +69,19 @@ TEST_F(Workflow, ResumedRunEqualsUninterruptedRun) {
   EXPECT_NE(r.err.find("already has 7 iterations"), std::string::npos) << r.err;
 }
 
+// The announcement counts progress.csv's rows (a finished 3-iteration run: 3, though its
+// checkpoint has 2 updates) and comes only once the resume is accepted.
+TEST_F(Workflow, ResumeAnnouncesTheRowsItKeepsAndARefusalAnnouncesNothing) {
+  const fs::path part = small_run("part", 3);
+  Result r = run({"resume", part.string()});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("already has 3 iterations"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("resuming"), std::string::npos) << r.out;
+  r = run({"resume", part.string(), "--set", "run.iterations=4"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.rfind("resuming " + part.string() + " after iteration 3\n", 0), 0u) << r.out;
+}
+
 TEST_F(Workflow, ActionBasedResumeEqualsUninterruptedRun) {
   const fs::path whole = small_run("whole", 5, apois_manifest);
   const fs::path part = small_run("part", 2, apois_manifest);
