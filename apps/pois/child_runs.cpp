@@ -15,11 +15,38 @@
 #include "checkpoint/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
+#include "manifest/document.hpp"
 #include "statistics.hpp"
 
 extern char** environ;
 
 namespace pois::app {
+
+RunLock lock_output_directory(const std::string& out, const std::string& command) {
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
+    throw InputError({"--out", 0, 0}, out + " exists and is not a directory");
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw InputError({"--out", 0, 0}, "cannot create " + out + ": " + ec.message());
+  return RunLock::acquire(out, command);
+}
+
+void check_seed_range(std::uint64_t base, std::int64_t seeds) {
+  if (seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
+  constexpr auto most = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+  if (base > most || static_cast<std::uint64_t>(seeds) - 1 > most - base)
+    throw InputError({"--seeds", 0, 0}, std::to_string(seeds) + " seeds from run.seed " +
+                                            std::to_string(base) + " go past the largest seed, " +
+                                            std::to_string(most) +
+                                            " (run.seed + seeds - 1 must be at most that)");
+}
+
+void refuse_output_override(const std::vector<std::string>& overrides) {
+  for (const auto& s : overrides)
+    if (ManifestDocument::override_path(s) == "run.output")
+      throw InputError({"--set " + s, 0, 0},
+                       "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
+}
 
 namespace fs = std::filesystem;
 

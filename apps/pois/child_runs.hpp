@@ -1,5 +1,6 @@
-// What `pois sweep` and `pois study` share: `pois run` / `pois resume` child processes,
-// one per seed directory, and the aggregate of finished seeds.
+// What `pois sweep`, `pois study` and `pois-mpi sweep` share: their output directory and
+// seeds, `pois run` / `pois resume` child processes, one per seed directory, and the
+// aggregate of finished seeds.
 #pragma once
 
 #include <sys/types.h>
@@ -9,7 +10,22 @@
 #include <string>
 #include <vector>
 
+#include "run/run_lock.hpp"
+
 namespace pois::app {
+
+// OUT (--out) of a command that writes many runs: made when missing, refused when it is
+// not a directory, and locked for `command` so that one such command at a time writes it.
+// Throws InputError naming --out.
+RunLock lock_output_directory(const std::string& out, const std::string& command);
+
+// Throws InputError naming --seeds unless `seeds` >= 1 and run.seed values base ..
+// base + seeds - 1 all fit a TOML integer (at most 2^63 - 1).
+void check_seed_range(std::uint64_t base, std::int64_t seeds);
+
+// Throws InputError naming the flag when an override (--set) sets run.output: a sweep
+// gives seed s the directory OUT/seed-<s>.
+void refuse_output_override(const std::vector<std::string>& overrides);
 
 // DIR/seed-<s>.
 std::filesystem::path seed_directory(const std::filesystem::path& dir, std::uint64_t seed);

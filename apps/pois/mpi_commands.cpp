@@ -271,24 +271,12 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
   if (c.rank() == 0) {
     try {
       if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
-      for (const auto& s : o.overrides)
-        if (ManifestDocument::override_path(s) == "run.output")
-          throw InputError({"--set " + s, 0, 0},
-                           "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
+      refuse_output_override(o.overrides);
       m = read_manifest(o.manifest);
       const auto loaded = load(m, o.overrides);  // refuses a bad manifest before anything starts
       base_seed = loaded->manifest.run.seed;
-      const auto largest = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-      if (static_cast<std::uint64_t>(o.seeds) - 1 > largest - base_seed)
-        throw InputError({"--seeds", 0, 0}, std::to_string(o.seeds) + " seeds from run.seed " +
-                                                std::to_string(base_seed) + " go past the largest seed, " +
-                                                std::to_string(largest));
-      std::error_code ec;
-      if (fs::exists(out, ec) && !fs::is_directory(out, ec))
-        throw InputError({"--out", 0, 0}, o.out + " exists and is not a directory");
-      fs::create_directories(out, ec);
-      if (ec) throw InputError({"--out", 0, 0}, "cannot create " + o.out + ": " + ec.message());
-      lock.emplace(RunLock::acquire(out, "sweep"));
+      check_seed_range(base_seed, o.seeds);
+      lock.emplace(lock_output_directory(o.out, "sweep"));
       std::printf("sweep %s: %lld seeds from %llu over %d rank%s -> %s\n", o.manifest.c_str(),
                   static_cast<long long>(o.seeds), static_cast<unsigned long long>(base_seed), c.size(),
                   c.size() == 1 ? "" : "s", out.string().c_str());

@@ -272,11 +272,7 @@ int study_command(const StudyOptions& o) {
         }
       }
     std::error_code ec;
-    if (fs::exists(out, ec) && !fs::is_directory(out, ec))
-      throw InputError({"--out", 0, 0}, o.out + " exists and is not a directory");
-    fs::create_directories(out, ec);
-    if (ec) throw InputError({"--out", 0, 0}, "cannot create " + o.out + ": " + ec.message());
-    lock.emplace(RunLock::acquire(out, "study"));
+    lock.emplace(lock_output_directory(o.out, "study"));
     // A curve's runs were made from one manifest and one set of overrides; refuse to mix.
     for (const auto& f : study.figures)
       for (const auto& c : f.curves) {

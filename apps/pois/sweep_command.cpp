@@ -30,13 +30,6 @@ namespace pois::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// run.seed is a TOML integer: at most 2^63 - 1.
-constexpr std::uint64_t largest_seed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-
-}  // namespace
-
 int sweep_command(const SweepOptions& o) {
   std::unique_ptr<Loaded> loaded;
   const fs::path out(o.out);
@@ -44,27 +37,13 @@ int sweep_command(const SweepOptions& o) {
   try {
     if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
     if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
-    for (const auto& s : o.overrides)
-      if (ManifestDocument::override_path(s) == "run.output")
-        throw InputError({"--set " + s, 0, 0},
-                         "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
+    refuse_output_override(o.overrides);
     std::vector<std::string> check = o.overrides;
     check.push_back("run.threads=1");
     loaded = load_experiment(o.manifest, check);  // refuses a bad manifest before anything starts
-    // Seeds run.seed .. run.seed + K - 1 must all be seeds a manifest can hold.
-    const std::uint64_t base = loaded->manifest.run.seed, most = largest_seed;
-    if (base > most || static_cast<std::uint64_t>(o.seeds) - 1 > most - base)
-      throw InputError({"--seeds", 0, 0}, std::to_string(o.seeds) + " seeds from run.seed " +
-                                              std::to_string(base) + " go past the largest seed, " +
-                                              std::to_string(most) +
-                                              " (run.seed + seeds - 1 must be at most that)");
-    std::error_code ec;
-    if (fs::exists(out, ec) && !fs::is_directory(out, ec))
-      throw InputError({"--out", 0, 0}, o.out + " exists and is not a directory");
-    fs::create_directories(out, ec);
-    if (ec) throw InputError({"--out", 0, 0}, "cannot create " + o.out + ": " + ec.message());
+    check_seed_range(loaded->manifest.run.seed, o.seeds);
     // One sweep at a time in OUT; each seed's run also locks its own directory.
-    lock.emplace(RunLock::acquire(out, "sweep"));
+    lock.emplace(lock_output_directory(o.out, "sweep"));
   } catch (...) {
     return report_error(std::current_exception());
   }
