@@ -23,7 +23,8 @@ struct RunOptions {
 
 struct ResumeOptions {
   std::string directory;
-  std::vector<std::string> overrides;  // run.iterations, run.threads, run.lanes, run.checkpoint_every
+  std::vector<std::string>
+      overrides;  // run.iterations, run.threads, run.lanes, run.checkpoint_every, run.save_batches
   bool quiet = false;
 };
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "command_flags.hpp"
 #include "commands.hpp"
 #include "core/version.hpp"
 #include "integer_flags.hpp"
@@ -17,25 +18,9 @@ int main(int argc, char** argv) {
   const CLI::Validator int64_flag = integer_flag<std::int64_t>(), uint64_flag = integer_flag<std::uint64_t>();
 
   RunOptions run;
-  auto* run_cmd = app.add_subcommand("run", "Run an experiment (the default experiment without MANIFEST)");
-  run_cmd->add_option("manifest", run.manifest, "Manifest file (.toml)");
-  run_cmd->add_option("--out,-o", run.out, "Run directory (default: run.output, else runs/<name>-<date-time>)");
-  run_cmd->add_option("--set", run.overrides, "Override a manifest value: key.path=value (repeatable)")
-      ->take_all()
-      ->allow_extra_args(false);
-  run_cmd->add_flag("--force", run.force, "Write into a run directory that already holds a run");
-  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display");
-
+  CLI::App* run_cmd = add_run_command(app, run);
   ResumeOptions resume;
-  auto* resume_cmd = app.add_subcommand("resume", "Continue a run from its last checkpoint");
-  resume_cmd->add_option("directory", resume.directory, "Run directory")->required();
-  resume_cmd
-      ->add_option("--set", resume.overrides,
-                   "Change run.iterations (or run.threads, run.lanes, run.checkpoint_every, "
-                   "run.save_batches): key=value")
-      ->take_all()
-      ->allow_extra_args(false);
-  resume_cmd->add_flag("--quiet,-q", resume.quiet, "No progress display");
+  CLI::App* resume_cmd = add_resume_command(app, resume, "Continue a run from its last checkpoint");
 
   EvalOptions eval;
   auto* eval_cmd = app.add_subcommand("eval", "Evaluate a run's learned policy: mean return with a 95% interval");
@@ -52,17 +37,10 @@ int main(int argc, char** argv) {
                      "Sample actions (action-based) or controller parameters (parameter-based) instead of the mean");
 
   SweepOptions sweep;
-  auto* sweep_cmd = app.add_subcommand("sweep", "Run a manifest over several seeds and aggregate the learning curves");
-  sweep_cmd->add_option("manifest", sweep.manifest, "Manifest file (.toml)")->required();
-  sweep_cmd->add_option("--seeds,-k", sweep.seeds, "Number of seeds: run.seed, run.seed + 1, ...")
-      ->required()
-      ->check(int64_flag);
+  CLI::App* sweep_cmd =
+      add_sweep_command(app, sweep, "Run a manifest over several seeds and aggregate the learning curves");
   sweep_cmd->add_option("--jobs,-j", sweep.jobs, "Seeds run at once (default: one per core)")
       ->check(int64_flag);
-  sweep_cmd->add_option("--out,-o", sweep.out, "Sweep directory (seed-<s>/ per seed, aggregate.csv)")->required();
-  sweep_cmd->add_option("--set", sweep.overrides, "Override a manifest value for every seed: key.path=value")
-      ->take_all()
-      ->allow_extra_args(false);
 
   StudyOptions study;
   bool study_no_png = false;

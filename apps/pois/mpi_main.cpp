@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <iostream>
 
+#include "command_flags.hpp"
 #include "core/version.hpp"
 #include "distributed/metered_communicator.hpp"
-#include "integer_flags.hpp"
 #include "mpi_commands.hpp"
 #include "mpi_communicator.hpp"
 
@@ -23,39 +23,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RunOptions run;
-  auto* run_cmd = app.add_subcommand("run", "Run an experiment (the default experiment without MANIFEST)");
-  run_cmd->add_option("manifest", run.manifest, "Manifest file (.toml)");
-  run_cmd->add_option("--out,-o", run.out,
-                      "Run directory (default: run.output, else runs/<name>-<date-time>)");
-  run_cmd->add_option("--set", run.overrides, "Override a manifest value: key.path=value (repeatable)")
-      ->take_all()
-      ->allow_extra_args(false);
-  run_cmd->add_flag("--force", run.force, "Write into a run directory that already holds a run");
-  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display");
-
+  CLI::App* run_cmd = add_run_command(app, run);
   ResumeOptions resume;
-  auto* resume_cmd =
-      app.add_subcommand("resume", "Continue a run from its last checkpoint (any number of ranks)");
-  resume_cmd->add_option("directory", resume.directory, "Run directory")->required();
-  resume_cmd
-      ->add_option("--set", resume.overrides,
-                   "Change run.iterations (or run.threads, run.lanes, run.checkpoint_every): key=value")
-      ->take_all()
-      ->allow_extra_args(false);
-  resume_cmd->add_flag("--quiet,-q", resume.quiet, "No progress display");
-
+  CLI::App* resume_cmd =
+      add_resume_command(app, resume, "Continue a run from its last checkpoint (any number of ranks)");
   SweepOptions sweep;
-  auto* sweep_cmd =
-      app.add_subcommand("sweep", "Run a manifest over several seeds, the seeds spread over the ranks");
-  sweep_cmd->add_option("manifest", sweep.manifest, "Manifest file (.toml)")->required();
-  sweep_cmd->add_option("--seeds,-k", sweep.seeds, "Number of seeds: run.seed, run.seed + 1, ...")
-      ->required()
-      ->check(integer_flag<std::int64_t>());
-  sweep_cmd->add_option("--out,-o", sweep.out, "Sweep directory (seed-<s>/ per seed, aggregate.csv)")
-      ->required();
-  sweep_cmd->add_option("--set", sweep.overrides, "Override a manifest value for every seed: key.path=value")
-      ->take_all()
-      ->allow_extra_args(false);
+  CLI::App* sweep_cmd =
+      add_sweep_command(app, sweep, "Run a manifest over several seeds, the seeds spread over the ranks");
 
   try {
     app.parse(argc, argv);
