@@ -1,8 +1,5 @@
 #include "child_runs.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,8 +14,6 @@
 #include "csv_table.hpp"
 #include "manifest/document.hpp"
 #include "statistics.hpp"
-
-extern char** environ;
 
 namespace pois::app {
 
@@ -81,22 +76,6 @@ bool is_complete(const fs::path& run, std::size_t iterations) {
   } catch (const InputError&) {
     return false;
   }
-}
-
-pid_t spawn_child(const std::vector<std::string>& args, const fs::path& log, bool append) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
-                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-  return pid;
 }
 
 void write_aggregate(const fs::path& file, const std::vector<fs::path>& runs, std::size_t most_rows) {

@@ -1,9 +1,7 @@
 // What `pois sweep`, `pois study` and `pois-mpi sweep` share: their output directory and
-// seeds, `pois run` / `pois resume` child processes, one per seed directory, and the
-// aggregate of finished seeds.
+// seeds, the seed directories, and the aggregate of finished seeds (their child processes:
+// child_pool.hpp).
 #pragma once
-
-#include <sys/types.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -32,9 +30,6 @@ std::filesystem::path seed_directory(const std::filesystem::path& dir, std::uint
 
 // A run that finished (status "complete") with at least `iterations` rows.
 bool is_complete(const std::filesystem::path& run, std::size_t iterations);
-
-// Starts `args` (args[0] an absolute path) with stdout and stderr into `log`.
-pid_t spawn_child(const std::vector<std::string>& args, const std::filesystem::path& log, bool append);
 
 // Per iteration up to `most_rows`: the mean over the runs of their mean returns and its 95%
 // Student-t interval (K - 1 degrees of freedom), written to `file`. Two passes over the

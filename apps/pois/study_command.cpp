@@ -5,7 +5,6 @@
 // and resumes what is not; at the end each curve gets aggregate.csv, each figure
 // DIR/<figure>.svg, and DIR/final.csv the value at the budget with its cost.
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,13 +12,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <sstream>
 #include <thread>
 
 #include "checkpoint/atomic_file.hpp"
 #include "checkpoint/checkpoint.hpp"
+#include "child_pool.hpp"
 #include "child_runs.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
@@ -323,96 +322,58 @@ int study_command(const StudyOptions& o) {
   const std::size_t parallel = std::max<std::size_t>(
       1, std::min<std::size_t>(jobs.size(), o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores));
   const std::size_t threads = std::max<std::size_t>(1, cores / parallel);
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::printf("study %s: %zu figures, %zu runs, %zu at a time -> %s\n", o.file.c_str(), study.figures.size(),
               jobs.size(), parallel, out.string().c_str());
   std::fflush(stdout);
 
   const std::atomic<bool>& stop = install_stop_signals();
-  struct Running {
-    Job job;
-    std::string command;
-    std::chrono::steady_clock::time_point started;
-  };
-  std::map<pid_t, Running> running;
   std::size_t next = 0, failed = 0, interrupted = 0, kept = 0;
-  bool forwarded = false;
   auto name = [&](const Job& j) {
     return study.figures[j.figure].name + "/" + study.figures[j.figure].curves[j.curve].directory + " seed " +
            std::to_string(j.seed);
   };
+  auto run_directory = [&](const Job& j) {
+    const StudyFigure& f = study.figures[j.figure];
+    return seed_directory(curve_directory(out, f, f.curves[j.curve]), j.seed);
+  };
   try {
-    while (next < jobs.size() || !running.empty()) {
-      while (!stop.load() && running.size() < parallel && next < jobs.size()) {
-        const Job j = jobs[next++];
-        const StudyFigure& f = study.figures[j.figure];
-        const StudyCurve& c = f.curves[j.curve];
-        const fs::path dir = seed_directory(curve_directory(out, f, c), j.seed);
+    ChildPool pool(parallel);
+    std::vector<bool> resumed(jobs.size());
+    while (next < jobs.size() || !pool.empty()) {
+      while (!stop.load() && pool.has_room() && next < jobs.size()) {
+        const std::size_t k = next++;
+        const StudyCurve& c = study.figures[jobs[k].figure].curves[jobs[k].curve];
+        const fs::path dir = run_directory(jobs[k]);
         const auto budget = static_cast<std::size_t>(c.iterations);
         if (has_rows(dir, budget)) {
           ++kept;
           continue;
         }
         fs::create_directories(dir);
-        bool user_threads = false;
-        for (const auto& s : c.overrides) user_threads = user_threads || s.rfind("run.threads=", 0) == 0;
-        std::vector<std::string> args{self};
-        std::string command;
-        const bool resume = fs::exists(dir / "progress.csv") && !latest_checkpoint(dir).empty();
-        if (resume) {
-          args.insert(args.end(), {"resume", dir.string(), "--quiet", "--set",
-                                   "run.iterations=" + std::to_string(budget)});
-          command = "resume";
-        } else {
-          args.insert(args.end(), {"run", c.manifest.string(), "--out", dir.string(), "--quiet", "--force"});
-          for (const auto& s : c.overrides) args.insert(args.end(), {"--set", s});
-          args.insert(args.end(), {"--set", "run.seed=" + std::to_string(j.seed), "--set",
-                                   "run.iterations=" + std::to_string(budget)});
-          command = "run";
-        }
-        if (!user_threads) args.insert(args.end(), {"--set", "run.threads=" + std::to_string(threads)});
-        const pid_t pid = spawn_child(args, dir / "pois.log", resume);
-        running[pid] = {j, command, std::chrono::steady_clock::now()};
-        std::printf("%s: %s\n", name(j).c_str(), resume ? "resumed" : "started");
+        const ChildRun run = child_run(dir, c.manifest.string(), c.overrides, jobs[k].seed, budget, threads);
+        resumed[k] = run.resume;
+        pool.start(k, run, dir / "pois.log");
+        std::printf("%s: %s\n", name(jobs[k]).c_str(), run.resume ? "resumed" : "started");
         std::fflush(stdout);
       }
-      if (running.empty()) break;
-      if (stop.load() && !forwarded) {
-        for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
-        forwarded = true;
-      }
-      int status = 0;
-      rusage ru{};
-      const pid_t pid = ::wait4(-1, &status, WNOHANG, &ru);
-      if (pid <= 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        continue;
-      }
-      const auto found = running.find(pid);
-      if (found == running.end()) continue;
-      const Running r = found->second;
-      running.erase(found);
-      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      const StudyFigure& f = study.figures[r.job.figure];
-      const fs::path dir = seed_directory(curve_directory(out, f, f.curves[r.job.curve]), r.job.seed);
-      append_cost(dir, r.command,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - r.started).count(), ru,
-                  code);
-      if (code == 0) {
-        std::printf("%s: complete\n", name(r.job).c_str());
-      } else if (code > 128) {
+      if (pool.empty()) break;
+      const ChildEnd end = pool.wait(stop);
+      const Job& j = jobs[end.job];
+      const fs::path dir = run_directory(j);
+      append_cost(dir, resumed[end.job] ? "resume" : "run", end.wall_s, end.usage, end.code);
+      if (end.code == 0) {
+        std::printf("%s: complete\n", name(j).c_str());
+      } else if (end.code > 128) {
         ++interrupted;
-        std::printf("%s: interrupted (checkpoint kept)\n", name(r.job).c_str());
+        std::printf("%s: interrupted (checkpoint kept)\n", name(j).c_str());
       } else {
         ++failed;
-        std::printf("%s: failed with exit code %d, see %s\n", name(r.job).c_str(), code,
+        std::printf("%s: failed with exit code %d, see %s\n", name(j).c_str(), end.code,
                     (dir / "pois.log").string().c_str());
       }
       std::fflush(stdout);
     }
   } catch (const std::exception& e) {
-    for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
-    for (const auto& [pid, r] : running) ::waitpid(pid, nullptr, 0);
     std::cerr << "pois: study failed: " << e.what() << "\n";
     return exit_failure;
   }

@@ -3,7 +3,6 @@
 // Processes keep seeds apart (a crash loses one seed) and get signals like any run: on
 // Ctrl-C each child checkpoints; the same sweep command later resumes them and keeps the
 // complete ones.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,11 +12,11 @@
 #include <cstring>
 #include <iostream>
 #include <limits>
-#include <map>
 #include <optional>
 #include <thread>
 
 #include "checkpoint/checkpoint.hpp"
+#include "child_pool.hpp"
 #include "child_runs.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
@@ -52,85 +51,58 @@ int sweep_command(const SweepOptions& o) {
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   const auto jobs = static_cast<std::size_t>(
       std::min<std::uint64_t>(seeds, o.jobs > 0 ? static_cast<std::uint64_t>(o.jobs) : cores));
-  bool user_threads = false;
-  for (const auto& s : o.overrides) user_threads = user_threads || s.rfind("run.threads=", 0) == 0;
+  bool own_threads = false;
+  for (const auto& s : o.overrides)
+    own_threads = own_threads || ManifestDocument::override_path(s) == "run.threads";
   // Jobs x threads stays within the cores (at least one thread each).
   const std::size_t threads = std::max<std::size_t>(1, cores / jobs);
   const std::uint64_t base_seed = loaded->manifest.run.seed;
-  const std::string iterations = std::to_string(loaded->manifest.run.iterations);
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const auto iterations = static_cast<std::size_t>(loaded->manifest.run.iterations);
   std::printf("sweep %s: %llu seeds from %llu, %zu at a time, %s threads each -> %s\n", o.manifest.c_str(),
               static_cast<unsigned long long>(seeds), static_cast<unsigned long long>(base_seed), jobs,
-              user_threads ? "run.threads" : std::to_string(threads).c_str(), out.string().c_str());
+              own_threads ? "run.threads" : std::to_string(threads).c_str(), out.string().c_str());
   std::fflush(stdout);
   loaded.reset();
 
   const std::atomic<bool>& stop = install_stop_signals();
   // Seeds are handed out one by one: nothing is kept per seed but the running ones.
   std::uint64_t handed_out = 0;
-  std::map<pid_t, std::uint64_t> running;
   std::size_t failed = 0, interrupted = 0;
-  bool forwarded = false;
   auto seed_dir = [&](std::uint64_t s) { return seed_directory(out, s); };
 
   try {
-    while (handed_out < seeds || !running.empty()) {
-      while (!stop.load() && running.size() < jobs && handed_out < seeds) {
+    ChildPool pool(jobs);
+    while (handed_out < seeds || !pool.empty()) {
+      while (!stop.load() && pool.has_room() && handed_out < seeds) {
         const std::uint64_t s = base_seed + handed_out++;
         const fs::path dir = seed_dir(s);
         fs::create_directories(dir);
-        std::vector<std::string> args{self};
-        bool append = false;
-        if (is_complete(dir, static_cast<std::size_t>(std::stoll(iterations)))) {
+        if (is_complete(dir, iterations)) {
           std::printf("seed %llu: already complete, kept\n", static_cast<unsigned long long>(s));
           continue;
         }
-        if (fs::exists(dir / "progress.csv") && !latest_checkpoint(dir).empty()) {
-          args.insert(args.end(),
-                      {"resume", dir.string(), "--quiet", "--set", "run.iterations=" + iterations});
-          append = true;
-        } else {
-          args.insert(args.end(), {"run", o.manifest, "--out", dir.string(), "--quiet", "--force"});
-          for (const auto& set : o.overrides) args.insert(args.end(), {"--set", set});
-          args.insert(args.end(), {"--set", "run.seed=" + std::to_string(s)});
-        }
-        if (!user_threads) args.insert(args.end(), {"--set", "run.threads=" + std::to_string(threads)});
-        running[spawn_child(args, dir / "pois.log", append)] = s;
-        std::printf("seed %llu: %s\n", static_cast<unsigned long long>(s), append ? "resumed" : "started");
+        const ChildRun run = child_run(dir, o.manifest, o.overrides, s, iterations, threads);
+        pool.start(s, run, dir / "pois.log");
+        std::printf("seed %llu: %s\n", static_cast<unsigned long long>(s),
+                    run.resume ? "resumed" : "started");
         std::fflush(stdout);
       }
-      if (running.empty()) break;
-      if (stop.load() && !forwarded) {
-        // Children in our terminal's process group have the signal already; others need it.
-        for (const auto& [pid, s] : running) ::kill(pid, SIGTERM);
-        forwarded = true;
-      }
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-      if (pid <= 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        continue;
-      }
-      const auto found = running.find(pid);
-      if (found == running.end()) continue;
-      const std::uint64_t s = found->second;
-      running.erase(found);
-      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      if (code == 0) {
-        std::printf("seed %llu: complete\n", static_cast<unsigned long long>(s));
-      } else if (code > 128) {
+      if (pool.empty()) break;
+      const ChildEnd end = pool.wait(stop);
+      const auto s = static_cast<unsigned long long>(end.job);
+      if (end.code == 0) {
+        std::printf("seed %llu: complete\n", s);
+      } else if (end.code > 128) {
         ++interrupted;
-        std::printf("seed %llu: interrupted (checkpoint kept)\n", static_cast<unsigned long long>(s));
+        std::printf("seed %llu: interrupted (checkpoint kept)\n", s);
       } else {
         ++failed;
-        std::printf("seed %llu: failed with exit code %d, see %s\n", static_cast<unsigned long long>(s), code,
-                    (seed_dir(s) / "pois.log").string().c_str());
+        std::printf("seed %llu: failed with exit code %d, see %s\n", s, end.code,
+                    (seed_dir(end.job) / "pois.log").string().c_str());
       }
       std::fflush(stdout);
     }
   } catch (const std::exception& e) {
-    for (const auto& [pid, s] : running) ::kill(pid, SIGTERM);
-    for (const auto& [pid, s] : running) ::waitpid(pid, nullptr, 0);
     std::cerr << "pois: sweep failed: " << e.what() << "\n";
     return exit_failure;
   }
@@ -146,7 +118,7 @@ int sweep_command(const SweepOptions& o) {
   try {
     std::vector<fs::path> runs;
     for (std::uint64_t k = 0; k < seeds; ++k) runs.push_back(seed_dir(base_seed + k));
-    write_aggregate(out / "aggregate.csv", runs, static_cast<std::size_t>(std::stoll(iterations)));
+    write_aggregate(out / "aggregate.csv", runs, iterations);
   } catch (const std::exception& e) {
     std::cerr << "pois: " << e.what() << "\n";
     return exit_failure;
