@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <stdexcept>
@@ -82,6 +83,11 @@ ChildEnd ChildPool::wait(const std::atomic<bool>& stop) {
     int status = 0;
     rusage usage{};
     const pid_t pid = ::wait4(-1, &status, WNOHANG, &usage);
+    if (pid < 0 && errno == ECHILD) {
+      // Someone else reaped them: their pids may already be another process's.
+      running_.clear();
+      throw std::runtime_error("the child processes were lost (waited for by another part of the process)");
+    }
     const auto found = pid > 0 ? running_.find(pid) : running_.end();
     if (found == running_.end()) {
       if (pid <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
