@@ -31,10 +31,10 @@ struct ResumeOptions {
 struct EvalOptions {
   std::string source;  // run directory or checkpoint file
   std::int64_t episodes = 100;
-  std::optional<std::uint64_t> seed;  // default: the run's seed
-  std::string trace;                  // CSV of every step, or empty
-  bool stochastic = false;            // sample actions (action-based) or controller parameters
-  std::string render;                 // animated SVG of one episode, or empty
+  std::optional<std::uint64_t> seed;    // default: the run's seed
+  std::string trace;                    // CSV of every step, or empty
+  bool stochastic = false;              // sample actions (action-based) or controller parameters
+  std::string render;                   // animated SVG of one episode, or empty
   std::optional<std::int64_t> episode;  // the episode --render draws (default 0)
 };
 

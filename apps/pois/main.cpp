@@ -10,9 +10,10 @@
 
 int main(int argc, char** argv) {
   using namespace pois::app;
-  CLI::App app{"pois: policy optimization via importance sampling.\n"
-               "Runs experiments described by TOML manifests with plugin components.",
-               "pois"};
+  CLI::App app{
+      "pois: policy optimization via importance sampling.\n"
+      "Runs experiments described by TOML manifests with plugin components.",
+      "pois"};
   app.set_version_flag("--version", pois::version_text());
   app.require_subcommand(1);
   const CLI::Validator int64_flag = integer_flag<std::int64_t>(), uint64_flag = integer_flag<std::uint64_t>();
@@ -23,8 +24,10 @@ int main(int argc, char** argv) {
   CLI::App* resume_cmd = add_resume_command(app, resume, "Continue a run from its last checkpoint");
 
   EvalOptions eval;
-  auto* eval_cmd = app.add_subcommand("eval", "Evaluate a run's learned policy: mean return with a 95% interval");
-  eval_cmd->add_option("source", eval.source, "Run directory (its last checkpoint) or checkpoint file")->required();
+  auto* eval_cmd =
+      app.add_subcommand("eval", "Evaluate a run's learned policy: mean return with a 95% interval");
+  eval_cmd->add_option("source", eval.source, "Run directory (its last checkpoint) or checkpoint file")
+      ->required();
   eval_cmd->add_option("--episodes,-n", eval.episodes, "Episodes to roll out (default 100)")
       ->check(int64_flag);
   eval_cmd->add_option("--seed", eval.seed, "Evaluation seed (default: the run's seed)")->check(uint64_flag);
@@ -33,8 +36,9 @@ int main(int argc, char** argv) {
                        "Write one episode as an animated SVG (the task's drawing, or its observations)");
   eval_cmd->add_option("--episode", eval.episode, "The episode --render draws, 0 to episodes - 1 (default 0)")
       ->check(int64_flag);
-  eval_cmd->add_flag("--stochastic", eval.stochastic,
-                     "Sample actions (action-based) or controller parameters (parameter-based) instead of the mean");
+  eval_cmd->add_flag(
+      "--stochastic", eval.stochastic,
+      "Sample actions (action-based) or controller parameters (parameter-based) instead of the mean");
 
   SweepOptions sweep;
   CLI::App* sweep_cmd =
@@ -81,9 +85,11 @@ int main(int argc, char** argv) {
 
   std::string validate_manifest;
   std::vector<std::string> validate_overrides;
-  auto* validate_cmd = app.add_subcommand("validate", "Check a manifest and build its components without running");
+  auto* validate_cmd =
+      app.add_subcommand("validate", "Check a manifest and build its components without running");
   validate_cmd->add_option("manifest", validate_manifest, "Manifest file (.toml)")->required();
-  validate_cmd->add_option("--set", validate_overrides, "Override a manifest value: key.path=value (repeatable)")
+  validate_cmd
+      ->add_option("--set", validate_overrides, "Override a manifest value: key.path=value (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
 
@@ -91,7 +97,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> paths;
   auto* plugins_cmd = app.add_subcommand("plugins", "List the plugin libraries and their components");
   plugins_cmd->add_flag("--verbose,-v", verbose, "Load each library and print every component's parameters");
-  plugins_cmd->add_flag("--markdown", markdown, "Print the parameter reference as Markdown (docs/components.md)");
+  plugins_cmd->add_flag("--markdown", markdown,
+                        "Print the parameter reference as Markdown (docs/components.md)");
   plugins_cmd->add_option("--path", paths, "Also search this directory first (repeatable)");
 
   CheckPluginOptions check;
@@ -118,7 +125,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "pois: " << e.what() << "\n" << "Run 'pois --help' for usage.\n";
+    std::cerr << "pois: " << e.what() << "\n"
+              << "Run 'pois --help' for usage.\n";
     return exit_bad_input;
   }
 

@@ -1,3 +1,4 @@
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -5,7 +6,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "console_progress.hpp"
@@ -20,14 +20,15 @@ namespace pois::app {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<Loaded> load_experiment(const std::string& manifest, const std::vector<std::string>& overrides) {
+std::unique_ptr<Loaded> load_experiment(const std::string& manifest,
+                                        const std::vector<std::string>& overrides) {
   auto l = std::make_unique<Loaded>();
-  ManifestDocument doc = manifest.empty()
-                             ? ManifestDocument::parse_string(default_manifest_text,
-                                                              std::string("<default experiment: ") +
-                                                                  default_manifest_name + ".toml>",
-                                                              fs::current_path())
-                             : ManifestDocument::parse_file(manifest);
+  ManifestDocument doc =
+      manifest.empty()
+          ? ManifestDocument::parse_string(
+                default_manifest_text,
+                std::string("<default experiment: ") + default_manifest_name + ".toml>", fs::current_path())
+          : ManifestDocument::parse_file(manifest);
   l->name = manifest.empty() ? default_manifest_name : fs::path(manifest).stem().string();
   for (const auto& o : overrides) doc.apply_override(o);
   l->registry = std::make_unique<Registry>(plugin_directories(doc));
@@ -81,10 +82,11 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
     RunOutcome o = run_experiment(*loaded.experiment, run_directory, quiet ? nullptr : &progress, control);
     progress.finish();
     if (o.status == "interrupted") {
-      std::printf("interrupted by signal %d after iteration %zu of %lld; checkpoint %s\n"
-                  "continue with: pois resume %s\n",
-                  stop_signal(), o.iterations, static_cast<long long>(loaded.manifest.run.iterations),
-                  o.checkpoint.string().c_str(), directory.string().c_str());
+      std::printf(
+          "interrupted by signal %d after iteration %zu of %lld; checkpoint %s\n"
+          "continue with: pois resume %s\n",
+          stop_signal(), o.iterations, static_cast<long long>(loaded.manifest.run.iterations),
+          o.checkpoint.string().c_str(), directory.string().c_str());
       std::fflush(stdout);
       return 128 + stop_signal();
     }
@@ -94,9 +96,10 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
                 << "run directory (see summary.json and events.jsonl): " << directory.string() << "\n";
       return exit_failure;
     }
-    std::printf("%s: %zu iterations, %zu episodes, %zu steps in %.2f s; last mean return %.2f\nrun directory: %s\n",
-                o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, o.last_return_mean,
-                directory.string().c_str());
+    std::printf(
+        "%s: %zu iterations, %zu episodes, %zu steps in %.2f s; last mean return %.2f\nrun directory: %s\n",
+        o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, o.last_return_mean,
+        directory.string().c_str());
     return o.status == "complete" ? exit_success : exit_failure;
   } catch (const InputError& e) {
     progress.finish();
@@ -107,7 +110,8 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
     progress.finish();
     std::fflush(stdout);
     std::cerr << "pois: run failed: " << e.what() << "\n"
-              << "run directory (incomplete, see summary.json and events.jsonl): " << directory.string() << "\n";
+              << "run directory (incomplete, see summary.json and events.jsonl): " << directory.string()
+              << "\n";
     return exit_failure;
   }
 }

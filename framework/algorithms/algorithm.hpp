@@ -36,8 +36,8 @@ struct IterationReport {
   double gradient_norm = nan;  // sqrt(g^T G^-1 g) at the behavioural point
   double step_size = nan;      // sum of accepted step sizes of the offline phase
   int offline_iterations = 0;
-  int evaluations = 0;              // surrogate evaluations (line-search steps included)
-  int rollbacks = 0;                // NaN/inf evaluations rolled back
+  int evaluations = 0;  // surrogate evaluations (line-search steps included)
+  int rollbacks = 0;    // NaN/inf evaluations rolled back
   // Per episode, the log importance weight of the accepted target against the behavioural
   // distribution (POIS methods; A-POIS: the sum over the episode's steps of the log ratio
   // of action densities). Empty where the algorithm has none (baselines, no update).

@@ -18,7 +18,8 @@ namespace pois::conformance {
 // interposed: failed), or nothing when it can.
 inline std::optional<CheckResult> allocations_uncountable(const AllocationCounter& counter,
                                                           const std::string& check) {
-  if (!counter.start || !counter.stop) return CheckResult{check, Outcome::skip, "no allocation counter in this host"};
+  if (!counter.start || !counter.stop)
+    return CheckResult{check, Outcome::skip, "no allocation counter in this host"};
   if (counter.interposed && !counter.interposed())
     return failed(check, "malloc is not interposed: allocations cannot be counted");
   return std::nullopt;
@@ -33,7 +34,7 @@ struct ComponentMaker {
   std::shared_ptr<Component> make(const Context& context) const {
     return library.create(info, params, context);
   }
-template <class T>
+  template <class T>
   std::shared_ptr<T> make_as(const Context& context) const {
     auto object = std::dynamic_pointer_cast<T>(make(context));
     if (!object)

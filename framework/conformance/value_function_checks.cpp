@@ -19,10 +19,7 @@
 
 namespace pois::conformance {
 
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 CheckResults check_value_function(const ComponentMaker& maker, const CheckOptions& options) {
   CheckResults out;

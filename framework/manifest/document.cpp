@@ -74,7 +74,7 @@ void ManifestDocument::apply_override(std::string_view assignment) {
     parsed = toml::parse("v = " + text, std::string_view("--set"));
   } catch (const toml::parse_error&) {
     const bool looks_structured = !text.empty() && (text.front() == '[' || text.front() == '{' ||
-                                                     text.front() == '"' || text.front() == '\'');
+                                                    text.front() == '"' || text.front() == '\'');
     if (looks_structured || text.empty())
       throw InputError({flag, 0, 0}, "\"" + text + "\" is not a valid TOML value");
     bare_string = true;

@@ -15,16 +15,26 @@ namespace {
 
 const char* node_type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "table";
-    case toml::node_type::array: return "array";
-    case toml::node_type::string: return "string";
-    case toml::node_type::integer: return "integer";
-    case toml::node_type::floating_point: return "real";
-    case toml::node_type::boolean: return "boolean";
-    case toml::node_type::date: return "date";
-    case toml::node_type::time: return "time";
-    case toml::node_type::date_time: return "date-time";
-    default: return "value";
+    case toml::node_type::table:
+      return "table";
+    case toml::node_type::array:
+      return "array";
+    case toml::node_type::string:
+      return "string";
+    case toml::node_type::integer:
+      return "integer";
+    case toml::node_type::floating_point:
+      return "real";
+    case toml::node_type::boolean:
+      return "boolean";
+    case toml::node_type::date:
+      return "date";
+    case toml::node_type::time:
+      return "time";
+    case toml::node_type::date_time:
+      return "date-time";
+    default:
+      return "value";
   }
 }
 
@@ -62,7 +72,7 @@ Params read_params(const ManifestDocument& doc, const toml::table& table, const 
       for (const auto& s : schema.specs()) known.push_back(s.name);
       std::sort(known.begin(), known.end());
       throw InputError(key_where, "unknown key \"" + k + "\" in [" + path + "] (" + owner +
-                                  " accepts: " + join_names(known) + ")");
+                                      " accepts: " + join_names(known) + ")");
     }
     ParamValue value;
     auto wrong_type = [&] {
@@ -99,8 +109,9 @@ Params read_params(const ManifestDocument& doc, const toml::table& table, const 
           else if (e.is_floating_point())
             list.push_back(e.as_floating_point()->get());
           else
-            throw InputError(doc.location(e, kp), "\"" + kp + "\" expects a list of reals, got an element of type " +
-                                                      node_type_name(e));
+            throw InputError(
+                doc.location(e, kp),
+                "\"" + kp + "\" expects a list of reals, got an element of type " + node_type_name(e));
         }
         value = std::move(list);
         break;
@@ -120,8 +131,8 @@ const toml::table* child_table(const ManifestDocument& doc, const std::string& n
   const toml::node* n = doc.root().get(name);
   if (!n) return nullptr;
   if (!n->is_table())
-    throw InputError(doc.location(*n, name), "\"" + name + "\" must be a table ([" + name + "]), got " +
-                                                 a_or_an(node_type_name(*n)));
+    throw InputError(doc.location(*n, name),
+                     "\"" + name + "\" must be a table ([" + name + "]), got " + a_or_an(node_type_name(*n)));
   return n->as_table();
 }
 
@@ -136,7 +147,8 @@ std::string string_key(const ManifestDocument& doc, const toml::table& t, const 
     throw InputError(doc.location(*n, path + "." + key),
                      "\"" + path + "." + key + "\" expects a string, got " + a_or_an(node_type_name(*n)));
   std::string v = n->as_string()->get();
-  if (v.empty()) throw InputError(doc.location(*n, path + "." + key), "\"" + path + "." + key + "\" is empty");
+  if (v.empty())
+    throw InputError(doc.location(*n, path + "." + key), "\"" + path + "." + key + "\" is empty");
   return v;
 }
 
@@ -190,7 +202,8 @@ ComponentChoice resolve_slot(const ManifestDocument& doc, Registry& registry, co
   static const toml::table empty;
   if (!t && slot.default_plugin.empty())
     throw InputError(algorithm_where, algorithm_name + " needs a [" + slot.name + "] table naming " +
-                                          kinds_text(slot.kinds) + " (plugin = \"...\", component = \"...\")");
+                                          kinds_text(slot.kinds) +
+                                          " (plugin = \"...\", component = \"...\")");
   const SourceLocation where = t ? doc.location(*t, slot.name) : algorithm_where;
   c.where = where;
   const toml::table& table = t ? *t : empty;
@@ -210,7 +223,8 @@ ComponentChoice resolve_slot(const ManifestDocument& doc, Registry& registry, co
   try {
     c.library = registry.load(c.plugin, doc.base_directory());
     // A path is written out absolute, so the run directory's manifest copy finds it too.
-    if (c.plugin.find('/') != std::string::npos || c.plugin.ends_with(".so")) c.plugin = c.library->path().string();
+    if (c.plugin.find('/') != std::string::npos || c.plugin.ends_with(".so"))
+      c.plugin = c.library->path().string();
   } catch (const PluginLoadError& e) {
     throw InputError(plugin_where, e.what());
   } catch (const ComponentError& e) {
@@ -224,9 +238,9 @@ ComponentChoice resolve_slot(const ManifestDocument& doc, Registry& registry, co
                                           "\" (it has: " + join_names(names) + ")");
   }
   if (std::find(slot.kinds.begin(), slot.kinds.end(), c.info->kind) == slot.kinds.end())
-    throw InputError(component_where, "\"" + c.plugin + "/" + c.component + "\" is " + kinds_text({c.info->kind}) +
-                                          "; [" + slot.name + "] of " + algorithm_name + " takes " +
-                                          kinds_text(slot.kinds));
+    throw InputError(component_where, "\"" + c.plugin + "/" + c.component + "\" is " +
+                                          kinds_text({c.info->kind}) + "; [" + slot.name + "] of " +
+                                          algorithm_name + " takes " + kinds_text(slot.kinds));
   c.params = read_params(doc, table, slot.name, c.info->schema, {"plugin", "component"},
                          c.plugin + "/" + c.component, where, c.keys);
   return c;
@@ -294,8 +308,7 @@ ResolvedManifest resolve_manifest(const ManifestDocument& doc, Registry& registr
 
   // [algorithm] first: it decides which other tables exist.
   const toml::table* alg = child_table(doc, "algorithm");
-  if (!alg)
-    throw InputError(doc.start(), "missing [algorithm] table (name = \"p-pois\" or \"a-pois\", ...)");
+  if (!alg) throw InputError(doc.start(), "missing [algorithm] table (name = \"p-pois\" or \"a-pois\", ...)");
   m.algorithm_where = doc.location(*alg, "algorithm");
   const std::string name = string_key(doc, *alg, "algorithm", "name", m.algorithm_where, true);
   m.algorithm = find_algorithm(name);
@@ -311,8 +324,9 @@ ResolvedManifest resolve_manifest(const ManifestDocument& doc, Registry& registr
     const std::string k(key.str());
     if (!known_tables.count(k)) {
       std::vector<std::string> names(known_tables.begin(), known_tables.end());
-      throw InputError(doc.location(node, k), "unknown " + std::string(node.is_table() ? "table [" + k + "]" : "key \"" + k + "\"") +
-                                                  " for " + name + " (expected: " + join_names(names) + ")");
+      throw InputError(doc.location(node, k),
+                       "unknown " + std::string(node.is_table() ? "table [" + k + "]" : "key \"" + k + "\"") +
+                           " for " + name + " (expected: " + join_names(names) + ")");
     }
   }
   m.algorithm_settings = read_params(doc, *alg, "algorithm", m.algorithm->schema, {"name"}, name,
@@ -342,11 +356,21 @@ std::string toml_string(const std::string& s) {
   os << '"';
   for (unsigned char c : s) {
     switch (c) {
-      case '"': os << "\\\""; break;
-      case '\\': os << "\\\\"; break;
-      case '\n': os << "\\n"; break;
-      case '\t': os << "\\t"; break;
-      case '\r': os << "\\r"; break;
+      case '"':
+        os << "\\\"";
+        break;
+      case '\\':
+        os << "\\\\";
+        break;
+      case '\n':
+        os << "\\n";
+        break;
+      case '\t':
+        os << "\\t";
+        break;
+      case '\r':
+        os << "\\r";
+        break;
       default:
         if (c < 0x20)
           os << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
@@ -368,10 +392,14 @@ std::string toml_real(double v) {
 
 std::string toml_value(const ParamValue& v) {
   switch (param_value_type(v)) {
-    case ParamType::boolean: return std::get<bool>(v) ? "true" : "false";
-    case ParamType::integer: return std::to_string(std::get<std::int64_t>(v));
-    case ParamType::real: return toml_real(std::get<double>(v));
-    case ParamType::string: return toml_string(std::get<std::string>(v));
+    case ParamType::boolean:
+      return std::get<bool>(v) ? "true" : "false";
+    case ParamType::integer:
+      return std::to_string(std::get<std::int64_t>(v));
+    case ParamType::real:
+      return toml_real(std::get<double>(v));
+    case ParamType::string:
+      return toml_string(std::get<std::string>(v));
     case ParamType::real_list: {
       std::string s = "[";
       const auto& l = std::get<std::vector<double>>(v);
@@ -397,7 +425,8 @@ std::string manifest_toml(const ResolvedManifest& m, bool results_only) {
       os << field.name << " = " << toml_value(field.value(m.run)) << "\n";
   if (!m.plugin_paths.empty()) {
     os << "\n[plugins]\npaths = [";
-    for (std::size_t i = 0; i < m.plugin_paths.size(); ++i) os << (i ? ", " : "") << toml_string(m.plugin_paths[i]);
+    for (std::size_t i = 0; i < m.plugin_paths.size(); ++i)
+      os << (i ? ", " : "") << toml_string(m.plugin_paths[i]);
     os << "]\n";
   }
   os << "\n[algorithm]\nname = " << toml_string(m.algorithm->name) << "\n";

@@ -29,8 +29,8 @@ struct RunSettings {
   std::int64_t threads = 0;  // 0: all cores
   std::int64_t lanes = 16;
   std::int64_t checkpoint_every = 10;  // iterations between checkpoints; 0: only final/interrupted
-  std::string output;  // run directory ("" : chosen by the app)
-  bool save_batches = false;  // batches/iteration-<k>.csv per iteration (run/batch_file.hpp)
+  std::string output;                  // run directory ("" : chosen by the app)
+  bool save_batches = false;           // batches/iteration-<k>.csv per iteration (run/batch_file.hpp)
 };
 
 // The [run] table, each key bound to its RunSettings field: validation, defaults, the
@@ -45,15 +45,15 @@ using KeyLocations = std::map<std::string, SourceLocation, std::less<>>;
 
 // A slot filled with a component.
 struct ComponentChoice {
-  std::string slot;  // "environment", "policy", ...
+  std::string slot;       // "environment", "policy", ...
   std::string plugin;     // as written (name or path)
   std::string component;  // manifest spelling
   std::shared_ptr<PluginLibrary> library;
   const ComponentInfo* info = nullptr;  // owned by library
-  Params params;          // validated, defaults filled
-  SourceLocation where;   // the slot's table
-  KeyLocations keys;      // where each parameter given was written
-  bool defaulted = false; // the manifest did not name it; the algorithm's default was used
+  Params params;                        // validated, defaults filled
+  SourceLocation where;                 // the slot's table
+  KeyLocations keys;                    // where each parameter given was written
+  bool defaulted = false;               // the manifest did not name it; the algorithm's default was used
 };
 
 struct ResolvedManifest {

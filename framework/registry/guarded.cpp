@@ -80,7 +80,8 @@ class GuardedActionPolicy final : public ActionPolicy, public Origin {
     forward_call(origin, "forward", [&] { p_.forward(theta, obs, dist); });
   }
   void backward(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::MatrixXd>& obs,
-                const Eigen::Ref<const Eigen::MatrixXd>& upstream, Eigen::Ref<Eigen::VectorXd> grad) override {
+                const Eigen::Ref<const Eigen::MatrixXd>& upstream,
+                Eigen::Ref<Eigen::VectorXd> grad) override {
     forward_call(origin, "backward", [&] { p_.backward(theta, obs, upstream, grad); });
   }
 
@@ -139,8 +140,8 @@ class GuardedDistribution final : public ParameterDistribution, public Origin {
                    Eigen::Ref<Eigen::VectorXd> out) const override {
     forward_call(origin, "log_density", [&] { d_.log_density(rho, thetas, out); });
   }
-  void log_density_gradient(const V& rho, const Eigen::Ref<const Eigen::MatrixXd>& thetas, const V& coefficients,
-                            Eigen::Ref<Eigen::VectorXd> gradient) const override {
+  void log_density_gradient(const V& rho, const Eigen::Ref<const Eigen::MatrixXd>& thetas,
+                            const V& coefficients, Eigen::Ref<Eigen::VectorXd> gradient) const override {
     forward_call(origin, "log_density_gradient",
                  [&] { d_.log_density_gradient(rho, thetas, coefficients, gradient); });
   }
@@ -156,7 +157,8 @@ class GuardedDistribution final : public ParameterDistribution, public Origin {
   void distribution(const V& rho, Eigen::Ref<Eigen::VectorXd> out) const override {
     forward_call(origin, "distribution", [&] { d_.distribution(rho, out); });
   }
-  void distribution_backward(const V& rho, const V& upstream, Eigen::Ref<Eigen::VectorXd> gradient) const override {
+  void distribution_backward(const V& rho, const V& upstream,
+                             Eigen::Ref<Eigen::VectorXd> gradient) const override {
     forward_call(origin, "distribution_backward", [&] { d_.distribution_backward(rho, upstream, gradient); });
   }
   std::vector<std::size_t> marginal_parameters(const std::vector<std::size_t>& block) const override {
@@ -267,14 +269,20 @@ class GuardedValueFunction final : public ValueFunction, public Origin {
 
 std::shared_ptr<Component> guard_component(Kind kind, std::shared_ptr<Component> inner, std::string origin) {
   switch (kind) {
-    case Kind::environment: return std::make_shared<GuardedEnvironment>(std::move(inner), std::move(origin));
-    case Kind::action_policy: return std::make_shared<GuardedActionPolicy>(std::move(inner), std::move(origin));
-    case Kind::controller: return std::make_shared<GuardedController>(std::move(inner), std::move(origin));
+    case Kind::environment:
+      return std::make_shared<GuardedEnvironment>(std::move(inner), std::move(origin));
+    case Kind::action_policy:
+      return std::make_shared<GuardedActionPolicy>(std::move(inner), std::move(origin));
+    case Kind::controller:
+      return std::make_shared<GuardedController>(std::move(inner), std::move(origin));
     case Kind::parameter_distribution:
       return std::make_shared<GuardedDistribution>(std::move(inner), std::move(origin));
-    case Kind::divergence: return std::make_shared<GuardedDivergence>(std::move(inner), std::move(origin));
-    case Kind::step_rule: return std::make_shared<GuardedStepRule>(std::move(inner), std::move(origin));
-    case Kind::optimizer: return std::make_shared<GuardedOptimizer>(std::move(inner), std::move(origin));
+    case Kind::divergence:
+      return std::make_shared<GuardedDivergence>(std::move(inner), std::move(origin));
+    case Kind::step_rule:
+      return std::make_shared<GuardedStepRule>(std::move(inner), std::move(origin));
+    case Kind::optimizer:
+      return std::make_shared<GuardedOptimizer>(std::move(inner), std::move(origin));
     case Kind::value_function:
       return std::make_shared<GuardedValueFunction>(std::move(inner), std::move(origin));
   }

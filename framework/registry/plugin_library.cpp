@@ -200,7 +200,7 @@ const ComponentInfo* PluginLibrary::find(std::string_view component) const {
 }
 
 std::shared_ptr<Component> PluginLibrary::create(const ComponentInfo& component, const Params& params,
-                                                  const Context& context) const {
+                                                 const Context& context) const {
   const plugin::ComponentRecord* record = nullptr;
   for (std::size_t i = 0; i < infos_.size(); ++i)
     if (&infos_[i] == &component) record = impl_->records[i];

@@ -71,7 +71,8 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
     }
     std::shared_ptr<Component> component = create(*choice, context);
     // Before anything of batch size is allocated: the estimate needs the policy's size.
-    if (kind == Kind::action_policy || kind == Kind::controller) check_batch_budget(m, policy_context, *component);
+    if (kind == Kind::action_policy || kind == Kind::controller)
+      check_batch_budget(m, policy_context, *component);
     components_.push_back(component);
     Component* c = component.get();
     switch (kind) {

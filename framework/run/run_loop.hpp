@@ -75,9 +75,9 @@ RunOutcome follow_experiment(Experiment& experiment, const RunControl& control);
 RunOutcome run_experiment(Experiment& experiment, RunDirectory& directory, RunObserver* observer,
                           const RunControl& control);
 // The same in `directory`, locked for the run (RunLock).
-RunOutcome run_experiment(Experiment& experiment, const std::filesystem::path& directory, RunObserver* observer,
-                          const std::atomic<bool>* stop = nullptr);
-RunOutcome run_experiment(Experiment& experiment, const std::filesystem::path& directory, RunObserver* observer,
-                          const RunControl& control);
+RunOutcome run_experiment(Experiment& experiment, const std::filesystem::path& directory,
+                          RunObserver* observer, const std::atomic<bool>* stop = nullptr);
+RunOutcome run_experiment(Experiment& experiment, const std::filesystem::path& directory,
+                          RunObserver* observer, const RunControl& control);
 
 }  // namespace pois

@@ -12,13 +12,13 @@ namespace pois {
 
 struct Batch {
   // Per step, all episodes back to back (episode i: columns [offsets[i], offsets[i+1])).
-  Eigen::MatrixXd observations;  // observation_dim x T: the state each action was taken in
-  Eigen::MatrixXd actions;       // action_dim x T: actions as the policy produced them (unclipped)
-  Eigen::VectorXd rewards;       // T
+  Eigen::MatrixXd observations;      // observation_dim x T: the state each action was taken in
+  Eigen::MatrixXd actions;           // action_dim x T: actions as the policy produced them (unclipped)
+  Eigen::VectorXd rewards;           // T
   std::vector<std::size_t> offsets;  // N + 1
   // Per episode.
-  Eigen::MatrixXd parameters;          // parameter_dim x N: theta_i (parameter-based methods), else empty
-  Eigen::VectorXd returns;             // sum_t gamma^t r_t
+  Eigen::MatrixXd parameters;  // parameter_dim x N: theta_i (parameter-based methods), else empty
+  Eigen::VectorXd returns;     // sum_t gamma^t r_t
   Eigen::VectorXd undiscounted_returns;
   std::vector<std::uint8_t> terminated;  // 1: ended by the task, 0: cut at the horizon
   // The episodes [local_first, local_last) whose steps this process holds: all of them,

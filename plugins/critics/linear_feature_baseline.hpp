@@ -48,7 +48,7 @@ class LinearFeatureBaseline final : public ValueFunction {
   double reg_coeff_, clip_, time_scale_;
   Eigen::VectorXd coefficients_;
   double last_regularisation_ = 0.0;
-  Eigen::VectorXd phi_;     // predict scratch: one column's features
+  Eigen::VectorXd phi_;  // predict scratch: one column's features
   enum class Fit { idle, before_round, in_round, done };
   Fit fit_ = Fit::idle;
   Eigen::MatrixXd design_;  // add_partial scratch: features x samples, grow-only

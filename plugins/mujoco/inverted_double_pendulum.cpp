@@ -10,12 +10,15 @@
 namespace pois::mujoco_plugin {
 
 namespace {
-double clip10(double v) { return std::clamp(v, -10.0, 10.0); }
+double clip10(double v) {
+  return std::clamp(v, -10.0, 10.0);
+}
 }  // namespace
 
 ParamSchema InvertedDoublePendulum::schema() {
   ParamSchema s;
-  s.string("model", "inverted_double_pendulum.xml", "MJCF file (a name without '/' is shipped beside the plugin)")
+  s.string("model", "inverted_double_pendulum.xml",
+           "MJCF file (a name without '/' is shipped beside the plugin)")
       .integer("frame_skip", 2, "MuJoCo steps (RK4, dt 0.01 s) per environment step")
       .range(1, 10000)
       .real("alive_bonus", 10.0, "reward per step before the distance and velocity penalties")
@@ -58,8 +61,12 @@ void InvertedDoublePendulum::set_state(double x, double q1, double q2, double* o
   if (observation) observe(observation);
 }
 
-double InvertedDoublePendulum::tip_x() const { return lane_.data().site_xpos[3 * tip_]; }
-double InvertedDoublePendulum::tip_y() const { return lane_.data().site_xpos[3 * tip_ + 2]; }
+double InvertedDoublePendulum::tip_x() const {
+  return lane_.data().site_xpos[3 * tip_];
+}
+double InvertedDoublePendulum::tip_y() const {
+  return lane_.data().site_xpos[3 * tip_ + 2];
+}
 
 Transition InvertedDoublePendulum::step(const double* action, double* observation) {
   if (any_nan(action, 1)) {
@@ -73,7 +80,8 @@ Transition InvertedDoublePendulum::step(const double* action, double* observatio
   const mjData& d = lane_.data();
   const double x = tip_x(), y = tip_y();
   const double v1 = d.qvel[1], v2 = d.qvel[2];
-  const double reward = alive_bonus_ - (0.01 * x * x + (y - 2.0) * (y - 2.0)) - (1e-3 * v1 * v1 + 5e-3 * v2 * v2);
+  const double reward =
+      alive_bonus_ - (0.01 * x * x + (y - 2.0) * (y - 2.0)) - (1e-3 * v1 * v1 + 5e-3 * v2 * v2);
   return {reward, y <= 1.0 || !stable};
 }
 

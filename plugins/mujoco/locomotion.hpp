@@ -47,12 +47,12 @@ class Locomotion {
   Box observation_space_, action_space_;
 };
 
-#define POIS_MUJOCO_LOCOMOTION(NAME, KIND)                                                        \
-  class NAME : public Locomotion {                                                                \
-   public:                                                                                        \
-    static ParamSchema schema() { return Locomotion::schema(KIND); }                              \
+#define POIS_MUJOCO_LOCOMOTION(NAME, KIND)                                                                  \
+  class NAME : public Locomotion {                                                                          \
+   public:                                                                                                  \
+    static ParamSchema schema() { return Locomotion::schema(KIND); }                                        \
     static std::shared_ptr<mjModel> load_model(const Params& p) { return Locomotion::load_model(KIND, p); } \
-    NAME(const Params& p, const mjModel& m) : Locomotion(KIND, p, m) {}                           \
+    NAME(const Params& p, const mjModel& m) : Locomotion(KIND, p, m) {}                                     \
   };
 POIS_MUJOCO_LOCOMOTION(Hopper, Kind::hopper)
 POIS_MUJOCO_LOCOMOTION(Walker2d, Kind::walker2d)

@@ -67,12 +67,16 @@ std::shared_ptr<mjModel> MjcfModel::load_model(const Params& p) {
   for (int i = 0; i < m->nu; ++i)
     if (!m->actuator_ctrllimited[i]) {
       const char* name = mj_id2name(m.get(), mjOBJ_ACTUATOR, i);
-      throw ParamError("model", "actuator " + (name ? std::string("\"") + name + "\"" : std::to_string(i)) +
-                                    " has no ctrlrange (ctrllimited=\"true\"): [-1, 1] cannot be mapped onto it");
+      throw ParamError("model",
+                       "actuator " + (name ? std::string("\"") + name + "\"" : std::to_string(i)) +
+                           " has no ctrlrange (ctrllimited=\"true\"): [-1, 1] cannot be mapped onto it");
     }
-  if (p.real_list("height_range").size() != 2) throw ParamError("height_range", "needs two values [min, max]");
-  if (!p.string("forward_body").empty()) object_id(*m, mjOBJ_BODY, p.string("forward_body"), "forward_body");
-  else if (root_body(*m) < 0) throw ParamError("model", "the model has no body with joints below the world");
+  if (p.real_list("height_range").size() != 2)
+    throw ParamError("height_range", "needs two values [min, max]");
+  if (!p.string("forward_body").empty())
+    object_id(*m, mjOBJ_BODY, p.string("forward_body"), "forward_body");
+  else if (root_body(*m) < 0)
+    throw ParamError("model", "the model has no body with joints below the world");
   if (!p.string("height_body").empty()) object_id(*m, mjOBJ_BODY, p.string("height_body"), "height_body");
   return m;
 }
@@ -80,9 +84,11 @@ std::shared_ptr<mjModel> MjcfModel::load_model(const Params& p) {
 MjcfModel::MjcfModel(const Params& p, const mjModel& m)
     : lane_(m),
       frame_skip_(static_cast<int>(p.integer("frame_skip"))),
-      forward_body_(p.string("forward_body").empty() ? root_body(m)
-                                                      : mj_name2id(&m, mjOBJ_BODY, p.string("forward_body").c_str())),
-      height_body_(p.string("height_body").empty() ? -1 : mj_name2id(&m, mjOBJ_BODY, p.string("height_body").c_str())),
+      forward_body_(p.string("forward_body").empty()
+                        ? root_body(m)
+                        : mj_name2id(&m, mjOBJ_BODY, p.string("forward_body").c_str())),
+      height_body_(
+          p.string("height_body").empty() ? -1 : mj_name2id(&m, mjOBJ_BODY, p.string("height_body").c_str())),
       ctrl_cost_(p.real("ctrl_cost")),
       alive_bonus_(p.real("alive_bonus")),
       noise_(p.real("reset_noise_scale")),

@@ -46,7 +46,8 @@ std::shared_ptr<mjModel> load_model(const std::string& name, const std::string& 
     throw ParamError(param, "MJCF file " + path.string() + " does not exist" +
                                 (name.find('/') == std::string::npos
                                      ? " (a name without '/' is a model shipped beside the plugin; write "
-                                       "./" + name + " for a file in the current directory)"
+                                       "./" +
+                                           name + " for a file in the current directory)"
                                      : ""));
   char error[1000] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
@@ -56,7 +57,9 @@ std::shared_ptr<mjModel> load_model(const std::string& name, const std::string& 
 
 int object_id(const mjModel& m, mjtObj type, const std::string& name, const std::string& param) {
   const int id = mj_name2id(&m, type, name.c_str());
-  if (id < 0) throw ParamError(param, "the model has no " + std::string(mju_type2Str(type)) + " named \"" + name + "\"");
+  if (id < 0)
+    throw ParamError(param,
+                     "the model has no " + std::string(mju_type2Str(type)) + " named \"" + name + "\"");
   return id;
 }
 

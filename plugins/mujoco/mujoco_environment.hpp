@@ -33,7 +33,9 @@ class MujocoEnvironment final : public Environment {
   const Box& observation_space() const override { return observation_space_; }
   const Box& action_space() const override { return action_space_; }
   std::size_t lanes() const override { return tasks_.size(); }
-  void reset(std::size_t lane, Rng& rng, double* observation) override { tasks_[lane].reset(rng, observation); }
+  void reset(std::size_t lane, Rng& rng, double* observation) override {
+    tasks_[lane].reset(rng, observation);
+  }
   void step(const double* actions, const std::uint8_t* active, Rng*, double* observations, double* rewards,
             std::uint8_t* terminals) override {
     const std::size_t na = action_space_.dim(), no = observation_space_.dim();

@@ -14,7 +14,8 @@ POIS_ENVIRONMENT(swimmer, MujocoEnvironment<pois::mujoco_plugin::Swimmer>, "rlla
 POIS_ENVIRONMENT(inverted_double_pendulum, MujocoEnvironment<pois::mujoco_plugin::InvertedDoublePendulum>,
                  "rllab's Inverted Double Pendulum, the paper's MuJoCo model")
 POIS_ENVIRONMENT(hopper, MujocoEnvironment<pois::mujoco_plugin::Hopper>, "gym's Hopper-v4 (MuJoCo)")
-POIS_ENVIRONMENT(half_cheetah, MujocoEnvironment<pois::mujoco_plugin::HalfCheetah>, "gym's HalfCheetah-v4 (MuJoCo)")
+POIS_ENVIRONMENT(half_cheetah, MujocoEnvironment<pois::mujoco_plugin::HalfCheetah>,
+                 "gym's HalfCheetah-v4 (MuJoCo)")
 POIS_ENVIRONMENT(walker2d, MujocoEnvironment<pois::mujoco_plugin::Walker2d>, "gym's Walker2d-v4 (MuJoCo)")
 POIS_ENVIRONMENT(ant, MujocoEnvironment<pois::mujoco_plugin::Ant>, "gym's Ant-v4 (MuJoCo)")
 POIS_ENVIRONMENT(model, MujocoEnvironment<pois::mujoco_plugin::MjcfModel>,

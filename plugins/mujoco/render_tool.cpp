@@ -29,7 +29,10 @@ std::string draw(const SvgView& view) {
 
 std::map<std::string, std::function<std::string()>> renderers() {
   return {
-      {"swimmer", [] { return draw<Swimmer>({SvgView::top, "swimmer (seen from above): reset state", {}, 720}); }},
+      {"swimmer",
+       [] {
+         return draw<Swimmer>({SvgView::top, "swimmer (seen from above): reset state", {}, 720});
+       }},
       {"inverted-double-pendulum",
        [] {
          return draw<InvertedDoublePendulum>({SvgView::side,
@@ -40,8 +43,10 @@ std::map<std::string, std::function<std::string()>> renderers() {
        }},
       {"hopper",
        [] {
-         return draw<Hopper>(
-             {SvgView::side, "hopper: reset state", {{SvgMark::horizontal_line, 0.0, 0.7, "ends: torso z <= 0.7"}}, 480});
+         return draw<Hopper>({SvgView::side,
+                              "hopper: reset state",
+                              {{SvgMark::horizontal_line, 0.0, 0.7, "ends: torso z <= 0.7"}},
+                              480});
        }},
       {"walker2d",
        [] {
@@ -50,8 +55,14 @@ std::map<std::string, std::function<std::string()>> renderers() {
                                 {{SvgMark::horizontal_line, 0.0, 0.8, "ends: torso z <= 0.8"}},
                                 480});
        }},
-      {"half-cheetah", [] { return draw<HalfCheetah>({SvgView::side, "half-cheetah: reset state", {}, 640}); }},
-      {"ant", [] { return draw<Ant>({SvgView::top, "ant (seen from above): reset state", {}, 520}); }},
+      {"half-cheetah",
+       [] {
+         return draw<HalfCheetah>({SvgView::side, "half-cheetah: reset state", {}, 640});
+       }},
+      {"ant",
+       [] {
+         return draw<Ant>({SvgView::top, "ant (seen from above): reset state", {}, 520});
+       }},
   };
 }
 

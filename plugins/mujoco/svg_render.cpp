@@ -24,18 +24,23 @@ struct Projection {
 
 std::string colour(const float* rgba) {
   std::ostringstream os;
-  os << "rgb(" << static_cast<int>(std::lround(255 * rgba[0])) << ',' << static_cast<int>(std::lround(255 * rgba[1]))
-     << ',' << static_cast<int>(std::lround(255 * rgba[2])) << ')';
+  os << "rgb(" << static_cast<int>(std::lround(255 * rgba[0])) << ','
+     << static_cast<int>(std::lround(255 * rgba[1])) << ',' << static_cast<int>(std::lround(255 * rgba[2]))
+     << ')';
   return os.str();
 }
 
 std::string xml_escaped(const std::string& s) {
   std::string out;
   for (char ch : s) {
-    if (ch == '<') out += "&lt;";
-    else if (ch == '>') out += "&gt;";
-    else if (ch == '&') out += "&amp;";
-    else out += ch;
+    if (ch == '<')
+      out += "&lt;";
+    else if (ch == '>')
+      out += "&gt;";
+    else if (ch == '&')
+      out += "&amp;";
+    else
+      out += ch;
   }
   return out;
 }
@@ -152,7 +157,8 @@ std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
     }
     const P2 c = proj.to2d(d.geom_xpos + 3 * g);
     const double r = m.geom_rbound[g];
-    u0 = std::min(u0, c.u - r), u1 = std::max(u1, c.u + r), v0 = std::min(v0, c.v - r), v1 = std::max(v1, c.v + r);
+    u0 = std::min(u0, c.u - r), u1 = std::max(u1, c.u + r), v0 = std::min(v0, c.v - r),
+    v1 = std::max(v1, c.v + r);
   }
   for (const SvgMark& mk : view.marks) {
     if (mk.kind == SvgMark::point) u0 = std::min(u0, mk.a), u1 = std::max(u1, mk.a);
@@ -174,8 +180,9 @@ std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
   std::ostringstream os;
   os.precision(2);
   os << std::fixed;
-  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
-     << width << ' ' << height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+     << "\" viewBox=\"0 0 " << width << ' ' << height
+     << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   os << "<g stroke=\"#e6e6e6\" stroke-width=\"1\">\n";
   for (double u = std::ceil(u0 * 2) / 2; u <= u1; u += 0.5)
     os << "<line x1=\"" << px(u) << "\" y1=\"0\" x2=\"" << px(u) << "\" y2=\"" << height << "\"/>\n";
@@ -183,17 +190,19 @@ std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
     os << "<line x1=\"0\" y1=\"" << py(v) << "\" x2=\"" << width << "\" y2=\"" << py(v) << "\"/>\n";
   os << "</g>\n<g font-family=\"sans-serif\" font-size=\"11\" fill=\"#888\">\n";
   for (double u = std::ceil(u0); u <= u1; u += 1.0)
-    os << "<text x=\"" << px(u) + 2 << "\" y=\"" << height - 4 << "\">" << static_cast<int>(u) << " m</text>\n";
+    os << "<text x=\"" << px(u) + 2 << "\" y=\"" << height - 4 << "\">" << static_cast<int>(u)
+       << " m</text>\n";
   os << "</g>\n";
   if (has_plane && view.plane == SvgView::side)
-    os << "<rect x=\"0\" y=\"" << py(ground) << "\" width=\"" << width << "\" height=\"" << height - py(ground)
-       << "\" fill=\"#dfe8df\"/>\n";
+    os << "<rect x=\"0\" y=\"" << py(ground) << "\" width=\"" << width << "\" height=\""
+       << height - py(ground) << "\" fill=\"#dfe8df\"/>\n";
 
   std::vector<int> order;
   for (int g = 0; g < m.ngeom; ++g)
     if (m.geom_type[g] != mjGEOM_PLANE && m.geom_rgba[4 * g + 3] > 0.0f) order.push_back(g);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return proj.depth(d.geom_xpos + 3 * a) > proj.depth(d.geom_xpos + 3 * b); });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return proj.depth(d.geom_xpos + 3 * a) > proj.depth(d.geom_xpos + 3 * b);
+  });
   for (int g : order) {
     const mjtNum* c = d.geom_xpos + 3 * g;
     const mjtNum* R = d.geom_xmat + 9 * g;  // row-major; column k is the geom's axis k
@@ -205,21 +214,23 @@ std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
       const mjtNum b[3] = {c[0] - R[2] * s[1], c[1] - R[5] * s[1], c[2] - R[8] * s[1]};
       const P2 pa = proj.to2d(a), pb = proj.to2d(b);
       const char* cap = type == mjGEOM_CAPSULE ? "round" : "butt";
-      os << "<line x1=\"" << px(pa.u) << "\" y1=\"" << py(pa.v) << "\" x2=\"" << px(pb.u) << "\" y2=\"" << py(pb.v)
-         << "\" stroke=\"#333\" stroke-linecap=\"" << cap << "\" stroke-width=\"" << 2 * s[0] * scale + 3 << "\"/>\n";
-      os << "<line x1=\"" << px(pa.u) << "\" y1=\"" << py(pa.v) << "\" x2=\"" << px(pb.u) << "\" y2=\"" << py(pb.v)
-         << "\" stroke=\"" << fill << "\" stroke-linecap=\"" << cap << "\" stroke-width=\"" << 2 * s[0] * scale
-         << "\"/>\n";
+      os << "<line x1=\"" << px(pa.u) << "\" y1=\"" << py(pa.v) << "\" x2=\"" << px(pb.u) << "\" y2=\""
+         << py(pb.v) << "\" stroke=\"#333\" stroke-linecap=\"" << cap << "\" stroke-width=\""
+         << 2 * s[0] * scale + 3 << "\"/>\n";
+      os << "<line x1=\"" << px(pa.u) << "\" y1=\"" << py(pa.v) << "\" x2=\"" << px(pb.u) << "\" y2=\""
+         << py(pb.v) << "\" stroke=\"" << fill << "\" stroke-linecap=\"" << cap << "\" stroke-width=\""
+         << 2 * s[0] * scale << "\"/>\n";
     } else if (type == mjGEOM_SPHERE || type == mjGEOM_ELLIPSOID) {
       const double r = type == mjGEOM_SPHERE ? s[0] : std::max({s[0], s[1], s[2]});
       const P2 p = proj.to2d(c);
-      os << "<circle cx=\"" << px(p.u) << "\" cy=\"" << py(p.v) << "\" r=\"" << r * scale << "\" fill=\"" << fill
-         << "\" stroke=\"#333\" stroke-width=\"1.5\"/>\n";
+      os << "<circle cx=\"" << px(p.u) << "\" cy=\"" << py(p.v) << "\" r=\"" << r * scale << "\" fill=\""
+         << fill << "\" stroke=\"#333\" stroke-width=\"1.5\"/>\n";
     } else if (type == mjGEOM_BOX) {
       std::vector<P2> corners;
       for (int i = 0; i < 8; ++i) {
         const double sx = (i & 1 ? 1 : -1) * s[0], sy = (i & 2 ? 1 : -1) * s[1], sz = (i & 4 ? 1 : -1) * s[2];
-        const mjtNum w[3] = {c[0] + R[0] * sx + R[1] * sy + R[2] * sz, c[1] + R[3] * sx + R[4] * sy + R[5] * sz,
+        const mjtNum w[3] = {c[0] + R[0] * sx + R[1] * sy + R[2] * sz,
+                             c[1] + R[3] * sx + R[4] * sy + R[5] * sz,
                              c[2] + R[6] * sx + R[7] * sy + R[8] * sz};
         corners.push_back(proj.to2d(w));
       }
@@ -239,7 +250,8 @@ std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
     const P2 p = proj.to2d(d.site_xpos + 3 * i);
     os << "<circle cx=\"" << px(p.u) << "\" cy=\"" << py(p.v) << "\" r=\"3\"/>\n";
   }
-  os << "</g>\n<g stroke=\"#c0392b\" stroke-width=\"1.5\" fill=\"none\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  os << "</g>\n<g stroke=\"#c0392b\" stroke-width=\"1.5\" fill=\"none\" font-family=\"sans-serif\" "
+        "font-size=\"12\">\n";
   for (const SvgMark& mk : view.marks) {
     if (mk.kind == SvgMark::horizontal_line) {
       os << "<line x1=\"0\" y1=\"" << py(mk.b) << "\" x2=\"" << width << "\" y2=\"" << py(mk.b)
@@ -247,15 +259,16 @@ std::string render_svg(const mjModel& m, const mjData& d, const SvgView& view) {
          << "\" fill=\"#c0392b\" stroke=\"none\">" << xml_escaped(mk.label) << "</text>\n";
     } else {
       const double x = px(mk.a), y = py(mk.b);
-      os << "<line x1=\"" << x - 6 << "\" y1=\"" << y - 6 << "\" x2=\"" << x + 6 << "\" y2=\"" << y + 6 << "\"/>\n<line x1=\""
-         << x - 6 << "\" y1=\"" << y + 6 << "\" x2=\"" << x + 6 << "\" y2=\"" << y - 6 << "\"/>\n<text x=\"" << x + 8
-         << "\" y=\"" << y - 8 << "\" fill=\"#c0392b\" stroke=\"none\">" << xml_escaped(mk.label) << "</text>\n";
+      os << "<line x1=\"" << x - 6 << "\" y1=\"" << y - 6 << "\" x2=\"" << x + 6 << "\" y2=\"" << y + 6
+         << "\"/>\n<line x1=\"" << x - 6 << "\" y1=\"" << y + 6 << "\" x2=\"" << x + 6 << "\" y2=\"" << y - 6
+         << "\"/>\n<text x=\"" << x + 8 << "\" y=\"" << y - 8 << "\" fill=\"#c0392b\" stroke=\"none\">"
+         << xml_escaped(mk.label) << "</text>\n";
     }
   }
   os << "</g>\n";
   if (!view.title.empty())
-    os << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"15\" fill=\"#222\">" << xml_escaped(view.title)
-       << "</text>\n";
+    os << "<text x=\"8\" y=\"20\" font-family=\"sans-serif\" font-size=\"15\" fill=\"#222\">"
+       << xml_escaped(view.title) << "</text>\n";
   os << "</svg>\n";
   return os.str();
 }

@@ -23,7 +23,8 @@ ParamSchema Swimmer::schema() {
 std::shared_ptr<mjModel> Swimmer::load_model(const Params& p) {
   auto m = load_model_file(p);
   if (m->nq != 5 || m->nv != 5 || m->nu != 2)
-    throw ParamError("model", "the swimmer needs 5 position coordinates and 2 actuators (rllab's swimmer.xml)");
+    throw ParamError("model",
+                     "the swimmer needs 5 position coordinates and 2 actuators (rllab's swimmer.xml)");
   object_id(*m, mjOBJ_BODY, "torso", "model");
   return m;
 }

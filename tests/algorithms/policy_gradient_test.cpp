@@ -34,7 +34,8 @@ pois::analytic_plugin::LqgModel model() {
 
 double expected_return(double k, double sigma) {
   return pois::analytic_plugin::lqg_expected_return(model(), Eigen::MatrixXd::Constant(1, 1, k),
-                                             Eigen::MatrixXd::Constant(1, 1, sigma * sigma), horizon, gamma_);
+                                                    Eigen::MatrixXd::Constant(1, 1, sigma * sigma), horizon,
+                                                    gamma_);
 }
 
 // One episode of a = k s + sigma eps into the batch (observations, actions, rewards).

@@ -86,7 +86,9 @@ struct RawSwimmer {
   int torso = 0;
 };
 
-std::filesystem::path swimmer_file(const PluginEnvironment& p) { return p.library->path().parent_path() / "mujoco/swimmer.xml"; }
+std::filesystem::path swimmer_file(const PluginEnvironment& p) {
+  return p.library->path().parent_path() / "mujoco/swimmer.xml";
+}
 
 // The raw loop is the plugin's: 300 steps from the same reset give the same observations
 // and rewards, bit for bit.
@@ -169,7 +171,8 @@ void task_step(benchmark::State& state, const std::string& task) {
   double reward = 0.0;
   std::uint64_t t = 0, episodes = 1;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < na; ++i) a[i] = 0.7 * std::sin(0.3 * static_cast<double>(t) + static_cast<double>(i));
+    for (std::size_t i = 0; i < na; ++i)
+      a[i] = 0.7 * std::sin(0.3 * static_cast<double>(t) + static_cast<double>(i));
     env.step(a.data(), &active, &rng, obs.data(), &reward, &terminal);
     ++t;
     if (terminal) {

@@ -51,7 +51,8 @@ void BM_PPoisSwimmerSample(benchmark::State& state) {
     e.sampler().collect(iteration++, x, e.batch());
     steps += e.batch().timesteps();
   }
-  state.counters["process_cpu_ns_per_step"] = 1e9 * (process_cpu_seconds() - cpu_start) / static_cast<double>(steps);
+  state.counters["process_cpu_ns_per_step"] =
+      1e9 * (process_cpu_seconds() - cpu_start) / static_cast<double>(steps);
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 // Real (wall-clock) time: CPU time of the calling thread would not count the pool's work.

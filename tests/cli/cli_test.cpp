@@ -71,9 +71,13 @@ class Cli : public ::testing::Test {
 
   std::string walk_manifest(const std::string& env = "walk") {
     return "[run]\nseed = 2\niterations = 4\nepisodes = 20\nhorizon = 30\nthreads = 2\n\n"
-           "[plugins]\npaths = [\"" + plugin_dir + "\"]\n\n"
+           "[plugins]\npaths = [\"" +
+           plugin_dir +
+           "\"]\n\n"
            "[algorithm]\nname = \"p-pois\"\ndelta = 0.4\n\n"
-           "[environment]\nplugin = \"testkit\"\ncomponent = \"" + env + "\"\n\n"
+           "[environment]\nplugin = \"testkit\"\ncomponent = \"" +
+           env +
+           "\"\n\n"
            "[policy]\nplugin = \"gaussian\"\ncomponent = \"linear-controller\"\n";
   }
 
@@ -143,7 +147,8 @@ TEST_F(Cli, ValidateReportsFileLineAndColumn) {
   auto bad = write("bad.toml", walk_manifest() + "bias = \"yes\"\n");
   auto r = run({"validate", bad.string()});
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err.rfind(bad.string() + ":22:8: \"policy.bias\" expects a boolean, got a string", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind(bad.string() + ":22:8: \"policy.bias\" expects a boolean, got a string", 0), 0u)
+      << r.err;
 
   auto absent = run({"validate", (dir_ / "absent.toml").string()});
   EXPECT_EQ(absent.code, 2);
@@ -188,14 +193,17 @@ TEST_F(Cli, SwitchingASlotsComponentWithSetDropsTheOldComponentsParameters) {
 TEST_F(Cli, RunWritesProgressManifestAndSummary) {
   auto m = write("walk.toml", walk_manifest());
   const fs::path out = dir_ / "run";
-  auto r = run({"run", m.string(), "--out", out.string(), "--set", "run.iterations=3", "--set", "run.seed=5"});
+  auto r =
+      run({"run", m.string(), "--out", out.string(), "--set", "run.iterations=3", "--set", "run.seed=5"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("iter 3/3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("complete: 3 iterations, 60 episodes"), std::string::npos) << r.out;
 
   auto rows = lines(slurp(out / "progress.csv"));
   ASSERT_EQ(rows.size(), 4u);
-  EXPECT_EQ(rows[0].rfind("iteration,episodes,timesteps,return_mean,return_std,return_min,return_max,wall_s", 0), 0u)
+  EXPECT_EQ(
+      rows[0].rfind("iteration,episodes,timesteps,return_mean,return_std,return_min,return_max,wall_s", 0),
+      0u)
       << rows[0];
   EXPECT_EQ(rows[1].rfind("1,20,", 0), 0u) << rows[1];
   EXPECT_EQ(rows[3].rfind("3,60,", 0), 0u) << rows[3];

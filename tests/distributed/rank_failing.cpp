@@ -81,7 +81,8 @@ class RankFailingCritic final : public ValueFunction {
     return true;
   }
   void add_partial(const Eigen::Ref<const Eigen::MatrixXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
-                   const Eigen::Ref<const Eigen::VectorXd>& targets, Eigen::Ref<Eigen::VectorXd> out) override {
+                   const Eigen::Ref<const Eigen::VectorXd>& targets,
+                   Eigen::Ref<Eigen::VectorXd> out) override {
     if (failing_ && fits_ >= fail_after_)
       throw std::runtime_error("rank-failing-critic: failing on purpose in fit " + std::to_string(fits_));
     out(0) += targets.sum();

@@ -26,7 +26,6 @@ TEST(Docs, ComponentReferenceMatchesTheBuiltPlugins) {
   committed << in.rdbuf();
   const std::string generated = command_output(std::string("'") + POIS_EXECUTABLE + "' plugins --markdown");
   ASSERT_FALSE(generated.empty());
-  EXPECT_EQ(generated, committed.str())
-      << "docs/components.md is out of date: regenerate it with\n"
-         "  build/bin/pois plugins --markdown > docs/components.md";
+  EXPECT_EQ(generated, committed.str()) << "docs/components.md is out of date: regenerate it with\n"
+                                           "  build/bin/pois plugins --markdown > docs/components.md";
 }

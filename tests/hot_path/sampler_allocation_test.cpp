@@ -15,9 +15,12 @@ namespace {
 
 std::string manifest(const std::string& algorithm, const std::string& policy) {
   return "[run]\nseed = 4\nepisodes = 60\nhorizon = 400\nthreads = 1\nlanes = 8\n\n"
-         "[algorithm]\nname = \"" + algorithm + "\"\n\n"
+         "[algorithm]\nname = \"" +
+         algorithm +
+         "\"\n\n"
          "[environment]\nplugin = \"analytic\"\ncomponent = \"cartpole-classic\"\n\n"
-         "[policy]\nplugin = \"gaussian\"\ncomponent = \"" + policy + "\"\n";
+         "[policy]\nplugin = \"gaussian\"\ncomponent = \"" +
+         policy + "\"\n";
 }
 
 // Allocations during the third batch of a run at fixed parameters.
@@ -29,7 +32,8 @@ long allocations_per_batch(const std::string& text, std::size_t& steps) {
   const Eigen::VectorXd x = experiment.algorithm().parameters();
   experiment.sampler().collect(0, x, experiment.batch());
   experiment.sampler().collect(1, x, experiment.batch());
-  const long n = pois::testing::count_allocations([&] { experiment.sampler().collect(2, x, experiment.batch()); });
+  const long n =
+      pois::testing::count_allocations([&] { experiment.sampler().collect(2, x, experiment.batch()); });
   steps = experiment.batch().timesteps();
   return n;
 }

@@ -72,10 +72,10 @@ TEST(BaselinesLearning, PpoBalancesTheClassicCartPole) {
     const int horizon = static_cast<int>(run.manifest.run.horizon);
     const double gamma = run.manifest.run.gamma;
     const Eigen::MatrixXd none = Eigen::MatrixXd::Zero(m, m);
-    const double j0 =
-        pois::analytic_plugin::lqg_expected_return(model, gain(run.initial_parameters, m, n), none, horizon, gamma);
-    const double j =
-        pois::analytic_plugin::lqg_expected_return(model, gain(run.final_parameters, m, n), none, horizon, gamma);
+    const double j0 = pois::analytic_plugin::lqg_expected_return(model, gain(run.initial_parameters, m, n),
+                                                                 none, horizon, gamma);
+    const double j = pois::analytic_plugin::lqg_expected_return(model, gain(run.final_parameters, m, n), none,
+                                                                horizon, gamma);
     const double jstar = pois::analytic_plugin::lqg_expected_return(
         model, pois::analytic_plugin::lqg_optimal_gain(model, gamma), none, horizon, gamma);
     EXPECT_GT(jstar - j0, 1.0) << "nothing to learn";

@@ -40,8 +40,8 @@ GapClosed learn(const std::string& manifest) {
   GapClosed g;
   g.initial = lqg_expected_return(model, gain(run.initial_parameters, m, n), no_noise, horizon, gamma);
   g.learned = lqg_expected_return(model, gain(run.final_parameters, m, n), no_noise, horizon, gamma);
-  g.optimal =
-      lqg_expected_return(model, pois::analytic_plugin::lqg_optimal_gain(model, gamma), no_noise, horizon, gamma);
+  g.optimal = lqg_expected_return(model, pois::analytic_plugin::lqg_optimal_gain(model, gamma), no_noise,
+                                  horizon, gamma);
   std::printf("%s: J(initial) %.4f  J(learned) %.4f  J(K*) %.4f  gap closed %.4f\n", manifest.c_str(),
               g.initial, g.learned, g.optimal, g.share());
   std::printf("  learned gain %s\n",

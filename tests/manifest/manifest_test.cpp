@@ -26,7 +26,9 @@ std::string base_manifest() {
          "horizon = 5\n"
          "\n"
          "[plugins]\n"
-         "paths = [\"" + plugin_dir + "\"]\n"
+         "paths = [\"" +
+         plugin_dir +
+         "\"]\n"
          "\n"
          "[algorithm]\n"
          "name = \"p-pois\"\n"
@@ -152,8 +154,10 @@ TEST_F(ManifestTest, RefusesWrongTypes) {
   expect_at(refusal(t), line_of(t, "seed = "), "\"run.seed\" expects an integer, got a string");
   std::string p = replace(base_manifest(), "start = 0.5", "start = true");
   expect_at(refusal(p), line_of(p, "start = true"), "expects a real, got a boolean");
-  std::string tbl = "plugins = 1\n" + replace(base_manifest(), "[plugins]\npaths = [\"" + plugin_dir + "\"]", "");
-  expect_at(refusal(tbl), line_of(tbl, "plugins = 1"), "\"plugins\" must be a table ([plugins]), got an integer");
+  std::string tbl =
+      "plugins = 1\n" + replace(base_manifest(), "[plugins]\npaths = [\"" + plugin_dir + "\"]", "");
+  expect_at(refusal(tbl), line_of(tbl, "plugins = 1"),
+            "\"plugins\" must be a table ([plugins]), got an integer");
 }
 
 TEST_F(ManifestTest, RefusesValuesOutOfRange) {
@@ -193,11 +197,13 @@ TEST_F(ManifestTest, RefusesAnAbiMismatchAndAForeignLibrary) {
 TEST_F(ManifestTest, RefusesAComponentOfTheWrongKind) {
   std::string t = replace(base_manifest(), "plugin = \"gaussian\"\ncomponent = \"linear-controller\"",
                           "plugin = \"testkit\"\ncomponent = \"walk\"");
-  expect_at(refusal(t), line_of(t, "[policy]") + 2, "\"testkit/walk\" is an environment; [policy] of p-pois takes a controller");
+  expect_at(refusal(t), line_of(t, "[policy]") + 2,
+            "\"testkit/walk\" is an environment; [policy] of p-pois takes a controller");
 }
 
 TEST_F(ManifestTest, RefusesMissingTablesAndKeys) {
-  std::string t = replace(base_manifest(), "[policy]\nplugin = \"gaussian\"\ncomponent = \"linear-controller\"\n", "");
+  std::string t =
+      replace(base_manifest(), "[policy]\nplugin = \"gaussian\"\ncomponent = \"linear-controller\"\n", "");
   expect_at(refusal(t), line_of(t, "[algorithm]"), "p-pois needs a [policy] table");
   std::string n = replace(base_manifest(), "component = \"linear-controller\"\n", "");
   expect_at(refusal(n), line_of(n, "[policy]"), "[policy] needs \"component\"");

@@ -112,7 +112,8 @@ TEST(PluginLibrary, PluginBuiltWithOtherCodegenFlagsIsRefused) {
 TEST(PluginLibrary, FactoryExceptionBecomesAComponentError) {
   auto lib = PluginLibrary::load(testkit);
   try {
-    lib->create(*lib->find("refusing-controller"), Params::defaults(lib->find("refusing-controller")->schema), {});
+    lib->create(*lib->find("refusing-controller"), Params::defaults(lib->find("refusing-controller")->schema),
+                {});
     FAIL() << "expected an exception";
   } catch (const ComponentError& e) {
     EXPECT_EQ(e.origin(), "testkit/refusing-controller");
@@ -125,8 +126,8 @@ TEST(PluginLibrary, MethodExceptionBecomesAComponentError) {
   const ComponentInfo& info = *lib->find("throwing-task");
   Context c;
   c.lanes = 2;
-  auto env = std::static_pointer_cast<Environment>(
-      guard_component(info.kind, lib->create(info, Params::defaults(info.schema), c), "testkit/throwing-task"));
+  auto env = std::static_pointer_cast<Environment>(guard_component(
+      info.kind, lib->create(info, Params::defaults(info.schema), c), "testkit/throwing-task"));
   std::vector<double> obs(2), actions(2, 0.0), rewards(2);
   std::vector<std::uint8_t> active(2, 1), terminals(2);
   std::vector<Rng> rngs(2);

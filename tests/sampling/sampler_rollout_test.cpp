@@ -168,7 +168,7 @@ TEST(SamplerRollout, ActionPolicyEpisodesMatchDirectRollouts) {
   for (std::size_t i = 0; i < s.episodes; ++i)
     expect_episode(batch, i,
                    act_rollout<pois::analytic_plugin::Lqg>(task_params, policy, theta, s.seed, iteration, i,
-                                                    s.horizon, s.gamma),
+                                                           s.horizon, s.gamma),
                    true);
   // A different iteration draws different episodes.
   pois::Batch other;
@@ -203,7 +203,8 @@ TEST(SamplerRollout, ControllerEpisodesMatchDirectRollouts) {
       [&](std::size_t lanes) {
         pois::Context c;
         c.lanes = lanes;
-        return std::make_shared<pois::TaskEnvironment<pois::analytic_plugin::CartPoleClassic>>(task_params, c);
+        return std::make_shared<pois::TaskEnvironment<pois::analytic_plugin::CartPoleClassic>>(task_params,
+                                                                                               c);
       },
       [&](std::size_t lanes) {
         return std::make_unique<pois::ControllerActor>(

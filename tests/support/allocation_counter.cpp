@@ -41,11 +41,15 @@ int posix_memalign(void** out, std::size_t a, std::size_t n) {
   *out = __libc_memalign(a, n);
   return *out ? 0 : ENOMEM;
 }
-void free(void* p) { __libc_free(p); }
+void free(void* p) {
+  __libc_free(p);
+}
 }
 
 namespace pois::testing {
 
-long allocation_count() { return allocations.load(std::memory_order_relaxed); }
+long allocation_count() {
+  return allocations.load(std::memory_order_relaxed);
+}
 
 }  // namespace pois::testing

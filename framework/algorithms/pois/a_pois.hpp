@@ -8,8 +8,8 @@
 #include "algorithms/pois/bound.hpp"
 #include "algorithms/pois/bound_surrogate.hpp"
 #include "algorithms/pois/offline_phase.hpp"
-#include "algorithms/shared/parallel_policy.hpp"
 #include "algorithms/pois/pois_settings.hpp"
+#include "algorithms/shared/parallel_policy.hpp"
 
 namespace pois {
 

@@ -1,5 +1,5 @@
-#include <cstdio>
 #include "mpi_communicator.hpp"
+#include <cstdio>
 
 #include <mpi.h>
 
@@ -107,10 +107,11 @@ void MpiCommunicator::ordered_sum(const double* partials, std::size_t n, std::si
 }
 
 void MpiCommunicator::abandon(const std::string& error) {
-  std::fprintf(stderr,
-               "pois-mpi: rank %d: %s\npois-mpi: rank %d failed inside a collective update; stopping every rank "
-               "(the last checkpoint is whole)\n",
-               rank_, error.c_str(), rank_);
+  std::fprintf(
+      stderr,
+      "pois-mpi: rank %d: %s\npois-mpi: rank %d failed inside a collective update; stopping every rank "
+      "(the last checkpoint is whole)\n",
+      rank_, error.c_str(), rank_);
   std::fflush(stderr);
   MpiSession::abort(1);
 }

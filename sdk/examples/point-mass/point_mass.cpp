@@ -13,11 +13,16 @@ class PointMass {
  public:
   static pois::ParamSchema schema() {
     return pois::ParamSchema()
-        .real("mass", 1.0, "mass of the point (kg)").greater_than(0)
-        .real("dt", 0.05, "integration time step (s)").range(1e-4, 1.0)
-        .real("max_force", 2.0, "force at |action| = 1 (N)").greater_than(0)
-        .real("start_radius", 1.0, "initial position uniform in [-r, r]^2 (m)").range(0, 100)
-        .real("effort", 0.01, "weight of the squared force in the cost").at_least(0);
+        .real("mass", 1.0, "mass of the point (kg)")
+        .greater_than(0)
+        .real("dt", 0.05, "integration time step (s)")
+        .range(1e-4, 1.0)
+        .real("max_force", 2.0, "force at |action| = 1 (N)")
+        .greater_than(0)
+        .real("start_radius", 1.0, "initial position uniform in [-r, r]^2 (m)")
+        .range(0, 100)
+        .real("effort", 0.01, "weight of the squared force in the cost")
+        .at_least(0);
   }
 
   explicit PointMass(const pois::Params& p)

@@ -28,21 +28,28 @@ enum class Kind {
   value_function,          // V(s, t) fitted to returns-to-go (baselines' critics)
 };
 
-inline constexpr Kind all_kinds[] = {Kind::environment, Kind::action_policy,
-                                     Kind::controller,  Kind::parameter_distribution,
-                                     Kind::divergence,  Kind::step_rule,
-                                     Kind::optimizer,   Kind::value_function};
+inline constexpr Kind all_kinds[] = {
+    Kind::environment, Kind::action_policy, Kind::controller, Kind::parameter_distribution,
+    Kind::divergence,  Kind::step_rule,     Kind::optimizer,  Kind::value_function};
 
 inline constexpr std::string_view kind_name(Kind k) {
   switch (k) {
-    case Kind::environment: return "environment";
-    case Kind::action_policy: return "action-policy";
-    case Kind::controller: return "controller";
-    case Kind::parameter_distribution: return "parameter-distribution";
-    case Kind::divergence: return "divergence";
-    case Kind::step_rule: return "step-rule";
-    case Kind::optimizer: return "optimizer";
-    case Kind::value_function: return "value-function";
+    case Kind::environment:
+      return "environment";
+    case Kind::action_policy:
+      return "action-policy";
+    case Kind::controller:
+      return "controller";
+    case Kind::parameter_distribution:
+      return "parameter-distribution";
+    case Kind::divergence:
+      return "divergence";
+    case Kind::step_rule:
+      return "step-rule";
+    case Kind::optimizer:
+      return "optimizer";
+    case Kind::value_function:
+      return "value-function";
   }
   return "?";
 }

@@ -38,10 +38,12 @@ class POIS_INTERFACE ParameterDistribution : public Component {
     return false;
   }
   // The deterministic parameters a learned hyperpolicy stands for (evaluation).
-  virtual void mean(const Eigen::Ref<const Eigen::VectorXd>& rho, Eigen::Ref<Eigen::VectorXd> theta) const = 0;
+  virtual void mean(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                    Eigen::Ref<Eigen::VectorXd> theta) const = 0;
   // Family distribution parameters of nu_rho, and the vector-Jacobian product back to rho.
   virtual std::size_t distribution_size() const = 0;
-  virtual void distribution(const Eigen::Ref<const Eigen::VectorXd>& rho, Eigen::Ref<Eigen::VectorXd> out) const = 0;
+  virtual void distribution(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                            Eigen::Ref<Eigen::VectorXd> out) const = 0;
   virtual void distribution_backward(const Eigen::Ref<const Eigen::VectorXd>& rho,
                                      const Eigen::Ref<const Eigen::VectorXd>& upstream,
                                      Eigen::Ref<Eigen::VectorXd> gradient) const = 0;

@@ -36,8 +36,8 @@ class POIS_INTERFACE Environment : public Component {
   virtual void reset(std::size_t lane, Rng& rng, double* observation) = 0;
   // Steps every lane k with active[k] != 0; rngs[k] is lane k's episode generator.
   // Must not allocate.
-  virtual void step(const double* actions, const std::uint8_t* active, Rng* rngs,
-                    double* observations, double* rewards, std::uint8_t* terminals) = 0;
+  virtual void step(const double* actions, const std::uint8_t* active, Rng* rngs, double* observations,
+                    double* rewards, std::uint8_t* terminals) = 0;
   // Optional (pois/render.hpp): describes lane `lane`'s current state into an empty
   // `scene` and returns true, or returns false when the task cannot draw itself.
   virtual bool draw(std::size_t /*lane*/, Scene& /*scene*/) { return false; }
@@ -62,7 +62,8 @@ concept Task = requires(T t, const T ct, Rng& rng, const double* a, double* o) {
   { ct.action_space() } -> std::convertible_to<Box>;
   t.reset(rng, o);
   { t.step(a, rng, o) } -> std::same_as<Transition>;
-} && std::constructible_from<T, const Params&>;
+}
+&&std::constructible_from<T, const Params&>;
 
 template <Task T>
 class TaskEnvironment final : public Environment {

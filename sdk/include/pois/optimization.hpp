@@ -13,9 +13,9 @@ namespace pois {
 
 // One evaluation of the surrogate L(x) = estimate(x) - penalty(x).
 struct SurrogatePoint {
-  double value = 0.0;       // the bound L
-  double estimate = 0.0;    // the importance-sampling estimate J
-  double divergence = 1.0;  // d_2 (or its estimate) between candidate and behavioural
+  double value = 0.0;                   // the bound L
+  double estimate = 0.0;                // the importance-sampling estimate J
+  double divergence = 1.0;              // d_2 (or its estimate) between candidate and behavioural
   Eigen::VectorXd gradient;             // dL/dx (value_and_gradient and up)
   Eigen::VectorXd estimate_gradient;    // dJ/dx (value_gradient_and_parts)
   Eigen::VectorXd divergence_gradient;  // d d_2/dx (value_gradient_and_parts)
@@ -41,7 +41,7 @@ class POIS_INTERFACE Surrogate {
 
 struct StepRequest {
   const Eigen::VectorXd& x0;
-  const SurrogatePoint& at_x0;      // value and gradient at x0
+  const SurrogatePoint& at_x0;       // value and gradient at x0
   const Eigen::VectorXd& direction;  // n = G^{-1} g
   double slope;                      // b = g^T n > 0
 };

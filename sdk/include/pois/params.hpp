@@ -22,11 +22,16 @@ enum class ParamType { boolean, integer, real, string, real_list };
 
 inline const char* param_type_name(ParamType t) {
   switch (t) {
-    case ParamType::boolean: return "boolean";
-    case ParamType::integer: return "integer";
-    case ParamType::real: return "real";
-    case ParamType::string: return "string";
-    case ParamType::real_list: return "list of reals";
+    case ParamType::boolean:
+      return "boolean";
+    case ParamType::integer:
+      return "integer";
+    case ParamType::real:
+      return "real";
+    case ParamType::string:
+      return "string";
+    case ParamType::real_list:
+      return "list of reals";
   }
   return "?";
 }
@@ -42,16 +47,26 @@ inline std::string format_real(double x) {
 
 using ParamValue = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
 
-inline ParamType param_value_type(const ParamValue& v) { return static_cast<ParamType>(v.index()); }
+inline ParamType param_value_type(const ParamValue& v) {
+  return static_cast<ParamType>(v.index());
+}
 
 inline std::string format_param_value(const ParamValue& v) {
   std::ostringstream os;
   os.precision(17);
   switch (param_value_type(v)) {
-    case ParamType::boolean: os << (std::get<bool>(v) ? "true" : "false"); break;
-    case ParamType::integer: os << std::get<std::int64_t>(v); break;
-    case ParamType::real: os << format_real(std::get<double>(v)); break;
-    case ParamType::string: os << '"' << std::get<std::string>(v) << '"'; break;
+    case ParamType::boolean:
+      os << (std::get<bool>(v) ? "true" : "false");
+      break;
+    case ParamType::integer:
+      os << std::get<std::int64_t>(v);
+      break;
+    case ParamType::real:
+      os << format_real(std::get<double>(v));
+      break;
+    case ParamType::string:
+      os << '"' << std::get<std::string>(v) << '"';
+      break;
     case ParamType::real_list: {
       os << '[';
       const auto& l = std::get<std::vector<double>>(v);
@@ -72,9 +87,9 @@ struct ParamSpec {
   std::optional<ParamValue> default_value;  // empty: the manifest must give it
   std::optional<double> min, max;
   bool min_exclusive = false, max_exclusive = false;
-  bool allow_infinite = false;               // reals and list elements: inf and -inf accepted
-  std::vector<std::string> choices;          // strings only; empty: any string
-  std::optional<std::size_t> min_length;     // lists only
+  bool allow_infinite = false;            // reals and list elements: inf and -inf accepted
+  std::vector<std::string> choices;       // strings only; empty: any string
+  std::optional<std::size_t> min_length;  // lists only
   std::string description;
 
   // Empty when `v` satisfies the declaration, otherwise a message such as
@@ -115,7 +130,8 @@ struct ParamSpec {
         }
         return {};
       }
-      case ParamType::boolean: return {};
+      case ParamType::boolean:
+        return {};
     }
     return {};
   }
@@ -189,10 +205,25 @@ class ParamSchema {
     last().max_exclusive = hi_exclusive;
     return *this;
   }
-  ParamSchema& at_least(double lo) { last().min = lo; last().min_exclusive = false; return *this; }
-  ParamSchema& greater_than(double lo) { last().min = lo; last().min_exclusive = true; return *this; }
-  ParamSchema& at_most(double hi) { last().max = hi; last().max_exclusive = false; return *this; }
-  ParamSchema& min_length(std::size_t n) { last().min_length = n; return *this; }
+  ParamSchema& at_least(double lo) {
+    last().min = lo;
+    last().min_exclusive = false;
+    return *this;
+  }
+  ParamSchema& greater_than(double lo) {
+    last().min = lo;
+    last().min_exclusive = true;
+    return *this;
+  }
+  ParamSchema& at_most(double hi) {
+    last().max = hi;
+    last().max_exclusive = false;
+    return *this;
+  }
+  ParamSchema& min_length(std::size_t n) {
+    last().min_length = n;
+    return *this;
+  }
   // The last declared real (or list) also accepts inf and -inf, within its range.
   ParamSchema& allow_infinite() {
     last().allow_infinite = true;

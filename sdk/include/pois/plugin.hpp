@@ -69,22 +69,24 @@ ParamSchema schema() {
 }
 
 static_assert(static_cast<int>(Kind::environment) == 0 && static_cast<int>(Kind::action_policy) == 1 &&
-                  static_cast<int>(Kind::controller) == 2 && static_cast<int>(Kind::parameter_distribution) == 3 &&
+                  static_cast<int>(Kind::controller) == 2 &&
+                  static_cast<int>(Kind::parameter_distribution) == 3 &&
                   static_cast<int>(Kind::divergence) == 4 && static_cast<int>(Kind::step_rule) == 5 &&
-                  static_cast<int>(Kind::optimizer) == 6 &&
-                  static_cast<int>(Kind::value_function) == 7,
+                  static_cast<int>(Kind::optimizer) == 6 && static_cast<int>(Kind::value_function) == 7,
               "registration macros encode these kind codes");
 
 template <Kind K, class T>
 constexpr void check_kind() {
   if constexpr (K == Kind::environment)
-    static_assert(Task<T> || std::is_base_of_v<Environment, T>, "an environment must be a Task or derive from pois::Environment");
+    static_assert(Task<T> || std::is_base_of_v<Environment, T>,
+                  "an environment must be a Task or derive from pois::Environment");
   else if constexpr (K == Kind::action_policy)
     static_assert(std::is_base_of_v<ActionPolicy, T>, "must derive from pois::ActionPolicy");
   else if constexpr (K == Kind::controller)
     static_assert(std::is_base_of_v<Controller, T>, "must derive from pois::Controller");
   else if constexpr (K == Kind::parameter_distribution)
-    static_assert(std::is_base_of_v<ParameterDistribution, T>, "must derive from pois::ParameterDistribution");
+    static_assert(std::is_base_of_v<ParameterDistribution, T>,
+                  "must derive from pois::ParameterDistribution");
   else if constexpr (K == Kind::divergence)
     static_assert(std::is_base_of_v<Divergence, T>, "must derive from pois::Divergence");
   else if constexpr (K == Kind::step_rule)
@@ -99,17 +101,16 @@ constexpr void check_kind() {
 
 // KINDCODE is the numeric value of pois::Kind; it is part of the alias name so that
 // listing a library tells each component's kind without loading it.
-#define POIS_REGISTER_COMPONENT(KINDCODE, IDENT, TYPE, SUMMARY)                                   \
-  namespace {                                                                                      \
-  const ::pois::plugin::ComponentRecord* pois_record_##IDENT() {                                   \
-    constexpr ::pois::Kind kind = static_cast<::pois::Kind>(KINDCODE);                             \
-    ::pois::plugin::check_kind<kind, TYPE>();                                                      \
-    static const ::pois::plugin::ComponentRecord record{kind, #IDENT, SUMMARY,                     \
-                                                        &::pois::plugin::schema<TYPE>,             \
-                                                        &::pois::plugin::create<TYPE>};            \
-    return &record;                                                                                \
-  }                                                                                                \
-  }                                                                                                \
+#define POIS_REGISTER_COMPONENT(KINDCODE, IDENT, TYPE, SUMMARY)                               \
+  namespace {                                                                                 \
+  const ::pois::plugin::ComponentRecord* pois_record_##IDENT() {                              \
+    constexpr ::pois::Kind kind = static_cast<::pois::Kind>(KINDCODE);                        \
+    ::pois::plugin::check_kind<kind, TYPE>();                                                 \
+    static const ::pois::plugin::ComponentRecord record{                                      \
+        kind, #IDENT, SUMMARY, &::pois::plugin::schema<TYPE>, &::pois::plugin::create<TYPE>}; \
+    return &record;                                                                           \
+  }                                                                                           \
+  }                                                                                           \
   BOOST_DLL_ALIAS_SECTIONED(pois_record_##IDENT, pois_component_##KINDCODE##_##IDENT, pois)
 
 #define POIS_ENVIRONMENT(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(0, IDENT, TYPE, SUMMARY)

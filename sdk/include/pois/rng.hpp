@@ -21,7 +21,13 @@ struct RngState {
 class Rng {
  public:
   // Named streams keep draws of different purposes apart within an episode.
-  enum Stream : std::uint64_t { environment = 1, policy = 2, parameters = 3, evaluation = 4, initialization = 5 };
+  enum Stream : std::uint64_t {
+    environment = 1,
+    policy = 2,
+    parameters = 3,
+    evaluation = 4,
+    initialization = 5
+  };
 
   Rng() : Rng(0) {}
   explicit Rng(std::uint64_t seed) {

@@ -42,24 +42,36 @@ long allocations_while_stepping(std::vector<std::pair<std::string, pois::ParamVa
 
 TEST(MujocoAllocation, CounterSeesMujocoAllocations) {
   mjModel* m = nullptr;
-  EXPECT_GE(pois::testing::count_allocations(
-                [&] { m = mj_loadXML((shipped_model_directory() / "swimmer.xml").c_str(), nullptr, nullptr, 0); }),
+  EXPECT_GE(pois::testing::count_allocations([&] {
+              m = mj_loadXML((shipped_model_directory() / "swimmer.xml").c_str(), nullptr, nullptr, 0);
+            }),
             1);
   ASSERT_NE(m, nullptr);
   mj_deleteModel(m);
 }
 
-TEST(MujocoAllocation, SwimmerStepDoesNotAllocate) { EXPECT_EQ(allocations_while_stepping<Swimmer>(), 0); }
+TEST(MujocoAllocation, SwimmerStepDoesNotAllocate) {
+  EXPECT_EQ(allocations_while_stepping<Swimmer>(), 0);
+}
 TEST(MujocoAllocation, InvertedDoublePendulumStepDoesNotAllocate) {
   EXPECT_EQ(allocations_while_stepping<InvertedDoublePendulum>(), 0);
 }
-TEST(MujocoAllocation, HopperStepDoesNotAllocate) { EXPECT_EQ(allocations_while_stepping<Hopper>(), 0); }
-TEST(MujocoAllocation, Walker2dStepDoesNotAllocate) { EXPECT_EQ(allocations_while_stepping<Walker2d>(), 0); }
-TEST(MujocoAllocation, HalfCheetahStepDoesNotAllocate) { EXPECT_EQ(allocations_while_stepping<HalfCheetah>(), 0); }
-TEST(MujocoAllocation, AntStepDoesNotAllocate) { EXPECT_EQ(allocations_while_stepping<Ant>(), 0); }
+TEST(MujocoAllocation, HopperStepDoesNotAllocate) {
+  EXPECT_EQ(allocations_while_stepping<Hopper>(), 0);
+}
+TEST(MujocoAllocation, Walker2dStepDoesNotAllocate) {
+  EXPECT_EQ(allocations_while_stepping<Walker2d>(), 0);
+}
+TEST(MujocoAllocation, HalfCheetahStepDoesNotAllocate) {
+  EXPECT_EQ(allocations_while_stepping<HalfCheetah>(), 0);
+}
+TEST(MujocoAllocation, AntStepDoesNotAllocate) {
+  EXPECT_EQ(allocations_while_stepping<Ant>(), 0);
+}
 TEST(MujocoAllocation, ModelStepDoesNotAllocate) {
-  EXPECT_EQ(allocations_while_stepping<MjcfModel>({{"model", (shipped_model_directory() / "walker2d.xml").string()},
-                                                   {"height_body", std::string("torso")},
-                                                   {"height_range", std::vector<double>{0.8, 2.0}}}),
-            0);
+  EXPECT_EQ(
+      allocations_while_stepping<MjcfModel>({{"model", (shipped_model_directory() / "walker2d.xml").string()},
+                                             {"height_body", std::string("torso")},
+                                             {"height_range", std::vector<double>{0.8, 2.0}}}),
+      0);
 }

@@ -32,20 +32,25 @@ std::filesystem::path write_case(const std::string& name, const std::string& xml
   const auto dir = std::filesystem::temp_directory_path() / ("pois_mujoco_" + name);
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "robot.xml") << xml;
-  std::ofstream(dir / "robot.toml") << "[run]\niterations = 1\nepisodes = 2\nhorizon = 5\n\n"
-                                       "[algorithm]\nname = \"p-pois\"\n\n"
-                                       "[environment]\nplugin = \"mujoco\"\ncomponent = \"model\"\n"
-                                       "model = \"" + (dir / "robot.xml").string() + "\"\n\n"
-                                       "[policy]\nplugin = \"gaussian\"\ncomponent = \"linear-controller\"\n\n"
-                                       "[hyperpolicy]\nplugin = \"gaussian\"\ncomponent = \"diagonal-gaussian\"\n\n"
-                                       "[step]\nplugin = \"linesearch\"\ncomponent = \"parabolic\"\n";
+  std::ofstream(dir / "robot.toml")
+      << "[run]\niterations = 1\nepisodes = 2\nhorizon = 5\n\n"
+         "[algorithm]\nname = \"p-pois\"\n\n"
+         "[environment]\nplugin = \"mujoco\"\ncomponent = \"model\"\n"
+         "model = \"" +
+             (dir / "robot.xml").string() +
+             "\"\n\n"
+             "[policy]\nplugin = \"gaussian\"\ncomponent = \"linear-controller\"\n\n"
+             "[hyperpolicy]\nplugin = \"gaussian\"\ncomponent = \"diagonal-gaussian\"\n\n"
+             "[step]\nplugin = \"linesearch\"\ncomponent = \"parabolic\"\n";
   return dir;
 }
 
 const char* good_robot =
-    "<mujoco>\n  <worldbody>\n    <body name=\"arm\">\n      <joint name=\"j\" type=\"hinge\" axis=\"0 1 0\"/>\n"
+    "<mujoco>\n  <worldbody>\n    <body name=\"arm\">\n      <joint name=\"j\" type=\"hinge\" axis=\"0 1 "
+    "0\"/>\n"
     "      <geom type=\"capsule\" fromto=\"0 0 0 0 0 1\" size=\"0.05\"/>\n    </body>\n  </worldbody>\n"
-    "  <actuator>\n    <motor joint=\"j\" ctrllimited=\"true\" ctrlrange=\"-2 2\"/>\n  </actuator>\n</mujoco>\n";
+    "  <actuator>\n    <motor joint=\"j\" ctrllimited=\"true\" ctrlrange=\"-2 2\"/>\n  "
+    "</actuator>\n</mujoco>\n";
 
 }  // namespace
 

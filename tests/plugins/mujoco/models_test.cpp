@@ -33,8 +33,8 @@ Inertia capsule(double r, double h, double rho) {
 void expect_capsule_body(const mjModel& m, const char* name, Inertia want) {
   const int b = mj_name2id(&m, mjOBJ_BODY, name);
   ASSERT_GE(b, 0) << name;
-  std::printf("%-12s mass %.6f kg, inertia (%.6g, %.6g, %.6g) kg m^2\n", name, m.body_mass[b], m.body_inertia[3 * b],
-              m.body_inertia[3 * b + 1], m.body_inertia[3 * b + 2]);
+  std::printf("%-12s mass %.6f kg, inertia (%.6g, %.6g, %.6g) kg m^2\n", name, m.body_mass[b],
+              m.body_inertia[3 * b], m.body_inertia[3 * b + 1], m.body_inertia[3 * b + 2]);
   EXPECT_NEAR(m.body_mass[b], want.mass, 1e-9 * want.mass) << name;
   double lo = m.body_inertia[3 * b], hi = m.body_inertia[3 * b];
   double sum = 0.0;
@@ -141,10 +141,12 @@ TEST(MujocoModels, AntDensity5) {
   const double rho = 5.0, r = 0.08, s2 = std::sqrt(2.0);
   const double torso = rho * 4.0 / 3.0 * pi * 0.25 * 0.25 * 0.25 + 4 * capsule(r, 0.2 * s2, rho).mass;
   const int t = mj_name2id(m.get(), mjOBJ_BODY, "torso");
-  std::printf("torso+hips mass %.6f kg, total %.6f kg\n", m->body_mass[t] + m->body_mass[t + 1] + m->body_mass[t + 4] +
-                                                             m->body_mass[t + 7] + m->body_mass[t + 10],
+  std::printf("torso+hips mass %.6f kg, total %.6f kg\n",
+              m->body_mass[t] + m->body_mass[t + 1] + m->body_mass[t + 4] + m->body_mass[t + 7] +
+                  m->body_mass[t + 10],
               total_mass(*m));
   EXPECT_NEAR(m->body_mass[t], rho * 4.0 / 3.0 * pi * 0.25 * 0.25 * 0.25, 1e-12);
-  EXPECT_NEAR(total_mass(*m), torso + 4 * capsule(r, 0.2 * s2, rho).mass + 4 * capsule(r, 0.4 * s2, rho).mass, 1e-9);
+  EXPECT_NEAR(total_mass(*m), torso + 4 * capsule(r, 0.2 * s2, rho).mass + 4 * capsule(r, 0.4 * s2, rho).mass,
+              1e-9);
   expect_capsule_body(*m, "aux_1", capsule(r, 0.2 * s2, rho));
 }

@@ -22,11 +22,12 @@ inline pois::Params params_of(const pois::ParamSchema& schema,
 
 // A task's lane-batched environment from its schema's defaults, with `overrides` applied.
 template <class T>
-std::unique_ptr<pois::mujoco_plugin::MujocoEnvironment<T>> make(std::size_t lanes = 1,
-                                                          std::vector<std::pair<std::string, pois::ParamValue>> overrides = {}) {
+std::unique_ptr<pois::mujoco_plugin::MujocoEnvironment<T>> make(
+    std::size_t lanes = 1, std::vector<std::pair<std::string, pois::ParamValue>> overrides = {}) {
   pois::Context context;
   context.lanes = lanes;
-  return std::make_unique<pois::mujoco_plugin::MujocoEnvironment<T>>(params_of(T::schema(), std::move(overrides)), context);
+  return std::make_unique<pois::mujoco_plugin::MujocoEnvironment<T>>(
+      params_of(T::schema(), std::move(overrides)), context);
 }
 
 // FNV-1a over the bytes of doubles.

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "pois/environment.hpp"
 #include "registry/plugin_library.hpp"
 #include "registry/registry.hpp"
-#include "pois/environment.hpp"
 
 namespace {
 
@@ -23,7 +23,8 @@ std::shared_ptr<pois::PluginLibrary> library() {
   return lib;
 }
 
-std::shared_ptr<pois::Environment> create(const std::string& name, pois::Params params, std::size_t lanes = 1) {
+std::shared_ptr<pois::Environment> create(const std::string& name, pois::Params params,
+                                          std::size_t lanes = 1) {
   const pois::ComponentInfo* info = library()->find(name);
   if (!info) throw std::runtime_error("no component " + name);
   pois::Context ctx;
@@ -31,7 +32,9 @@ std::shared_ptr<pois::Environment> create(const std::string& name, pois::Params 
   return std::dynamic_pointer_cast<pois::Environment>(library()->create(*info, params, ctx));
 }
 
-pois::Params defaults(const std::string& name) { return pois::Params::defaults(library()->find(name)->schema); }
+pois::Params defaults(const std::string& name) {
+  return pois::Params::defaults(library()->find(name)->schema);
+}
 
 }  // namespace
 
@@ -39,8 +42,9 @@ TEST(MujocoPlugin, RegistersTheSevenEnvironments) {
   const struct {
     const char* name;
     std::size_t obs, act;
-  } tasks[] = {{"swimmer", 13, 2},  {"inverted-double-pendulum", 11, 1}, {"hopper", 11, 3},
-               {"half-cheetah", 17, 6}, {"walker2d", 17, 6},               {"ant", 27, 8}};
+  } tasks[] = {{"swimmer", 13, 2},  {"inverted-double-pendulum", 11, 1},
+               {"hopper", 11, 3},   {"half-cheetah", 17, 6},
+               {"walker2d", 17, 6}, {"ant", 27, 8}};
   for (const auto& t : tasks) {
     const pois::ComponentInfo* info = library()->find(t.name);
     ASSERT_NE(info, nullptr) << t.name;

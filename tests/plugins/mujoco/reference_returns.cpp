@@ -113,8 +113,9 @@ int main() {
   for (int i = 0; i < 6; ++i) std::printf(" %.4g", K[i]);
   std::printf("\nfrom q1 = 10 deg at rest; columns: step, then x, q1, q2 (deg), reward for MuJoCo | Box2D\n");
   MujocoEnvironment<InvertedDoublePendulum> mj(pois::Params::defaults(InvertedDoublePendulum::schema()),
-                                                pois::Context{});
-  pois::box2d_plugin::DoubleInvertedPendulum bx(pois::Params::defaults(pois::box2d_plugin::DoubleInvertedPendulum::schema()));
+                                               pois::Context{});
+  pois::box2d_plugin::DoubleInvertedPendulum bx(
+      pois::Params::defaults(pois::box2d_plugin::DoubleInvertedPendulum::schema()));
   const double q0 = 10.0 / 180.0 * std::numbers::pi, deg = 180.0 / std::numbers::pi;
   double om[11], ob[11];
   mj.task(0).set_state(0.0, q0, 0.0, om);
@@ -140,7 +141,7 @@ int main() {
                   d.qpos[2] * deg, tm.reward, sb.x, sb.q1 * deg, sb.q2 * deg, tb.reward);
     }
   }
-  std::printf("return over 500 steps: MuJoCo %.1f%s | Box2D %.1f%s\n", ret_m, done_m ? " (terminated)" : "", ret_b,
-              done_b ? " (terminated)" : "");
+  std::printf("return over 500 steps: MuJoCo %.1f%s | Box2D %.1f%s\n", ret_m, done_m ? " (terminated)" : "",
+              ret_b, done_b ? " (terminated)" : "");
   return 0;
 }

@@ -25,7 +25,8 @@ const std::uint8_t on = 1;
 
 template <class T>
 struct Stepper {
-  explicit Stepper(std::size_t lanes = 1) : env(make<T>(lanes)), obs(env->observation_space().dim() * lanes) {}
+  explicit Stepper(std::size_t lanes = 1)
+      : env(make<T>(lanes)), obs(env->observation_space().dim() * lanes) {}
   void reset(std::uint64_t seed) {
     pois::Rng rng(seed);
     env->reset(0, rng, obs.data());
@@ -131,7 +132,8 @@ TEST(MujocoInvertedDoublePendulum, ObservationRewardAndTermination) {
   EXPECT_EQ(s.obs[4], std::cos(d.qpos[2]));
   // The tip from the joint angles: pole 1 tilted by q1, pole 2 by q1 + q2, hinges about +y.
   const double q1 = d.qpos[1], q12 = d.qpos[1] + d.qpos[2];
-  const double x = d.qpos[0] + 0.6 * std::sin(q1) + 0.6 * std::sin(q12), y = 0.6 * std::cos(q1) + 0.6 * std::cos(q12);
+  const double x = d.qpos[0] + 0.6 * std::sin(q1) + 0.6 * std::sin(q12),
+               y = 0.6 * std::cos(q1) + 0.6 * std::cos(q12);
   EXPECT_NEAR(task.tip_x(), x, 1e-12);
   EXPECT_NEAR(task.tip_y(), y, 1e-12);
   const double v1 = d.qvel[1], v2 = d.qvel[2];

@@ -19,12 +19,15 @@ const char* const plugin_file = POIS_NLOPT_PLUGIN_FILE;
 TEST(NloptPlugin, ListsTheOptimizerInThePoisSection) {
   boost::dll::library_info info(plugin_file);
   const std::vector<std::string> symbols = info.symbols(pois::plugin::section);
-  EXPECT_NE(std::find(symbols.begin(), symbols.end(), pois::plugin::alias_name(pois::Kind::optimizer, "optimizer")), symbols.end());
+  EXPECT_NE(
+      std::find(symbols.begin(), symbols.end(), pois::plugin::alias_name(pois::Kind::optimizer, "optimizer")),
+      symbols.end());
 }
 
 TEST(NloptPlugin, CreatesAnOptimizerAndRefusesBadCombinations) {
   boost::dll::shared_library lib(plugin_file, boost::dll::load_mode::rtld_now);
-  auto& record_fn = lib.get_alias<pois::plugin::RecordFunction>(pois::plugin::alias_name(pois::Kind::optimizer, "optimizer"));
+  auto& record_fn = lib.get_alias<pois::plugin::RecordFunction>(
+      pois::plugin::alias_name(pois::Kind::optimizer, "optimizer"));
   const pois::plugin::ComponentRecord* record = record_fn();
   ASSERT_NE(record, nullptr);
   EXPECT_EQ(record->kind, pois::Kind::optimizer);

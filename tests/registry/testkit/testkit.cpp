@@ -10,8 +10,10 @@ namespace {
 struct Walk {
   static pois::ParamSchema schema() {
     return pois::ParamSchema()
-        .real("start", 1.0, "initial position").range(-5, 5)
-        .real("limit", 10.0, "episode ends beyond |x| = limit").greater_than(0);
+        .real("start", 1.0, "initial position")
+        .range(-5, 5)
+        .real("limit", 10.0, "episode ends beyond |x| = limit")
+        .greater_than(0);
   }
   explicit Walk(const pois::Params& p) : start(p.real("start")), limit(p.real("limit")) {}
   pois::Box observation_space() const { return pois::Box::unbounded(1); }
@@ -83,7 +85,9 @@ class GainController final : public pois::Controller {
   std::size_t obs_;
 };
 
-int live_count() { return live_gains; }
+int live_count() {
+  return live_gains;
+}
 
 // V(s, t) = the mean target of the last fit (0 before), so the loader tests can use a
 // value function; throws from fit() on an empty batch.
