@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "checkpoint/checkpoint.hpp"
-#include "manifest/document.hpp"
+#include "child_runs.hpp"
 
 extern char** environ;
 
@@ -55,10 +55,8 @@ ChildRun child_run(const fs::path& dir, const std::string& manifest,
     for (const auto& s : overrides) r.args.insert(r.args.end(), {"--set", s});
     r.args.insert(r.args.end(), {"--set", "run.seed=" + std::to_string(seed), "--set", budget});
   }
-  bool own_threads = false;
-  for (const auto& s : overrides)
-    own_threads = own_threads || ManifestDocument::override_path(s) == "run.threads";
-  if (!own_threads) r.args.insert(r.args.end(), {"--set", "run.threads=" + std::to_string(threads)});
+  if (!overrides_set(overrides, "run.threads"))
+    r.args.insert(r.args.end(), {"--set", "run.threads=" + std::to_string(threads)});
   return r;
 }
 
@@ -69,7 +67,7 @@ ChildPool::~ChildPool() {
 
 void ChildPool::start(std::uint64_t job, const ChildRun& run, const fs::path& log) {
   const pid_t pid = spawn(run.args, log, run.resume);
-  running_[pid] = {job, std::chrono::steady_clock::now()};
+  running_[pid] = {job, run.resume, std::chrono::steady_clock::now()};
 }
 
 ChildEnd ChildPool::wait(const std::atomic<bool>& stop) {
@@ -95,6 +93,7 @@ ChildEnd ChildPool::wait(const std::atomic<bool>& stop) {
     }
     ChildEnd end;
     end.job = found->second.job;
+    end.resumed = found->second.resumed;
     end.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     end.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - found->second.started).count();

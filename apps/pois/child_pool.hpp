@@ -34,6 +34,7 @@ ChildRun child_run(const std::filesystem::path& dir, const std::string& manifest
 // How a child ended: 0 complete, above 128 interrupted (128 + signal), else failed.
 struct ChildEnd {
   std::uint64_t job = 0;  // the caller's number for it
+  bool resumed = false;   // it was started as `pois resume` (ChildRun::resume)
   int code = 0;
   double wall_s = 0;
   rusage usage{};  // its CPU times
@@ -59,6 +60,7 @@ class ChildPool {
  private:
   struct Running {
     std::uint64_t job;
+    bool resumed;
     std::chrono::steady_clock::time_point started;
   };
   std::size_t parallel_;

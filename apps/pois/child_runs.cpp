@@ -17,11 +17,13 @@
 
 namespace pois::app {
 
+namespace fs = std::filesystem;
+
 RunLock lock_output_directory(const std::string& out, const std::string& command) {
   std::error_code ec;
-  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
     throw InputError({"--out", 0, 0}, out + " exists and is not a directory");
-  std::filesystem::create_directories(out, ec);
+  fs::create_directories(out, ec);
   if (ec) throw InputError({"--out", 0, 0}, "cannot create " + out + ": " + ec.message());
   return RunLock::acquire(out, command);
 }
@@ -36,14 +38,18 @@ void check_seed_range(std::uint64_t base, std::int64_t seeds) {
                                             " (run.seed + seeds - 1 must be at most that)");
 }
 
+bool overrides_set(const std::vector<std::string>& overrides, const std::string& key) {
+  for (const auto& s : overrides)
+    if (ManifestDocument::override_path(s) == key) return true;
+  return false;
+}
+
 void refuse_output_override(const std::vector<std::string>& overrides) {
   for (const auto& s : overrides)
     if (ManifestDocument::override_path(s) == "run.output")
       throw InputError({"--set " + s, 0, 0},
                        "run.output is the sweep's to set: seed s runs in OUT/seed-<s> (--out)");
 }
-
-namespace fs = std::filesystem;
 
 fs::path seed_directory(const fs::path& dir, std::uint64_t seed) {
   return dir / ("seed-" + std::to_string(seed));

@@ -21,6 +21,9 @@ RunLock lock_output_directory(const std::string& out, const std::string& command
 // base + seeds - 1 all fit a TOML integer (at most 2^63 - 1).
 void check_seed_range(std::uint64_t base, std::int64_t seeds);
 
+// Whether one of the overrides (--set key=value) sets `key`, read as apply_override reads it.
+bool overrides_set(const std::vector<std::string>& overrides, const std::string& key);
+
 // Throws InputError naming the flag when an override (--set) sets run.output: a sweep
 // gives seed s the directory OUT/seed-<s>.
 void refuse_output_override(const std::vector<std::string>& overrides);

@@ -270,7 +270,6 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
   int code = 0;
   if (c.rank() == 0) {
     try {
-      if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
       refuse_output_override(o.overrides);
       m = read_manifest(o.manifest);
       const auto loaded = load(m, o.overrides);  // refuses a bad manifest before anything starts

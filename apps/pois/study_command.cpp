@@ -338,7 +338,6 @@ int study_command(const StudyOptions& o) {
   };
   try {
     ChildPool pool(parallel);
-    std::vector<bool> resumed(jobs.size());
     while (next < jobs.size() || !pool.empty()) {
       while (!stop.load() && pool.has_room() && next < jobs.size()) {
         const std::size_t k = next++;
@@ -351,7 +350,6 @@ int study_command(const StudyOptions& o) {
         }
         fs::create_directories(dir);
         const ChildRun run = child_run(dir, c.manifest.string(), c.overrides, jobs[k].seed, budget, threads);
-        resumed[k] = run.resume;
         pool.start(k, run, dir / "pois.log");
         std::printf("%s: %s\n", name(jobs[k]).c_str(), run.resume ? "resumed" : "started");
         std::fflush(stdout);
@@ -360,7 +358,7 @@ int study_command(const StudyOptions& o) {
       const ChildEnd end = pool.wait(stop);
       const Job& j = jobs[end.job];
       const fs::path dir = run_directory(j);
-      append_cost(dir, resumed[end.job] ? "resume" : "run", end.wall_s, end.usage, end.code);
+      append_cost(dir, end.resumed ? "resume" : "run", end.wall_s, end.usage, end.code);
       if (end.code == 0) {
         std::printf("%s: complete\n", name(j).c_str());
       } else if (end.code > 128) {

@@ -21,7 +21,6 @@
 #include "commands.hpp"
 #include "core/errors.hpp"
 #include "loading.hpp"
-#include "manifest/document.hpp"
 #include "run/run_lock.hpp"
 #include "stop_signals.hpp"
 
@@ -34,7 +33,6 @@ int sweep_command(const SweepOptions& o) {
   const fs::path out(o.out);
   std::optional<RunLock> lock;
   try {
-    if (o.seeds < 1) throw InputError({"--seeds", 0, 0}, "must be at least 1");
     if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
     refuse_output_override(o.overrides);
     std::vector<std::string> check = o.overrides;
@@ -51,9 +49,7 @@ int sweep_command(const SweepOptions& o) {
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   const auto jobs = static_cast<std::size_t>(
       std::min<std::uint64_t>(seeds, o.jobs > 0 ? static_cast<std::uint64_t>(o.jobs) : cores));
-  bool own_threads = false;
-  for (const auto& s : o.overrides)
-    own_threads = own_threads || ManifestDocument::override_path(s) == "run.threads";
+  const bool own_threads = overrides_set(o.overrides, "run.threads");
   // Jobs x threads stays within the cores (at least one thread each).
   const std::size_t threads = std::max<std::size_t>(1, cores / jobs);
   const std::uint64_t base_seed = loaded->manifest.run.seed;
