@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -39,6 +40,7 @@ namespace {
 constexpr const char* plan_file = "study.toml";
 constexpr const char* identity_file = "curve.txt";
 constexpr const char* cost_file = "cost.csv";
+constexpr const char* cost_header = "command,wall_s,user_s,system_s,exit_code";
 
 fs::path curve_directory(const fs::path& out, const StudyFigure& f, const StudyCurve& c) {
   return out / f.name / c.directory;
@@ -125,19 +127,47 @@ struct Cost {
   double wall_s = 0, cpu_s = 0;
 };
 
-// Sums the invocations of cost.csv (written by append_cost: command,wall_s,user_s,system_s,exit_code).
+// One cell of cost.csv that must be a number: non-negative and finite (seconds, or an exit
+// code), written whole. Throws naming the cell.
+double cost_cell(const std::string& cell, const SourceLocation& where, const char* column) {
+  char* end = nullptr;
+  const double v = cell.empty() ? 0 : std::strtod(cell.c_str(), &end);
+  if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v) || v < 0)
+    throw InputError(where, std::string(column) + " '" + cell + "' is not a non-negative number");
+  return v;
+}
+
+// Sums the invocations of cost.csv (written by append_cost). A run without one has cost
+// nothing yet; a damaged one is refused, naming the line, since final.csv would otherwise
+// report a cost that is not the runs'.
 Cost read_cost(const fs::path& run) {
   Cost c;
-  std::ifstream in(run / cost_file);
+  const fs::path file = run / cost_file;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return c;
+  std::ifstream in(file, std::ios::binary);
   std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
+  if (!std::getline(in, line) || line != cost_header)
+    throw InputError({file.string(), 1, 1},
+                     std::string("is not a study cost file (its first line is not '") + cost_header + "')");
+  static constexpr const char* columns[] = {"command", "wall_s", "user_s", "system_s", "exit_code"};
+  for (std::uint32_t number = 2; std::getline(in, line); ++number) {
     std::vector<double> v;
-    std::istringstream cells(line);
-    std::string cell;
-    std::getline(cells, cell, ',');  // command
-    while (std::getline(cells, cell, ',')) v.push_back(std::strtod(cell.c_str(), nullptr));
-    if (v.size() == 4) c.wall_s += v[0], c.cpu_s += v[1] + v[2];
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < std::size(columns); ++k) {
+      const std::size_t comma = line.find(',', start);
+      const bool last = k + 1 == std::size(columns);
+      const SourceLocation where{file.string(), number, static_cast<std::uint32_t>(start + 1)};
+      if (last ? comma != std::string::npos : comma == std::string::npos)
+        throw InputError(where, "has " + std::string(last ? "more" : "fewer") +
+                                    " cells than the 5 of 'command,wall_s,user_s,system_s,exit_code'");
+      const std::string cell = line.substr(start, last ? std::string::npos : comma - start);
+      if (k == 0 && cell != "run" && cell != "resume")
+        throw InputError(where, "command '" + cell + "' is neither run nor resume");
+      if (k > 0) v.push_back(cost_cell(cell, where, columns[k]));
+      start = comma + 1;
+    }
+    c.wall_s += v[0], c.cpu_s += v[1] + v[2];
   }
   return c;
 }
@@ -147,7 +177,7 @@ void append_cost(const fs::path& run, const std::string& command, double wall, c
   std::error_code ec;
   const bool fresh = !fs::exists(file, ec);
   std::ofstream out(file, std::ios::binary | std::ios::app);
-  if (fresh) out << "command,wall_s,user_s,system_s,exit_code\n";
+  if (fresh) out << cost_header << "\n";
   auto seconds = [](const timeval& t) {
     return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
   };
@@ -287,6 +317,9 @@ int study_command(const StudyOptions& o) {
           fs::create_directories(cdir);
           write_file_atomically(cdir / identity_file, identity);
         }
+        // final.csv sums every seed's cost.csv: a damaged one is refused now, not after the runs.
+        for (std::int64_t k = 0; k < c.seeds; ++k)
+          read_cost(seed_directory(cdir, c.first_seed + static_cast<std::uint64_t>(k)));
       }
     // The plan covers every figure run in DIR so far: a --figure subset replaces only its
     // own figures, so `pois plot DIR` and final.csv still see the others.
@@ -432,9 +465,8 @@ int study_command(const StudyOptions& o) {
     write_file_atomically(out / "final.csv", table.str());
     draw_study_figures(plan, out, out, o.png);
     std::printf("final values: %s\n", (out / "final.csv").string().c_str());
-  } catch (const std::exception& e) {
-    std::cerr << "pois: " << e.what() << "\n";
-    return exit_failure;
+  } catch (...) {
+    return report_error(std::current_exception());
   }
   return exit_success;
 }

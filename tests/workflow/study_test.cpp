@@ -253,4 +253,44 @@ TEST_F(Study, QuotesLabelsInFinalCsv) {
   EXPECT_EQ(table[1].rfind("f,\"PPO, \"\"clip\"\" 0.2\",1,1,4,", 0), 0u) << table[1];
 }
 
+TEST_F(Study, RefusesADamagedCostFileAtItsLineBeforeRunning) {
+  // final.csv's wall_s and cpu_s sum every seed's cost.csv, so a damaged one is an error
+  // naming the cell, found before any run starts, not a cost silently left out.
+  const fs::path file = dir_ / "cost.toml", out = dir_ / "cost";
+  std::ofstream(file) << "[study]\niterations = 1\nseeds = 2\n[[figure]]\nname = \"f\"\n[[figure.curve]]\n"
+                         "label = \"P-POIS\"\nmanifest = \""
+                      << POIS_MANIFEST_DIR << "/cartpole-classic-ppois.toml\"\n";
+  const std::vector<std::string> shape = {"--set", "run.episodes=4", "--set", "run.horizon=10", "--no-png"};
+  Result r = run({"study", file.string(), "--out", out.string()}, shape);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const fs::path cost = out / "f" / "p-pois" / "seed-2" / "cost.csv";
+  const std::string good = slurp(cost);
+  ASSERT_EQ(lines(good).size(), 2u) << good;
+  EXPECT_EQ(lines(good)[0], "command,wall_s,user_s,system_s,exit_code");
+
+  const std::vector<std::pair<std::string, std::string>> damaged = {
+      {good + "run,0.5,abc,0.1,0\n", "cost.csv:3:9: user_s 'abc' is not a non-negative number"},
+      {good + "run,0.5\n", "cost.csv:3:5: has fewer cells"},
+      {good + "run,0.5,0.1,0.1,0,7\n", "cost.csv:3:17: has more cells"},
+      {good + "resume,nan,0.1,0.1,0\n", "cost.csv:3:8: wall_s 'nan' is not a non-negative number"},
+      {good + "fit,1,1,1,0\n", "cost.csv:3:1: command 'fit' is neither run nor resume"},
+      {"wall,user\n", "cost.csv:1:1: is not a study cost file"},
+      {"", "cost.csv:1:1: is not a study cost file"},
+  };
+  for (const auto& [text, message] : damaged) {
+    SCOPED_TRACE(text);
+    std::ofstream(cost, std::ios::binary | std::ios::trunc) << text;
+    r = run({"study", file.string(), "--out", out.string(), "--iterations", "2"}, shape);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("started"), std::string::npos) << r.out;
+    EXPECT_EQ(rows(out / "f" / "p-pois" / "seed-1"), 1u);
+  }
+  // Mended, the same command runs on and final.csv counts both invocations.
+  std::ofstream(cost, std::ios::binary | std::ios::trunc) << good;
+  r = run({"study", file.string(), "--out", out.string(), "--iterations", "2"}, shape);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(lines(slurp(cost)).size(), 3u);
+}
+
 }  // namespace workflow
