@@ -28,6 +28,7 @@ constexpr double beta1 = 0.9, beta2 = 0.999;   // Adam's (Kingma and Ba) and bas
 constexpr double prior_count = 1e-2;           // baselines' RunningMeanStd epsilon
 constexpr double input_variance_floor = 1e-2;  // ppo1: std = sqrt(max(var, 1e-2))
 constexpr double target_variance_floor = 1e-8;
+constexpr Eigen::Index product_columns = 8;  // from here one matrix product beats per-column ones
 
 }  // namespace
 
@@ -137,7 +138,8 @@ double MlpValueFunction::add_squared_error(const double* weights,
   // Eigen's matrix products, vectorised over a layer's units: a block's share of a
   // minibatch is often one or two columns, which the column-lane kernel of predict()
   // (gaussian_plugin::Mlp) would run at a fraction of its width. Every buffer is this
-  // critic's own, so a call's bits depend on its inputs only; `gradient` is only added to.
+  // critic's own, so a call's bits depend on its inputs only (Eigen's rounding can depend
+  // on a buffer's alignment); `gradient` is only added to.
   const Eigen::Index n = inputs.cols();
   const std::size_t layers = net_.layers();
   const auto& sizes = net_.sizes();
@@ -156,12 +158,20 @@ double MlpValueFunction::add_squared_error(const double* weights,
     return Eigen::Map<const Eigen::VectorXd>(weights + net_.weight_offset(l) + sizes[l + 1] * sizes[l],
                                              static_cast<Eigen::Index>(sizes[l + 1]));
   };
+  // A few columns go one matrix-vector product each: a matrix product would pack the whole
+  // weight matrix for them, which costs as much as the product.
+  const auto multiply = [n](const auto& w, const auto& x, auto&& y) {
+    if (n >= product_columns)
+      y.noalias() = w * x;
+    else
+      for (Eigen::Index k = 0; k < n; ++k) y.col(k).noalias() = w * x.col(k);
+  };
   for (std::size_t l = 0; l < layers; ++l) {
     auto a = activations_[l].leftCols(n);
     if (l == 0)
-      a.noalias() = weight(l) * inputs;
+      multiply(weight(l), inputs, a);
     else
-      a.noalias() = weight(l) * activations_[l - 1].leftCols(n);
+      multiply(weight(l), activations_[l - 1].leftCols(n), a);
     a.colwise() += bias(l);
     if (l + 1 < layers) apply_tanh(a.data(), a.size());
   }
@@ -193,7 +203,7 @@ double MlpValueFunction::add_squared_error(const double* weights,
     if (l == 0) break;
     // delta below = W^T delta times tanh' = 1 - a^2 at the layer below's activations.
     auto below = delta_below_.topLeftCorner(cols, n);
-    below.noalias() = weight(l).transpose() * delta;
+    multiply(weight(l).transpose(), delta, below);
     below.array() *= 1.0 - activations_[l - 1].leftCols(n).array().square();
     delta_.topLeftCorner(cols, n) = below;
   }

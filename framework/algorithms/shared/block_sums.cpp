@@ -34,13 +34,41 @@ Eigen::Map<Eigen::MatrixXd> BlockSums::partials(Eigen::Index n) {
   // the same order as the ranks' chain), so one cache-resident vector serves every block.
   const std::size_t columns = communicator_ ? last_block_ - first_block_ : 1;
   const std::size_t size = static_cast<std::size_t>(n) * columns;
-  if (buffer_.size() < size) buffer_.resize(size);  // grow-only: rounds of several lengths
+  if (buffer_.size() < size) {  // grow-only: rounds of several lengths
+    buffer_.resize(size);
+    zeroed_ = 0;
+  }
   return Eigen::Map<Eigen::MatrixXd>(buffer_.data(), n, static_cast<Eigen::Index>(columns));
 }
 
 void BlockSums::reduce(std::size_t partials, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> acc) {
   if (communicator_)
     communicator_->ordered_sum(buffer_.data(), static_cast<std::size_t>(n), partials, acc.data());
+}
+
+Eigen::Ref<Eigen::VectorXd> BlockSums::zeroed_partial(Eigen::Map<Eigen::MatrixXd>& p, std::size_t& used) {
+  if (communicator_) {
+    auto out = p.col(static_cast<Eigen::Index>(used++));
+    out.setZero();
+    return out;
+  }
+  // One process keeps its one column zero between blocks (add_partial clears it as it
+  // adds), so a block costs one pass over the sum besides its own work.
+  auto out = p.col(0);
+  if (zeroed_ < out.size()) out.setZero();
+  zeroed_ = 0;  // until add_partial: a throwing partial leaves it dirty
+  return out;
+}
+
+void BlockSums::add_partial(Eigen::Ref<Eigen::VectorXd> out, Eigen::Ref<Eigen::VectorXd> acc) {
+  if (communicator_) return;  // summed by reduce(), in block order across ranks
+  double* a = acc.data();
+  double* o = out.data();
+  for (Eigen::Index i = 0; i < out.size(); ++i) {
+    a[i] += o[i];
+    o[i] = 0.0;
+  }
+  zeroed_ = out.size();
 }
 
 void BlockSums::sum_all(Eigen::Index n, const RangePartial& partial, Eigen::Ref<Eigen::VectorXd> acc) {
@@ -50,10 +78,9 @@ void BlockSums::sum_all(Eigen::Index n, const RangePartial& partial, Eigen::Ref<
   for (std::size_t b = first_block_; b < last_block_; ++b) {
     const Eigen::Index first = block_columns_[b], count = block_columns_[b + 1] - first;
     if (count == 0) continue;
-    auto out = p.col(communicator_ ? static_cast<Eigen::Index>(used++) : 0);
-    out.setZero();
+    Eigen::Ref<Eigen::VectorXd> out = zeroed_partial(p, used);
     partial(first, count, out);
-    if (!communicator_) acc += out;
+    add_partial(out, acc);
   }
   reduce(used, n, acc);
 }
@@ -70,10 +97,9 @@ void BlockSums::sum_over(std::span<const Eigen::Index> columns, Eigen::Index n, 
   std::size_t used = 0;
   for (const auto& m : members_) {
     if (m.empty()) continue;
-    auto out = p.col(communicator_ ? static_cast<Eigen::Index>(used++) : 0);
-    out.setZero();
+    Eigen::Ref<Eigen::VectorXd> out = zeroed_partial(p, used);
     partial(std::span<const Eigen::Index>(m), out);
-    if (!communicator_) acc += out;
+    add_partial(out, acc);
   }
   reduce(used, n, acc);
 }

@@ -56,11 +56,15 @@ class BlockSums {
  private:
   Eigen::Map<Eigen::MatrixXd> partials(Eigen::Index n);
   void reduce(std::size_t partials, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> acc);
+  // The next block's partial, zero; then its addition to acc (one process: at once).
+  Eigen::Ref<Eigen::VectorXd> zeroed_partial(Eigen::Map<Eigen::MatrixXd>& p, std::size_t& used);
+  void add_partial(Eigen::Ref<Eigen::VectorXd> out, Eigen::Ref<Eigen::VectorXd> acc);
 
   Communicator* communicator_ = nullptr;
   std::vector<Eigen::Index> block_columns_;  // blocks + 1 column boundaries
   std::size_t first_block_ = 0, last_block_ = 0;
   std::vector<double> buffer_;  // n x (this rank's non-empty blocks), one block in one process
+  Eigen::Index zeroed_ = 0;     // one process: the leading entries of buffer_ known to be zero
   std::vector<std::vector<Eigen::Index>> members_;  // per local block, the listed columns
 };
 
