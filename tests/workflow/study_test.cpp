@@ -223,11 +223,13 @@ TEST_F(Study, RefusesBadStudyFilesAtTheirKey) {
 }
 
 TEST_F(Study, EveryOtherStudyFileRunsShortened) {
-  // The deep, ablation and swing-up studies, one seed of one short iteration: every
+  // The deep, ablation, swing-up and P-POIS exploration studies, one seed of one short iteration: every
   // manifest and override they name still resolves and runs, so a change elsewhere
   // cannot break a documented command unnoticed.
-  const std::map<std::string, std::size_t> studies = {
-      {"paper-deep.toml", 9}, {"baseline-ablations.toml", 7}, {"swing-up-angle.toml", 4}};
+  const std::map<std::string, std::size_t> studies = {{"paper-deep.toml", 9},
+                                                      {"baseline-ablations.toml", 7},
+                                                      {"swing-up-angle.toml", 4},
+                                                      {"ppois-exploration.toml", 6}};
   for (const auto& [file, rows_expected] : studies) {
     SCOPED_TRACE(file);
     const fs::path out = dir_ / ("short-" + file);
