@@ -108,6 +108,43 @@ TEST(BlockSums, SameBitsForAnyNumberOfRanks) {
   }
 }
 
+TEST(BlockSums, ASumAfterAThrowingPartialOrARankedSumStartsFromZero) {
+  // One process reuses one zeroed buffer across blocks; whatever a partial that threw, or
+  // a ranked sum, left in it must not reach the next sum.
+  const pois::Batch b = make_batch(100, 4);
+  pois::BlockSums s;
+  s.set_layout(b, nullptr);
+  const auto ones = [](Eigen::Index, Eigen::Index count, Eigen::Ref<Eigen::VectorXd> out) {
+    out.array() += static_cast<double>(count);
+  };
+  const auto expect_counts = [&](Eigen::Index n) {
+    Eigen::VectorXd acc = Eigen::VectorXd::Zero(n);
+    s.sum_all(n, ones, acc);
+    EXPECT_EQ(acc, Eigen::VectorXd::Constant(n, static_cast<double>(b.timesteps()))) << n;
+  };
+  expect_counts(300);  // a buffer large enough for the ranked sum's 32 partials of 8 below
+  expect_counts(8);
+  Eigen::VectorXd acc = Eigen::VectorXd::Zero(8);
+  EXPECT_THROW(s.sum_all(
+                   8,
+                   [](Eigen::Index, Eigen::Index, Eigen::Ref<Eigen::VectorXd> out) {
+                     out.setConstant(7.0);
+                     throw std::runtime_error("partial failed");
+                   },
+                   acc),
+               std::runtime_error);
+  expect_counts(4);
+  expect_counts(8);
+
+  Eigen::VectorXd chain = Eigen::VectorXd::Zero(8);
+  SimulatedRank rank(0, 2, chain);
+  s.set_layout(b, &rank);
+  acc.setZero();
+  s.sum_all(8, ones, acc);
+  s.set_layout(b, nullptr);
+  expect_counts(8);
+}
+
 TEST(BlockSums, PartialsSeeOneBlockInListOrder) {
   const pois::Batch b = make_batch(100, 3);
   pois::BlockSums s;

@@ -34,10 +34,7 @@ Eigen::Map<Eigen::MatrixXd> BlockSums::partials(Eigen::Index n) {
   // the same order as the ranks' chain), so one cache-resident vector serves every block.
   const std::size_t columns = communicator_ ? last_block_ - first_block_ : 1;
   const std::size_t size = static_cast<std::size_t>(n) * columns;
-  if (buffer_.size() < size) {  // grow-only: rounds of several lengths
-    buffer_.resize(size);
-    zeroed_ = 0;
-  }
+  if (buffer_.size() < size) buffer_.resize(size);  // grow-only; new entries are zero
   return Eigen::Map<Eigen::MatrixXd>(buffer_.data(), n, static_cast<Eigen::Index>(columns));
 }
 
@@ -48,16 +45,17 @@ void BlockSums::reduce(std::size_t partials, Eigen::Index n, Eigen::Ref<Eigen::V
 
 Eigen::Ref<Eigen::VectorXd> BlockSums::zeroed_partial(Eigen::Map<Eigen::MatrixXd>& p, std::size_t& used) {
   if (communicator_) {
+    clean_ = false;  // the partials stay in the buffer for reduce()
     auto out = p.col(static_cast<Eigen::Index>(used++));
     out.setZero();
     return out;
   }
-  // One process keeps its one column zero between blocks (add_partial clears it as it
-  // adds), so a block costs one pass over the sum besides its own work.
-  auto out = p.col(0);
-  if (zeroed_ < out.size()) out.setZero();
-  zeroed_ = 0;  // until add_partial: a throwing partial leaves it dirty
-  return out;
+  // One process keeps its buffer zero between blocks (add_partial clears what it adds), so
+  // a block costs one pass over the sum besides its own work. A partial that threw, or a
+  // ranked sum before, leaves it dirty: then it is cleared whole.
+  if (!clean_) std::fill(buffer_.begin(), buffer_.end(), 0.0);
+  clean_ = false;
+  return p.col(0);
 }
 
 void BlockSums::add_partial(Eigen::Ref<Eigen::VectorXd> out, Eigen::Ref<Eigen::VectorXd> acc) {
@@ -68,7 +66,7 @@ void BlockSums::add_partial(Eigen::Ref<Eigen::VectorXd> out, Eigen::Ref<Eigen::V
     a[i] += o[i];
     o[i] = 0.0;
   }
-  zeroed_ = out.size();
+  clean_ = true;
 }
 
 void BlockSums::sum_all(Eigen::Index n, const RangePartial& partial, Eigen::Ref<Eigen::VectorXd> acc) {

@@ -64,7 +64,7 @@ class BlockSums {
   std::vector<Eigen::Index> block_columns_;  // blocks + 1 column boundaries
   std::size_t first_block_ = 0, last_block_ = 0;
   std::vector<double> buffer_;  // n x (this rank's non-empty blocks), one block in one process
-  Eigen::Index zeroed_ = 0;     // one process: the leading entries of buffer_ known to be zero
+  bool clean_ = true;           // every entry of buffer_ is zero
   std::vector<std::vector<Eigen::Index>> members_;  // per local block, the listed columns
 };
 
