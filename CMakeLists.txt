@@ -33,6 +33,12 @@ include(GNUInstallDirs)
 # Fixed (not CMAKE_INSTALL_LIBDIR) so the app finds plugins at <prefix>/lib/pois on every layout.
 set(POIS_PLUGIN_INSTALL_DIR "lib/pois")
 set(POIS_PLUGIN_BUILD_DIR "${PROJECT_BINARY_DIR}/lib/pois")
+# Installed programs and plugins find libpois-algorithms.so (the algorithm toolkit)
+# relative to themselves, wherever the prefix is.
+file(RELATIVE_PATH POIS_BIN_TO_LIB "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+file(RELATIVE_PATH POIS_PLUGIN_TO_LIB "/${POIS_PLUGIN_INSTALL_DIR}" "/${CMAKE_INSTALL_LIBDIR}")
+set(POIS_PROGRAM_RPATH "$ORIGIN/${POIS_BIN_TO_LIB}")
+set(POIS_LIBRARY_RPATH "$ORIGIN/${POIS_PLUGIN_TO_LIB}")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

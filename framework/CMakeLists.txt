@@ -1,8 +1,10 @@
-# The host core: manifest, registry, sampler, estimators, algorithms, run loop.
+# The host core: manifest, registry, sampler, run loop, checkpoints, distributed runs. The
+# algorithms are plugins (plugins/pois, plugins/baselines); what they and the host share
+# (worker pool, batch layout, the toolkit) is pois::algorithms (sdk/algorithms).
 add_library(pois_framework STATIC)
 target_include_directories(pois_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pois_framework
-  PUBLIC pois::sdk tomlplusplus::tomlplusplus Threads::Threads
+  PUBLIC pois::sdk pois::algorithms tomlplusplus::tomlplusplus Threads::Threads
   PRIVATE pois_warnings)
 target_compile_definitions(pois_framework PRIVATE
   POIS_BUILD_PLUGIN_DIR="${POIS_PLUGIN_BUILD_DIR}"
@@ -11,7 +13,7 @@ target_compile_definitions(pois_framework PRIVATE
 
 # One folder per module; each adds its sources with target_sources(pois_framework ...),
 # except conformance/, its own library (pois_conformance) for `pois check-plugin`.
-foreach(module core manifest registry parallel distributed sampling estimators algorithms checkpoint run conformance)
+foreach(module core manifest registry distributed sampling checkpoint run conformance)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

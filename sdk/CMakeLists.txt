@@ -11,6 +11,8 @@ target_compile_features(pois_sdk INTERFACE cxx_std_20)
 target_compile_definitions(pois_sdk INTERFACE BOOST_DLL_USE_STD_FS)
 target_link_libraries(pois_sdk INTERFACE Eigen3::Eigen Boost::headers ${CMAKE_DL_LIBS})
 
+add_subdirectory(algorithms)
+
 include(CMakePackageConfigHelpers)
 set(POIS_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/pois")
 
@@ -21,7 +23,7 @@ install(EXPORT poisTargets NAMESPACE pois:: DESTINATION ${POIS_CMAKE_INSTALL_DIR
 configure_package_config_file(cmake/poisConfig.cmake.in
   "${CMAKE_CURRENT_BINARY_DIR}/poisConfig.cmake"
   INSTALL_DESTINATION ${POIS_CMAKE_INSTALL_DIR}
-  PATH_VARS CMAKE_INSTALL_DATADIR POIS_PLUGIN_INSTALL_DIR)
+  PATH_VARS CMAKE_INSTALL_DATADIR CMAKE_INSTALL_LIBDIR POIS_PLUGIN_INSTALL_DIR)
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/poisConfigVersion.cmake"
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES

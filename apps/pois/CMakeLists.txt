@@ -22,7 +22,8 @@ target_link_options(pois PRIVATE "LINKER:--export-dynamic-symbol=malloc,--export
   "LINKER:--export-dynamic-symbol=realloc,--export-dynamic-symbol=free,--export-dynamic-symbol=memalign"
   "LINKER:--export-dynamic-symbol=aligned_alloc,--export-dynamic-symbol=posix_memalign")
 # The build-tree binary sits in bin/ beside lib/pois/, like the installed one.
-set_target_properties(pois PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+set_target_properties(pois PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin"
+  INSTALL_RPATH "${POIS_PROGRAM_RPATH}")
 install(TARGETS pois RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # pois-mpi: the same app code (pois_app_core) with an MPI main, linked with the MPI
@@ -31,6 +32,7 @@ install(TARGETS pois RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET pois_mpi)
   add_executable(pois-mpi mpi_main.cpp mpi_commands.cpp)
   target_link_libraries(pois-mpi PRIVATE pois_app_core pois_mpi pois_warnings)
-  set_target_properties(pois-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+  set_target_properties(pois-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin"
+    INSTALL_RPATH "${POIS_PROGRAM_RPATH}")
   install(TARGETS pois-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -49,6 +49,7 @@ void ConsoleProgress::on_start(const Experiment& experiment) {
                static_cast<long long>(run.episodes), static_cast<long long>(run.horizon),
                experiment.threads(), experiment.threads() == 1 ? "" : "s", ranks_text().c_str());
   std::fflush(out_);
+  columns_ = experiment.manifest().algorithm->columns;
   session_start_ = Clock::now();
 }
 
@@ -63,18 +64,23 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
   // Steps of this batch over its sampling time: the environment's throughput.
   const double rate = r.sample_s > 0 ? static_cast<double>(r.batch_timesteps) / r.sample_s : 0.0;
   const int width = static_cast<int>(std::to_string(r.iterations).size());
+  // The algorithm's own columns, as "  name value".
+  std::string own;
+  for (std::size_t k = 0; k < columns_.size(); ++k)
+    own += "  " + columns_[k].name + " " +
+           value_text(k < r.report.columns.size() ? r.report.columns[k] : std::nan(""), "%.4g");
   if (live_) {
-    std::fprintf(out_, "\r\033[Kiter %*zu/%zu  return %.2f  bound %s  ess %s  %s%s  elapsed %s  eta %s",
+    std::fprintf(out_, "\r\033[Kiter %*zu/%zu  return %.2f  bound %s  ess %s%s  %s%s  elapsed %s  eta %s",
                  width, r.iteration, r.iterations, r.return_mean, value_text(r.report.bound, "%.4g").c_str(),
-                 value_text(r.report.ess, "%.1f").c_str(), rate_text(rate).c_str(), ranks_text().c_str(),
-                 clock_text(r.wall_s).c_str(), clock_text(eta).c_str());
+                 value_text(r.report.ess, "%.1f").c_str(), own.c_str(), rate_text(rate).c_str(),
+                 ranks_text().c_str(), clock_text(r.wall_s).c_str(), clock_text(eta).c_str());
     line_open_ = true;
   } else {
     std::fprintf(
         out_,
-        "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10s  ess %6s  %s%s  %7.2f s  eta %s\n",
+        "iter %*zu/%zu  return %10.2f +- %-9.2f [%.1f, %.1f]  bound %10s  ess %6s%s  %s%s  %7.2f s  eta %s\n",
         width, r.iteration, r.iterations, r.return_mean, r.return_std, r.return_min, r.return_max,
-        value_text(r.report.bound, "%.4g").c_str(), value_text(r.report.ess, "%.1f").c_str(),
+        value_text(r.report.bound, "%.4g").c_str(), value_text(r.report.ess, "%.1f").c_str(), own.c_str(),
         rate_text(rate).c_str(), ranks_text().c_str(), r.wall_s, clock_text(eta).c_str());
   }
   std::fflush(out_);

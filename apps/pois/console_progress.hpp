@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "run/run_loop.hpp"
 
@@ -40,6 +41,7 @@ class ConsoleProgress final : public RunObserver {
   std::string ranks_text() const;  // ", K ranks" or empty
   std::FILE* out_;
   bool live_;
+  std::vector<ReportColumn> columns_;  // the algorithm's own, shown after ess
   bool line_open_ = false;
   Clock::time_point session_start_{};
   std::size_t session_first_ = 0;  // iterations done before this session (resume)

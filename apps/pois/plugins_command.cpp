@@ -2,7 +2,6 @@
 #include <iostream>
 #include <sstream>
 
-#include "algorithms/algorithm.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
 #include "manifest/resolve.hpp"
@@ -50,6 +49,45 @@ void markdown_schema(const ParamSchema& schema) {
   std::printf("\n");
 }
 
+std::string slot_kinds(const SlotInfo& slot, const char* separator) {
+  std::string kinds;
+  for (Kind k : slot.kinds) kinds += (kinds.empty() ? "" : separator) + std::string(kind_name(k));
+  return kinds;
+}
+
+void markdown_algorithm(const std::string& plugin, const AlgorithmInfo& a) {
+  std::printf("### `%s` (plugin `%s`, %s)\n\n%s.\n\n", a.name.c_str(), plugin.c_str(),
+              a.behaviour == Behaviour::action_based ? "action-based" : "parameter-based", a.summary.c_str());
+  std::printf("| slot | accepts | default |\n|---|---|---|\n");
+  for (const auto& slot : a.slots)
+    std::printf("| `[%s]` | %s | %s |\n", slot.name.c_str(), slot_kinds(slot, " or ").c_str(),
+                slot.default_plugin.empty()
+                    ? "required"
+                    : ("`" + slot.default_plugin + "/" + slot.default_component + "`").c_str());
+  std::printf("\n");
+  markdown_schema(a.schema);
+  if (!a.columns.empty()) {
+    std::printf(
+        "Its own `progress.csv` columns, after the common ones:\n\n| column | meaning |\n|---|---|\n");
+    for (const auto& c : a.columns)
+      std::printf("| `%s` | %s |\n", c.name.c_str(), md_escape(c.description).c_str());
+    std::printf("\n");
+  }
+}
+
+void print_algorithm(const AlgorithmInfo& a) {
+  std::printf("  %s  [algorithm, %s]  %s\n", a.name.c_str(),
+              a.behaviour == Behaviour::action_based ? "action-based" : "parameter-based", a.summary.c_str());
+  print_schema(a.schema, "      ");
+  for (const auto& slot : a.slots)
+    std::printf("      slot [%s]: %s%s  %s\n", slot.name.c_str(), slot_kinds(slot, " | ").c_str(),
+                slot.default_plugin.empty()
+                    ? " (required)"
+                    : (" (default " + slot.default_plugin + "/" + slot.default_component + ")").c_str(),
+                slot.description.c_str());
+  for (const auto& c : a.columns) std::printf("      column %s: %s\n", c.name.c_str(), c.description.c_str());
+}
+
 }  // namespace
 
 int reference_command(const std::vector<std::string>& paths) {
@@ -62,26 +100,24 @@ int reference_command(const std::vector<std::string>& paths) {
       "component's parameters, next to `plugin` and `component` (see manifest.md).\n\n");
   std::printf("## [run]\n\n");
   markdown_schema(run_schema());
-  std::printf("## Algorithms\n\n");
-  for (const auto& a : algorithm_catalogue()) {
-    std::printf("### `%s`\n\n%s.\n\n", a.name.c_str(), a.summary.c_str());
-    std::printf("| slot | accepts | default |\n|---|---|---|\n");
-    for (const auto& slot : a.slots) {
-      std::string kinds;
-      for (Kind k : slot.kinds) kinds += (kinds.empty() ? "" : " or ") + std::string(kind_name(k));
-      std::printf("| `[%s]` | %s | %s |\n", slot.name.c_str(), kinds.c_str(),
-                  slot.default_plugin.empty()
-                      ? "required"
-                      : ("`" + slot.default_plugin + "/" + slot.default_component + "`").c_str());
-    }
-    std::printf("\n");
-    markdown_schema(a.schema);
-  }
+  std::printf(
+      "## Algorithms\n\n"
+      "`[algorithm] name = ...` names one; `plugin = ...` picks the library when two register\n"
+      "the same name. Each algorithm's keys are its settings; its slots are the other tables.\n\n");
   int status = exit_success;
+  for (const auto& path : registry.discover()) {
+    try {
+      auto lib = registry.load(path.string());
+      for (const auto& a : lib->algorithms()) markdown_algorithm(lib->name(), a);
+    } catch (const std::exception&) {
+      // reported below, with the library's components
+    }
+  }
   for (const auto& path : registry.discover()) {
     const std::string name = plugin_name_from_path(path);
     try {
       auto lib = registry.load(path.string());
+      if (lib->components().empty()) continue;
       std::printf("## Plugin `%s`\n\n", name.c_str());
       for (const auto& c : lib->components()) {
         std::printf("### `%s/%s` (%s)\n\n%s.\n\n", name.c_str(), c.name.c_str(),
@@ -131,6 +167,7 @@ int plugins_command(bool verbose, const std::vector<std::string>& paths) {
                     c.summary.c_str());
         print_schema(c.schema, "      ");
       }
+      for (const auto& a : lib->algorithms()) print_algorithm(a);
     } catch (const PluginLoadError& e) {  // this file only: the others are still listed
       std::fflush(stdout);
       std::cerr << "  " << e.problem() << "\n";
@@ -148,21 +185,15 @@ int plugins_command(bool verbose, const std::vector<std::string>& paths) {
       std::printf("  %s  shadowed by %s\n", s.library.string().c_str(), s.used.string().c_str());
   }
 
+  if (const auto shadowed = registry.shadowed_algorithms(); !shadowed.empty()) {
+    std::printf(
+        "\nshadowed algorithms (a manifest naming no [algorithm] plugin uses the earlier library):\n");
+    for (const auto& s : shadowed)
+      std::printf("  %s of %s  shadowed by %s\n", s.name.c_str(), s.library.string().c_str(),
+                  s.used.string().c_str());
+  }
+
   if (verbose) {
-    std::printf("\nbuilt-in algorithms ([algorithm] name = ...):\n");
-    for (const auto& a : algorithm_catalogue()) {
-      std::printf("  %s  %s\n", a.name.c_str(), a.summary.c_str());
-      print_schema(a.schema, "      ");
-      for (const auto& slot : a.slots) {
-        std::string kinds;
-        for (Kind k : slot.kinds) kinds += (kinds.empty() ? "" : " | ") + std::string(kind_name(k));
-        std::printf("      slot [%s]: %s%s  %s\n", slot.name.c_str(), kinds.c_str(),
-                    slot.default_plugin.empty()
-                        ? " (required)"
-                        : (" (default " + slot.default_plugin + "/" + slot.default_component + ")").c_str(),
-                    slot.description.c_str());
-      }
-    }
     std::printf("\n[run]:\n");
     print_schema(run_schema(), "      ");
   }

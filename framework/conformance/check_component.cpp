@@ -57,6 +57,8 @@ CheckResults check_component(const PluginLibrary& library, const ComponentInfo& 
     case Kind::optimizer:
       more = check_optimizer(maker, options);
       break;
+    case Kind::algorithm:
+      break;  // algorithms are not components: check_algorithm
   }
   results.insert(results.end(), more.begin(), more.end());
   return results;

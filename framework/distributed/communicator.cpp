@@ -2,10 +2,6 @@
 
 namespace pois {
 
-void Communicator::abandon(const std::string& error) {
-  throw RankFailure(rank(), error);
-}
-
 Agreement agree(Communicator& communicator, const std::string& error, bool stop) {
   // "e<message>" for a failed rank, "s" asked to stop, "-" neither.
   const std::vector<std::string> all = communicator.all_gather(!error.empty() ? "e" + error

@@ -246,6 +246,52 @@ ComponentChoice resolve_slot(const ManifestDocument& doc, Registry& registry, co
   return c;
 }
 
+// [algorithm] name (and plugin): the library that registers the algorithm. Without a
+// plugin key, the first library in the search order that registers the name.
+void resolve_algorithm(const ManifestDocument& doc, Registry& registry, const toml::table& alg,
+                       const std::string& name, ResolvedManifest& m) {
+  const SourceLocation name_where = doc.location(*alg.get("name"), "algorithm.name");
+  if (alg.contains("plugin")) {
+    m.algorithm_plugin = string_key(doc, alg, "algorithm", "plugin", m.algorithm_where, true);
+    const SourceLocation plugin_where = doc.location(*alg.get("plugin"), "algorithm.plugin");
+    try {
+      m.algorithm_library = registry.load(m.algorithm_plugin, doc.base_directory());
+    } catch (const PluginLoadError& e) {
+      throw InputError(plugin_where, e.what());
+    } catch (const ComponentError& e) {
+      throw InputError(plugin_where, e.what());
+    }
+    if (m.algorithm_plugin.find('/') != std::string::npos || m.algorithm_plugin.ends_with(".so"))
+      m.algorithm_plugin = m.algorithm_library->path().string();
+    m.algorithm = m.algorithm_library->find_algorithm(name);
+    if (!m.algorithm) {
+      std::vector<std::string> names;
+      for (const auto& a : m.algorithm_library->algorithms()) names.push_back(a.name);
+      throw InputError(name_where, "plugin \"" + m.algorithm_plugin + "\" has no algorithm \"" + name +
+                                       "\" (it has: " + join_names(names) + ")");
+    }
+    return;
+  }
+  const std::vector<fs::path> libraries = registry.algorithm_libraries(name);
+  if (libraries.empty())
+    throw InputError(name_where, "unknown algorithm \"" + name +
+                                     "\" (known: " + join_names(registry.algorithm_names()) +
+                                     "; `pois plugins` lists them with their plugins)");
+  try {
+    m.algorithm_library = registry.load(libraries.front().string());
+  } catch (const PluginLoadError& e) {
+    throw InputError(name_where, "algorithm \"" + name + "\": " + e.what());
+  } catch (const ComponentError& e) {
+    throw InputError(name_where, "algorithm \"" + name + "\": " + e.what());
+  }
+  m.algorithm_plugin = m.algorithm_library->name();
+  m.algorithm = m.algorithm_library->find_algorithm(name);
+  if (!m.algorithm)  // listed in the symbol table but not registered: a damaged library
+    throw InputError(name_where, libraries.front().string() + " lists algorithm \"" + name +
+                                     "\" but does not register it");
+  m.algorithm_shadowed.assign(libraries.begin() + 1, libraries.end());
+}
+
 }  // namespace
 
 const SettingsSchema<RunSettings>& run_settings_schema() {
@@ -308,16 +354,12 @@ ResolvedManifest resolve_manifest(const ManifestDocument& doc, Registry& registr
 
   // [algorithm] first: it decides which other tables exist.
   const toml::table* alg = child_table(doc, "algorithm");
-  if (!alg) throw InputError(doc.start(), "missing [algorithm] table (name = \"p-pois\" or \"a-pois\", ...)");
+  if (!alg)
+    throw InputError(doc.start(),
+                     "missing [algorithm] table (name = \"...\"; `pois plugins` lists the algorithms)");
   m.algorithm_where = doc.location(*alg, "algorithm");
   const std::string name = string_key(doc, *alg, "algorithm", "name", m.algorithm_where, true);
-  m.algorithm = find_algorithm(name);
-  if (!m.algorithm) {
-    std::vector<std::string> names;
-    for (const auto& a : algorithm_catalogue()) names.push_back(a.name);
-    throw InputError(doc.location(*alg->get("name"), "algorithm.name"),
-                     "unknown algorithm \"" + name + "\" (known: " + join_names(names) + ")");
-  }
+  resolve_algorithm(doc, registry, *alg, name, m);
   std::set<std::string> known_tables = {"run", "plugins", "algorithm", "environment"};
   for (const auto& s : m.algorithm->slots) known_tables.insert(s.name);
   for (const auto& [key, node] : doc.root()) {
@@ -329,7 +371,7 @@ ResolvedManifest resolve_manifest(const ManifestDocument& doc, Registry& registr
                            " for " + name + " (expected: " + join_names(names) + ")");
     }
   }
-  m.algorithm_settings = read_params(doc, *alg, "algorithm", m.algorithm->schema, {"name"}, name,
+  m.algorithm_settings = read_params(doc, *alg, "algorithm", m.algorithm->schema, {"name", "plugin"}, name,
                                      m.algorithm_where, m.algorithm_keys);
 
   // [run]
@@ -430,6 +472,9 @@ std::string manifest_toml(const ResolvedManifest& m, bool results_only) {
     os << "]\n";
   }
   os << "\n[algorithm]\nname = " << toml_string(m.algorithm->name) << "\n";
+  // The fingerprint names the algorithm, not the library it came from: checkpoints of
+  // runs made before algorithms were plugins still resume.
+  if (!results_only) os << "plugin = " << toml_string(m.algorithm_plugin) << "\n";
   write_params(os, m.algorithm_settings);
   for (const auto& c : m.components) {
     os << "\n[" << c.slot << "]\n"

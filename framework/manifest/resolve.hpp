@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/algorithm.hpp"
 #include "core/errors.hpp"
 #include "manifest/document.hpp"
-#include "manifest/settings_schema.hpp"
+#include "pois/algorithm.hpp"
 #include "pois/params.hpp"
+#include "pois/settings.hpp"
 #include "registry/plugin_library.hpp"
 #include "registry/registry.hpp"
 
@@ -59,8 +59,14 @@ struct ComponentChoice {
 struct ResolvedManifest {
   std::string source_name;
   RunSettings run;
-  std::vector<std::string> plugin_paths;  // [plugins] paths as written
-  const AlgorithmInfo* algorithm = nullptr;
+  std::vector<std::string> plugin_paths;     // [plugins] paths as written
+  const AlgorithmInfo* algorithm = nullptr;  // owned by algorithm_library
+  std::shared_ptr<PluginLibrary> algorithm_library;
+  // [algorithm] plugin as the manifest copy writes it: as written, or the library that
+  // registers `name` first in the search order when the manifest names none.
+  std::string algorithm_plugin;
+  // Libraries that register the same algorithm name later in the search order (unused).
+  std::vector<std::filesystem::path> algorithm_shadowed;
   Params algorithm_settings;
   SourceLocation algorithm_where;
   KeyLocations algorithm_keys;

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/errors.hpp"
+#include "pois/communicator.hpp"
 
 namespace pois {
 
@@ -265,7 +266,76 @@ class GuardedValueFunction final : public ValueFunction, public Origin {
   ValueFunction& v_;
 };
 
+// An algorithm's calls: as forward_call, but the ranks' RankFailure passes untouched (the
+// run loop reports which rank failed) and an EpisodeError names its episode.
+template <class F>
+decltype(auto) forward_algorithm_call(const std::string& origin, const char* method, F&& f) {
+  try {
+    return f();
+  } catch (const ComponentError&) {
+    throw;
+  } catch (const RankFailure&) {
+    throw;
+  } catch (const EpisodeError& e) {
+    throw ComponentError(origin, e.what(), method, std::nullopt, "episode " + std::to_string(e.episode));
+  } catch (const std::exception& e) {
+    throw ComponentError(origin, e.what(), method);
+  } catch (...) {
+    throw ComponentError(origin, "unknown exception", method);
+  }
+}
+
+class GuardedAlgorithm final : public Algorithm {
+ public:
+  GuardedAlgorithm(std::shared_ptr<Algorithm> inner, std::string origin)
+      : origin_(std::move(origin)), keep_(std::move(inner)), a_(*keep_) {}
+  Behaviour behaviour() const override {
+    return forward_algorithm_call(origin_, "behaviour", [&] { return a_.behaviour(); });
+  }
+  const Eigen::VectorXd& parameters() const override {
+    return forward_algorithm_call(origin_, "parameters",
+                                  [&]() -> const Eigen::VectorXd& { return a_.parameters(); });
+  }
+  void set_parameters(const Eigen::VectorXd& x) override {
+    forward_algorithm_call(origin_, "set_parameters", [&] { a_.set_parameters(x); });
+  }
+  IterationReport update(const Batch& batch) override {
+    return forward_algorithm_call(origin_, "update", [&] { return a_.update(batch); });
+  }
+  bool antithetic_sampling() const override {
+    return forward_algorithm_call(origin_, "antithetic_sampling", [&] { return a_.antithetic_sampling(); });
+  }
+  Eigen::VectorXd state() const override {
+    return forward_algorithm_call(origin_, "state", [&] { return a_.state(); });
+  }
+  // restore()'s std::invalid_argument (a state of the wrong size) stays one: the run loop
+  // reports it as a checkpoint that does not belong to the experiment.
+  void restore(const Eigen::VectorXd& state) override {
+    try {
+      a_.restore(state);
+    } catch (const std::invalid_argument&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw ComponentError(origin_, e.what(), "restore");
+    } catch (...) {
+      throw ComponentError(origin_, "unknown exception", "restore");
+    }
+  }
+  bool distribute(Communicator* communicator) override {
+    return forward_algorithm_call(origin_, "distribute", [&] { return a_.distribute(communicator); });
+  }
+
+ private:
+  std::string origin_;
+  std::shared_ptr<Algorithm> keep_;
+  Algorithm& a_;
+};
+
 }  // namespace
+
+std::shared_ptr<Algorithm> guard_algorithm(std::shared_ptr<Algorithm> inner, std::string origin) {
+  return std::make_shared<GuardedAlgorithm>(std::move(inner), std::move(origin));
+}
 
 std::shared_ptr<Component> guard_component(Kind kind, std::shared_ptr<Component> inner, std::string origin) {
   switch (kind) {
@@ -285,6 +355,8 @@ std::shared_ptr<Component> guard_component(Kind kind, std::shared_ptr<Component>
       return std::make_shared<GuardedOptimizer>(std::move(inner), std::move(origin));
     case Kind::value_function:
       return std::make_shared<GuardedValueFunction>(std::move(inner), std::move(origin));
+    case Kind::algorithm:
+      break;  // guard_algorithm
   }
   throw std::logic_error("unknown component kind");
 }

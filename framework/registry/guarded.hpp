@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "pois/algorithm.hpp"
 #include "pois/component.hpp"
 #include "pois/distribution.hpp"
 #include "pois/divergence.hpp"
@@ -20,6 +21,10 @@ namespace pois {
 // Wraps `inner` (of kind `kind`) so that its exceptions name `origin` ("plugin/component").
 // The wrapper owns `inner`, which owns its library.
 std::shared_ptr<Component> guard_component(Kind kind, std::shared_ptr<Component> inner, std::string origin);
+
+// The same for an algorithm ("plugin/algorithm"). An EpisodeError becomes a ComponentError
+// naming the episode; a RankFailure (the ranks' agreement that one failed) passes as it is.
+std::shared_ptr<Algorithm> guard_algorithm(std::shared_ptr<Algorithm> inner, std::string origin);
 
 // The origin string of a guarded component, or empty.
 std::string component_origin(const Component& c);

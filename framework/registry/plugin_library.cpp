@@ -106,7 +106,8 @@ std::string plugin_name_from_path(const std::filesystem::path& path) {
 
 struct PluginLibrary::Impl {
   boost::dll::shared_library library;
-  std::vector<const plugin::ComponentRecord*> records;  // parallel to infos_
+  std::vector<const plugin::ComponentRecord*> records;            // parallel to infos_
+  std::vector<const plugin::AlgorithmRecord*> algorithm_records;  // parallel to algorithms_
 };
 
 PluginLibrary::PluginLibrary(std::unique_ptr<Impl> impl, std::filesystem::path path, std::string name)
@@ -170,6 +171,10 @@ std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::filesystem::path& 
   for (const auto& symbol : elf.exported_symbols(plugin::section)) {
     const auto listed = parse_component_alias(symbol);
     if (!listed) continue;
+    if (listed->first == Kind::algorithm) {
+      lib->read_algorithm_record(symbol);
+      continue;
+    }
     const plugin::ComponentRecord* record = nullptr;
     try {
       record = lib->impl_->library.get_alias<plugin::RecordFunction>(symbol)();
@@ -190,7 +195,83 @@ std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::filesystem::path& 
     lib->infos_.push_back(std::move(info));
     lib->impl_->records.push_back(record);
   }
+  lib->sort_algorithms();
   return lib;
+}
+
+void PluginLibrary::read_algorithm_record(const std::string& symbol) {
+  const plugin::AlgorithmRecord* record = nullptr;
+  try {
+    record = impl_->library.get_alias<plugin::AlgorithmRecordFunction>(symbol)();
+  } catch (const std::exception& e) {
+    throw PluginLoadError(path_, "cannot read algorithm record " + symbol + ": " + e.what());
+  }
+  // The ABI field comes first in every version of the record, so it is read before
+  // anything else of a record of another layout.
+  if (record && record->abi != plugin::algorithm_abi)
+    throw PluginLoadError(path_, "algorithm ABI mismatch, rebuild the plugin against this pois (" + symbol +
+                                     ": algorithm ABI " + std::to_string(record->abi) + ", this pois " +
+                                     std::to_string(plugin::algorithm_abi) + ")");
+  if (!record || !record->identifier || !record->spec || !record->create)
+    throw PluginLoadError(path_, "malformed algorithm record " + symbol);
+  AlgorithmInfo info;
+  info.name = component_name_from_identifier(record->identifier);
+  info.summary = record->summary ? record->summary : "";
+  try {
+    AlgorithmSpec spec = record->spec();
+    info.behaviour = spec.behaviour;
+    info.schema = std::move(spec.settings);
+    info.slots = std::move(spec.slots);
+    info.columns = std::move(spec.columns);
+  } catch (const std::exception& e) {
+    throw ComponentError(name_ + "/" + info.name, std::string("spec() threw: ") + e.what());
+  }
+  algorithms_.push_back(std::move(info));
+  impl_->algorithm_records.push_back(record);
+}
+
+void PluginLibrary::sort_algorithms() {
+  // By name: the symbol table's order is the linker's, not the author's.
+  std::vector<std::size_t> order(algorithms_.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return algorithms_[a].name < algorithms_[b].name; });
+  std::vector<AlgorithmInfo> infos;
+  std::vector<const plugin::AlgorithmRecord*> records;
+  for (std::size_t i : order) {
+    infos.push_back(std::move(algorithms_[i]));
+    records.push_back(impl_->algorithm_records[i]);
+  }
+  algorithms_ = std::move(infos);
+  impl_->algorithm_records = std::move(records);
+}
+
+const AlgorithmInfo* PluginLibrary::find_algorithm(std::string_view name) const {
+  for (const auto& info : algorithms_)
+    if (info.name == name) return &info;
+  return nullptr;
+}
+
+std::shared_ptr<Algorithm> PluginLibrary::create_algorithm(const AlgorithmInfo& algorithm,
+                                                           const Params& settings,
+                                                           const AlgorithmComponents& components) const {
+  const plugin::AlgorithmRecord* record = nullptr;
+  for (std::size_t i = 0; i < algorithms_.size(); ++i)
+    if (&algorithms_[i] == &algorithm) record = impl_->algorithm_records[i];
+  if (!record) throw std::logic_error("algorithm " + algorithm.name + " is not from " + name_);
+  Algorithm* raw = nullptr;
+  try {
+    raw = record->create(settings, components);
+  } catch (const ComponentError&) {  // a component the constructor called: it names itself
+    throw;
+  } catch (const std::exception& e) {
+    throw ComponentError(name_ + "/" + algorithm.name, e.what());
+  } catch (...) {
+    throw ComponentError(name_ + "/" + algorithm.name, "unknown exception");
+  }
+  if (!raw) throw ComponentError(name_ + "/" + algorithm.name, "factory returned no algorithm");
+  std::shared_ptr<const PluginLibrary> keep = shared_from_this();
+  return std::shared_ptr<Algorithm>(raw, [keep](Algorithm* p) { delete p; });
 }
 
 const ComponentInfo* PluginLibrary::find(std::string_view component) const {

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "pois/algorithm.hpp"
 #include "pois/component.hpp"
 #include "pois/params.hpp"
 
@@ -35,6 +36,16 @@ struct ComponentInfo {
   ParamSchema schema;
 };
 
+// An algorithm a library registers, with what its spec() declared.
+struct AlgorithmInfo {
+  std::string name;  // manifest [algorithm] name: "p-pois"
+  std::string summary;
+  Behaviour behaviour = Behaviour::action_based;
+  ParamSchema schema;                 // the [algorithm] table's keys besides name and plugin
+  std::vector<SlotInfo> slots;        // besides [environment]
+  std::vector<ReportColumn> columns;  // progress.csv columns of its own
+};
+
 // Component names as manifests spell them: the registration identifier with '_' as '-'.
 std::string component_name_from_identifier(std::string_view identifier);
 
@@ -55,21 +66,31 @@ class PluginLibrary : public std::enable_shared_from_this<PluginLibrary> {
   // "gaussian" for pois-gaussian.so.
   const std::string& name() const { return name_; }
   const std::filesystem::path& path() const { return path_; }
+  // Components (the slot kinds) and algorithms, each in the library's registration order.
   const std::vector<ComponentInfo>& components() const { return infos_; }
   const ComponentInfo* find(std::string_view component) const;
+  const std::vector<AlgorithmInfo>& algorithms() const { return algorithms_; }
+  const AlgorithmInfo* find_algorithm(std::string_view name) const;
 
   // Calls the component's factory. The returned object keeps this library loaded.
   // Exceptions from the factory become ComponentError("plugin/component", what).
   std::shared_ptr<Component> create(const ComponentInfo& component, const Params& params,
                                     const Context& context) const;
+  // Calls the algorithm's factory; the same guarantees and errors as create(). The
+  // returned algorithm is not guarded (registry/guarded.hpp).
+  std::shared_ptr<Algorithm> create_algorithm(const AlgorithmInfo& algorithm, const Params& settings,
+                                              const AlgorithmComponents& components) const;
 
  private:
   struct Impl;
   PluginLibrary(std::unique_ptr<Impl> impl, std::filesystem::path path, std::string name);
+  void read_algorithm_record(const std::string& symbol);
+  void sort_algorithms();
   std::unique_ptr<Impl> impl_;
   std::filesystem::path path_;
   std::string name_;
   std::vector<ComponentInfo> infos_;
+  std::vector<AlgorithmInfo> algorithms_;
 };
 
 // The plugin name of a library file: "pois-gaussian.so" -> "gaussian"; empty if the file

@@ -1,7 +1,9 @@
 #include "registry/registry.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -140,6 +142,74 @@ std::vector<Registry::Shadowed> Registry::shadowed() const {
   for (const auto& p : every_library(directories_)) {
     const auto [it, inserted] = first.emplace(plugin_name_from_path(p), p);
     if (!inserted) out.push_back({p, it->second});
+  }
+  return out;
+}
+
+namespace {
+
+// list_without_loading() of a library, remembered per file (path, size, modification
+// time) for the whole process: resolving a manifest reads every library's symbol table to
+// find its algorithm, and tests resolve thousands of manifests.
+std::vector<std::string> listed_algorithms(const fs::path& library) {
+  struct Entry {
+    std::uintmax_t size;
+    fs::file_time_type time;
+    std::vector<std::string> algorithms;
+  };
+  static std::mutex mutex;
+  static std::map<fs::path, Entry> cache;
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(library, ec);
+  const fs::file_time_type time = fs::last_write_time(library, ec);
+  {
+    std::lock_guard lock(mutex);
+    if (auto it = cache.find(library);
+        it != cache.end() && it->second.size == size && it->second.time == time)
+      return it->second.algorithms;
+  }
+  std::vector<std::string> algorithms;
+  try {
+    for (const auto& [kind, name] : PluginLibrary::list_without_loading(library))
+      if (kind == Kind::algorithm) algorithms.push_back(name);
+  } catch (const std::exception&) {
+    return {};  // unreadable: not a provider (pois plugins reports it)
+  }
+  std::lock_guard lock(mutex);
+  cache[library] = {size, time, algorithms};
+  return algorithms;
+}
+
+}  // namespace
+
+const std::vector<std::pair<fs::path, std::vector<std::string>>>& Registry::algorithm_listing() const {
+  if (!algorithms_) {
+    algorithms_.emplace();
+    for (const auto& library : discover()) algorithms_->emplace_back(library, listed_algorithms(library));
+  }
+  return *algorithms_;
+}
+
+std::vector<fs::path> Registry::algorithm_libraries(std::string_view name) const {
+  std::vector<fs::path> out;
+  for (const auto& [library, names] : algorithm_listing())
+    if (std::find(names.begin(), names.end(), name) != names.end()) out.push_back(library);
+  return out;
+}
+
+std::vector<std::string> Registry::algorithm_names() const {
+  std::vector<std::string> out;
+  for (const auto& [library, names] : algorithm_listing())
+    for (const auto& n : names)
+      if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  return out;
+}
+
+std::vector<Registry::ShadowedAlgorithm> Registry::shadowed_algorithms() const {
+  std::vector<ShadowedAlgorithm> out;
+  for (const auto& name : algorithm_names()) {
+    const auto libraries = algorithm_libraries(name);
+    for (std::size_t i = 1; i < libraries.size(); ++i) out.push_back({name, libraries[i], libraries[0]});
   }
   return out;
 }

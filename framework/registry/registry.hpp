@@ -8,7 +8,10 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "registry/plugin_library.hpp"
@@ -41,9 +44,28 @@ class Registry {
   };
   std::vector<Shadowed> shadowed() const;
 
+  // The libraries of discover() that register an algorithm named `name` ([algorithm] name
+  // = ...), in search order, read from their symbol tables without loading them. The
+  // first one serves a manifest that names no plugin; the others are shadowed. Unreadable
+  // libraries are passed over (`pois plugins` names them).
+  std::vector<std::filesystem::path> algorithm_libraries(std::string_view name) const;
+  // Every algorithm name of discover()'s libraries, each once, in search order.
+  std::vector<std::string> algorithm_names() const;
+  // An algorithm registered by more than one library: `library`'s is not used.
+  struct ShadowedAlgorithm {
+    std::string name;
+    std::filesystem::path library;  // not used for `name`
+    std::filesystem::path used;
+  };
+  std::vector<ShadowedAlgorithm> shadowed_algorithms() const;
+
  private:
+  // discover()'s libraries with the algorithms each lists, read once per registry.
+  const std::vector<std::pair<std::filesystem::path, std::vector<std::string>>>& algorithm_listing() const;
+
   std::vector<std::filesystem::path> directories_;
   std::map<std::filesystem::path, std::shared_ptr<PluginLibrary>> loaded_;
+  mutable std::optional<std::vector<std::pair<std::filesystem::path, std::vector<std::string>>>> algorithms_;
 };
 
 }  // namespace pois

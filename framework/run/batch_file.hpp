@@ -19,8 +19,8 @@
 #include <string>
 #include <string_view>
 
+#include "pois/batch.hpp"
 #include "run/progress_table.hpp"
-#include "sampling/batch.hpp"
 
 namespace pois {
 

@@ -3,8 +3,10 @@
 #include <thread>
 
 #include "core/errors.hpp"
+#include "pois/algorithms/validate_components.hpp"
 #include "registry/guarded.hpp"
 #include "run/batch_budget.hpp"
+#include "run/progress_table.hpp"
 
 namespace pois {
 
@@ -109,11 +111,12 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
         parts.value_function = static_cast<ValueFunction*>(c);
         break;
       case Kind::environment:
-        throw std::logic_error(algorithm.name + " declares an environment slot");
+      case Kind::algorithm:
+        throw std::logic_error(algorithm.name + " declares a slot of kind " + std::string(kind_name(kind)));
     }
   }
   try {
-    validate_components(algorithm, parts);
+    validate_components(algorithm.name, algorithm.behaviour, algorithm.slots, parts);
   } catch (const SlotMismatch& e) {
     const ComponentChoice* choice = m.find(e.slot);
     throw InputError(
@@ -141,10 +144,15 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
     parts.initial_parameters = hyper->initial_parameters(theta0);
   }
 
+  const std::string origin = m.algorithm_library->name() + "/" + algorithm.name;
+  if (const std::string why = check_extra_columns(algorithm.columns); !why.empty())
+    throw ComponentError(origin, "spec() declares a bad progress.csv column: " + why);
   try {
-    algorithm_ = algorithm.create(m.algorithm_settings, parts);
-  } catch (const std::invalid_argument& e) {
-    throw algorithm_refusal(m, e.what());
+    algorithm_ = guard_algorithm(
+        m.algorithm_library->create_algorithm(algorithm, m.algorithm_settings, parts), origin);
+  } catch (const ComponentError& e) {
+    if (e.origin() != origin) throw;  // one of its components failed, not the algorithm
+    throw algorithm_refusal(m, e.message());
   }
 
   SamplerSettings s;

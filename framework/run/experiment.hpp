@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/algorithm.hpp"
 #include "manifest/resolve.hpp"
-#include "parallel/worker_pool.hpp"
+#include "pois/algorithm.hpp"
 #include "pois/environment.hpp"
+#include "pois/worker_pool.hpp"
 #include "sampling/sampler.hpp"
 
 namespace pois {
@@ -56,7 +56,7 @@ class Experiment {
   std::shared_ptr<Environment> probe_environment_;
   std::vector<std::shared_ptr<Component>> components_;  // one per slot of the algorithm
   AlgorithmComponents parts_;                           // non-owning views of components_
-  std::unique_ptr<Algorithm> algorithm_;
+  std::shared_ptr<Algorithm> algorithm_;                // guarded; holds its library
   std::unique_ptr<Sampler> sampler_;
   Batch batch_;
 };

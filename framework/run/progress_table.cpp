@@ -1,5 +1,6 @@
 #include "run/progress_table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iomanip>
@@ -78,19 +79,17 @@ const std::vector<std::string>& progress_columns() {
   return names;
 }
 
-const std::string& progress_header() {
-  static const std::string header = [] {
-    std::string h;
-    for (const auto& c : progress_table()) {
-      if (!h.empty()) h.push_back(',');
-      h.append(c.name);
-    }
-    return h;
-  }();
-  return header;
+std::string progress_header(const ExtraColumns& extra) {
+  std::string h;
+  for (const auto& c : progress_table()) {
+    if (!h.empty()) h.push_back(',');
+    h.append(c.name);
+  }
+  for (const auto& c : extra) h.append(",").append(c.name);
+  return h;
 }
 
-std::string format_progress_row(const IterationRecord& record) {
+std::string format_progress_row(const IterationRecord& record, const ExtraColumns& extra) {
   std::string row;
   for (const auto& c : progress_table()) {
     if (!row.empty()) row += ',';
@@ -108,22 +107,44 @@ std::string format_progress_row(const IterationRecord& record) {
         },
         c.field);
   }
+  const auto& values = record.report.columns;
+  for (std::size_t k = 0; k < extra.size(); ++k) {
+    row += ',';
+    const double v = k < values.size() ? values[k] : std::numeric_limits<double>::quiet_NaN();
+    if (extra[k].count && std::isfinite(v) && v >= 0 && v == std::floor(v) && v < 9.0e15)
+      row += std::to_string(static_cast<long long>(v));
+    else
+      row += csv_real(v);
+  }
   return row + "\n";
 }
 
-bool parse_progress_row(std::string_view line, IterationRecord& record, std::string& why) {
+bool parse_progress_row(std::string_view line, IterationRecord& record, std::string& why,
+                        const ExtraColumns& extra) {
   const auto& table = progress_table();
+  const std::size_t columns = table.size() + extra.size();
   std::size_t start = 0;
-  for (std::size_t i = 0; i < table.size(); ++i) {
+  record.report.columns.assign(extra.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < columns; ++i) {
     const std::size_t comma = line.find(',', start);
-    const bool last = i + 1 == table.size();
+    const bool last = i + 1 == columns;
     if ((comma == std::string_view::npos) != last) {
       std::size_t cells = 1;
       for (char ch : line) cells += ch == ',';
-      why = std::to_string(cells) + " cells where the header has " + std::to_string(table.size());
+      why = std::to_string(cells) + " cells where the header has " + std::to_string(columns);
       return false;
     }
     const std::string_view cell = line.substr(start, last ? std::string_view::npos : comma - start);
+    start = comma + 1;
+    if (i >= table.size()) {  // an algorithm's own column: counts and reals alike
+      const ReportColumn& c = extra[i - table.size()];
+      double& v = record.report.columns[i - table.size()];
+      if (!read_real(cell, v) || (c.count && std::isfinite(v) && (v < 0 || v != std::floor(v)))) {
+        why = c.name + (c.count ? " is not a count: \"" : " is not a number: \"") + std::string(cell) + "\"";
+        return false;
+      }
+      continue;
+    }
     const bool ok = std::visit(
         [&](auto field) {
           using Field = decltype(field);
@@ -145,9 +166,22 @@ bool parse_progress_row(std::string_view line, IterationRecord& record, std::str
       why.append(cell).append("\"");
       return false;
     }
-    start = comma + 1;
   }
   return true;
+}
+
+std::string check_extra_columns(const ExtraColumns& extra) {
+  std::vector<std::string> seen = progress_columns();
+  for (const auto& c : extra) {
+    const bool well_formed = !c.name.empty() && std::all_of(c.name.begin(), c.name.end(), [](char ch) {
+      return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_';
+    });
+    if (!well_formed) return "column \"" + c.name + "\" is not lowercase letters, digits and '_'";
+    if (std::find(seen.begin(), seen.end(), c.name) != seen.end())
+      return "column \"" + c.name + "\" repeats a progress.csv column";
+    seen.push_back(c.name);
+  }
+  return {};
 }
 
 }  // namespace pois

@@ -9,7 +9,7 @@
 #include <variant>
 #include <vector>
 
-#include "algorithms/algorithm.hpp"
+#include "pois/algorithm.hpp"
 
 namespace pois {
 
@@ -35,20 +35,32 @@ struct ProgressColumn {
   ProgressField field;
 };
 
-// The columns in file order.
+// The columns every run has, in file order.
 const std::vector<ProgressColumn>& progress_table();
 // Their names, in order.
 const std::vector<std::string>& progress_columns();
+
+// An algorithm's own columns (AlgorithmSpec::columns) follow the common ones; their
+// values are IterationReport::columns in the same order. `extra` is empty for an
+// algorithm that declares none.
+using ExtraColumns = std::vector<ReportColumn>;
+
 // The header line, without its line end.
-const std::string& progress_header();
+std::string progress_header(const ExtraColumns& extra = {});
 
 // One row, with its line end.
-std::string format_progress_row(const IterationRecord& record);
+std::string format_progress_row(const IterationRecord& record, const ExtraColumns& extra = {});
 
 // Reads one row (without its line end) as format_progress_row writes it: every column
 // present, counts as unsigned integers, reals as decimals, "", "inf" or "-inf". Sets the
-// fields of `record` it covers; on failure returns false and says why in `why` ("3 cells
-// where the header has 20", "episodes is not a count: \"x\"").
-bool parse_progress_row(std::string_view line, IterationRecord& record, std::string& why);
+// fields of `record` it covers (the extra columns into record.report.columns); on failure
+// returns false and says why in `why` ("3 cells where the header has 20", "episodes is
+// not a count: \"x\"").
+bool parse_progress_row(std::string_view line, IterationRecord& record, std::string& why,
+                        const ExtraColumns& extra = {});
+
+// Why `extra` cannot follow the common columns (a name that is not lowercase letters,
+// digits and '_', or that repeats a column), or empty.
+std::string check_extra_columns(const ExtraColumns& extra);
 
 }  // namespace pois

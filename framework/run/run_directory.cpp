@@ -117,7 +117,7 @@ void RunDirectory::start() {
     throw std::runtime_error("cannot remove " + (path() / "checkpoints").string() + ": " + ec.message());
   remove_batches_after(0);
   open_appending(true);
-  progress_->append(progress_header() + "\n");
+  progress_->append(progress_header(extra_) + "\n");
 }
 
 void RunDirectory::remove_batches_after(std::size_t kept) {
@@ -151,7 +151,7 @@ ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& lates
   const fs::path csv = path() / "progress.csv";
   const std::string text = read_text(csv, "progress.csv");
   const std::size_t header_end = text.find('\n');
-  if (header_end == std::string::npos || text.compare(0, header_end, progress_header()) != 0)
+  if (header_end == std::string::npos || text.compare(0, header_end, progress_header(extra_)) != 0)
     throw InputError({csv.string(), 1, 1},
                      "the first line is not the progress.csv header of this pois; "
                      "the run cannot be resumed");
@@ -172,7 +172,7 @@ ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& lates
     std::string why;
     if (end == std::string::npos)
       damage = where + " is cut short (no line end)";
-    else if (!parse_progress_row(std::string_view(text).substr(at, end - at), r, why))
+    else if (!parse_progress_row(std::string_view(text).substr(at, end - at), r, why, extra_))
       damage = where + " is damaged (" + why + ")";
     else if (r.iteration != row)
       damage = where + " is damaged (its iteration is " + std::to_string(r.iteration) + ")";
@@ -275,7 +275,7 @@ ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& lates
 }
 
 void RunDirectory::append_row(const IterationRecord& record) {
-  progress_->append(format_progress_row(record));
+  progress_->append(format_progress_row(record, extra_));
 }
 
 void RunDirectory::append_event(const RunEvent& e) {

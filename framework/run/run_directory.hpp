@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "checkpoint/checkpoint.hpp"
+#include "pois/batch.hpp"
 #include "run/progress_table.hpp"
 #include "run/run_lock.hpp"
-#include "sampling/batch.hpp"
 
 namespace pois {
 
@@ -68,6 +68,10 @@ class RunDirectory {
   const std::filesystem::path& path() const { return lock_.directory(); }
   const RunLock& lock() const { return lock_; }
 
+  // The algorithm's own progress.csv columns (AlgorithmSpec::columns), before start() or
+  // resume(): the header and rows carry them after the common ones.
+  void set_extra_columns(ExtraColumns extra) { extra_ = std::move(extra); }
+
   void write_manifest(const std::string& toml);
   // A new run: no checkpoints, progress.csv holding its header alone, an empty events.jsonl.
   void start();
@@ -103,6 +107,7 @@ class RunDirectory {
   void remove_batches_after(std::size_t kept);
 
   RunLock lock_;
+  ExtraColumns extra_;
   std::unique_ptr<AppendFile> progress_, events_;
   bool reserved_ = false;
 };

@@ -47,11 +47,14 @@ IterationRecord sample(Experiment& experiment, std::size_t it, std::size_t n_ite
 }
 
 // "divergence = inf, bound = -inf": the diagnostics that overflowed (NaN means not computed).
-std::string infinite_diagnostics(const IterationReport& p) {
+std::string infinite_diagnostics(const IterationReport& p, const ExtraColumns& extra) {
   std::string text;
+  const auto add = [&](const std::string& name, double v) {
+    if (std::isinf(v)) text += (text.empty() ? "" : ", ") + name + " = " + (v > 0 ? "inf" : "-inf");
+  };
   for (const auto& c : progress_table())
-    if (const auto* field = std::get_if<double IterationReport::*>(&c.field); field && std::isinf(p.**field))
-      text += (text.empty() ? "" : ", ") + std::string(c.name) + " = " + (p.**field > 0 ? "inf" : "-inf");
+    if (const auto* field = std::get_if<double IterationReport::*>(&c.field)) add(c.name, p.**field);
+  for (std::size_t k = 0; k < extra.size() && k < p.columns.size(); ++k) add(extra[k].name, p.columns[k]);
   return text;
 }
 
@@ -164,6 +167,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
   std::size_t first = 0;
   double wall_before = 0;  // of the run's earlier sessions
   ResumePoint resumed;
+  dir.set_extra_columns(experiment.manifest().algorithm->columns);
   if (control.resume) {
     check_resumable(experiment, dir.path(), *control.resume);
     resumed =
@@ -267,7 +271,8 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
         emit(rec.iteration, rec.wall_s, "rollback",
              std::to_string(p.rollbacks) + " non-finite evaluation" + (p.rollbacks == 1 ? "" : "s") +
                  " rolled back");
-      if (const std::string inf = infinite_diagnostics(p); !inf.empty())
+      if (const std::string inf = infinite_diagnostics(p, experiment.manifest().algorithm->columns);
+          !inf.empty())
         emit(rec.iteration, rec.wall_s, "non-finite", inf + " at the accepted point");
       if (observer) observer->on_iteration(rec);
       if (!finite) {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/algorithm.hpp"
 #include "checkpoint/checkpoint.hpp"
+#include "pois/algorithm.hpp"
 #include "run/experiment.hpp"
 #include "run/progress_table.hpp"
 #include "run/run_directory.hpp"

@@ -11,12 +11,12 @@
 #include <memory>
 #include <vector>
 
-#include "distributed/batch_layout.hpp"
 #include "distributed/communicator.hpp"
-#include "parallel/worker_pool.hpp"
+#include "pois/batch.hpp"
+#include "pois/batch_layout.hpp"
 #include "pois/environment.hpp"
+#include "pois/worker_pool.hpp"
 #include "sampling/actor.hpp"
-#include "sampling/batch.hpp"
 
 namespace pois {
 

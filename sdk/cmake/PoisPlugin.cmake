@@ -31,6 +31,11 @@ function(pois_add_plugin)
     separate_arguments(release_flags UNIX_COMMAND "${CMAKE_CXX_FLAGS_RELEASE}")
     target_compile_options(${target} PRIVATE ${release_flags})
   endif()
+  # A plugin that links pois::algorithms finds libpois-algorithms.so where pois installed
+  # it (the host has it loaded already; this serves tools that load a plugin alone).
+  if(DEFINED POIS_LIBRARY_RPATH)
+    set_target_properties(${target} PROPERTIES INSTALL_RPATH "${POIS_LIBRARY_RPATH}")
+  endif()
   # Missing symbols fail at link time, not when a user's run loads the plugin.
   target_link_options(${target} PRIVATE "LINKER:--no-undefined")
   if(DEFINED POIS_PLUGIN_BUILD_DIR)

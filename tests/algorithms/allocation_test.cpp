@@ -5,9 +5,9 @@
 #include <memory>
 #include <vector>
 
-#include "algorithms/pois/a_pois.hpp"
-#include "algorithms/pois/p_pois.hpp"
+#include "a_pois.hpp"
 #include "allocation_counter.hpp"
+#include "p_pois.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"
 

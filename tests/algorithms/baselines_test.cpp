@@ -8,17 +8,17 @@
 #include <limits>
 #include <pois/gaussian.hpp>
 
-#include "algorithms/algorithm.hpp"
-#include "algorithms/shared/advantages.hpp"
-#include "algorithms/shared/conjugate_gradient.hpp"
-#include "algorithms/shared/fisher_vector_product.hpp"
-#include "algorithms/shared/parallel_policy.hpp"
-#include "algorithms/trust_region/ppo.hpp"
-#include "algorithms/trust_region/trpo.hpp"
 #include "finite_difference.hpp"
 #include "kl_divergence.hpp"
+#include "pois/algorithm.hpp"
+#include "pois/algorithms/advantages.hpp"
+#include "pois/algorithms/conjugate_gradient.hpp"
+#include "pois/algorithms/fisher_vector_product.hpp"
+#include "pois/algorithms/parallel_policy.hpp"
+#include "ppo.hpp"
 #include "test_critic.hpp"
 #include "toy_problems.hpp"
+#include "trpo.hpp"
 
 namespace {
 

@@ -4,9 +4,9 @@
 #include <pois/gaussian.hpp>
 #include <pois/rng.hpp>
 
-#include "estimators/importance_sampling.hpp"
-#include "estimators/log_sum_exp.hpp"
 #include "finite_difference.hpp"
+#include "pois/algorithms/importance_sampling.hpp"
+#include "pois/algorithms/log_sum_exp.hpp"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "algorithms/pois/a_pois.hpp"
-#include "algorithms/pois/p_pois.hpp"
+#include "a_pois.hpp"
+#include "p_pois.hpp"
 #include "parabolic_line_search.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"

@@ -7,16 +7,21 @@
 #include <stdexcept>
 #include <string>
 
-#include "algorithms/pois/n_pois.hpp"
-#include "algorithms/pois/p_pois.hpp"
 #include "diagonal_gaussian.hpp"
 #include "linear_controller.hpp"
 #include "mlp_controller.hpp"
+#include "n_pois.hpp"
+#include "p_pois.hpp"
 #include "parabolic_line_search.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"
 
 namespace {
+
+pois::PoisSettings with_grouping(pois::PoisSettings s, const std::string& grouping) {
+  s.grouping = grouping;
+  return s;
+}
 
 using pois::gaussian_plugin::DiagonalGaussian;
 using pois::gaussian_plugin::MlpController;
@@ -72,7 +77,7 @@ TEST(NPois, OneGroupIsPPois) {
     pois::PoisSettings s = pois::n_pois_defaults();
     s.bound = bound;
     s.max_offline_iterations = 20;
-    pois::NPois grouped(s, "all", f.components(false));
+    pois::NPois grouped(with_grouping(s, "all"), f.components(false));
     pois::PPois plain(s, f.components(false));
     ASSERT_EQ(grouped.groups(), 1u);
     for (int it = 0; it < 3; ++it) {
@@ -94,7 +99,7 @@ TEST(NPois, OneGroupIsPPois) {
 TEST(NPois, AllGroupDivergenceAndBoundEqualPPoisSurrogate) {
   Fixture f;
   const pois::PoisSettings s = pois::n_pois_defaults();
-  pois::NPois grouped(s, "all", f.components(false));
+  pois::NPois grouped(with_grouping(s, "all"), f.components(false));
   const Eigen::VectorXd rho = grouped.parameters();
   const pois::Batch b = f.batch(rho, 50);
   grouped.update(b);  // prepares the group surrogate at rho on b
@@ -120,7 +125,7 @@ TEST(NPois, NeuronGroupSurrogateIsTheFullSurrogateWithOnlyTheGroupMoving) {
   Fixture f;
   pois::PoisSettings s = pois::n_pois_defaults();
   s.bound = pois::BoundKind::max_d2;
-  pois::NPois grouped(s, "neuron", f.components(true));
+  pois::NPois grouped(with_grouping(s, "neuron"), f.components(true));
   ASSERT_EQ(grouped.groups(), 4u + 3 + 2);
   const Eigen::VectorXd rho = grouped.parameters();
   const pois::Batch b = f.batch(rho, 40);
@@ -152,7 +157,7 @@ TEST(NPois, NeuronGroupSurrogateIsTheFullSurrogateWithOnlyTheGroupMoving) {
 TEST(NPois, GroupsLearnAConcaveQuadraticOnTheSameBatches) {
   for (const char* grouping : {"neuron", "layer"}) {
     Fixture f;
-    pois::NPois alg(pois::n_pois_defaults(), grouping, f.components(true));
+    pois::NPois alg(with_grouping(pois::n_pois_defaults(), grouping), f.components(true));
     const auto d = static_cast<Eigen::Index>(f.d);
     const double start = (alg.parameters().head(d) - f.opt).norm();
     for (int it = 0; it < 30; ++it) {
@@ -178,17 +183,17 @@ TEST(NPois, RefusesGroupingsTheControllerDoesNotDeclare) {
   c.initial_parameters =
       nu->initial_parameters(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(linear.parameter_count())));
   try {
-    pois::NPois alg(pois::n_pois_defaults(), "neuron", c);
+    pois::NPois alg(with_grouping(pois::n_pois_defaults(), "neuron"), c);
     ADD_FAILURE() << "accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("offers \"all\""), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW(pois::NPois(pois::n_pois_defaults(), "all", c));
+  EXPECT_NO_THROW(pois::NPois(with_grouping(pois::n_pois_defaults(), "all"), c));
   c.controller = nullptr;
-  EXPECT_THROW(pois::NPois(pois::n_pois_defaults(), "all", c), std::invalid_argument);
+  EXPECT_THROW(pois::NPois(with_grouping(pois::n_pois_defaults(), "all"), c), std::invalid_argument);
   // Several groups need the factory.
   auto c2 = f.components(false);
-  EXPECT_THROW(pois::NPois(pois::n_pois_defaults(), "layer", c2), std::invalid_argument);
+  EXPECT_THROW(pois::NPois(with_grouping(pois::n_pois_defaults(), "layer"), c2), std::invalid_argument);
 }
 
 }  // namespace

@@ -5,10 +5,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "algorithms/pois/a_pois.hpp"
-#include "algorithms/pois/p_pois.hpp"
+#include "a_pois.hpp"
 #include "fixed_step.hpp"
 #include "kl_divergence.hpp"
+#include "p_pois.hpp"
 #include "parabolic_line_search.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include <pois/gaussian.hpp>
-#include "algorithms/policy_gradient/reinforce.hpp"
-#include "distributed/batch_layout.hpp"
+#include "pois/batch_layout.hpp"
+#include "reinforce.hpp"
 
 #include "linear_controller.hpp"
 #include "toy_problems.hpp"

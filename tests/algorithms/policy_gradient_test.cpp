@@ -9,11 +9,11 @@
 #include <cmath>
 #include <functional>
 
-#include "algorithms/policy_gradient/pgpe.hpp"
-#include "algorithms/policy_gradient/reinforce.hpp"
 #include "finite_difference.hpp"
 #include "linear_controller.hpp"
 #include "lqg_closed_form.hpp"
+#include "pgpe.hpp"
+#include "reinforce.hpp"
 #include "toy_problems.hpp"
 
 namespace {

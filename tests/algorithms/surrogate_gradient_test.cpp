@@ -6,9 +6,9 @@
 #include <cmath>
 #include <string>
 
-#include "algorithms/pois/a_pois.hpp"
-#include "algorithms/pois/p_pois.hpp"
+#include "a_pois.hpp"
 #include "finite_difference.hpp"
+#include "p_pois.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"
 

@@ -9,7 +9,7 @@
 
 #include "diagonal_gaussian.hpp"
 #include "linear_policy.hpp"
-#include "sampling/batch.hpp"
+#include "pois/batch.hpp"
 #include "spaces.hpp"
 
 namespace pois::testing {

@@ -2,7 +2,7 @@
 // ranks (simulated by one thread per rank, each holding only its own columns, the others
 // NaN), the same numbers as a whole-batch computation to rounding, each add_partial call
 // within one block, and predictions made block by block.
-#include "algorithms/shared/value_fit.hpp"
+#include "pois/algorithms/value_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,9 +20,9 @@
 
 #include <Eigen/Cholesky>
 
-#include "algorithms/shared/advantages.hpp"
 #include "linear_feature_baseline.hpp"
 #include "mlp_value_function.hpp"
+#include "pois/algorithms/advantages.hpp"
 
 namespace {
 

@@ -11,9 +11,9 @@
 #include <pois/rng.hpp>
 #include <pois/value_function_fit.hpp>
 
-#include "algorithms/shared/value_fit.hpp"
 #include "linear_feature_baseline.hpp"
 #include "mlp_value_function.hpp"
+#include "pois/algorithms/value_fit.hpp"
 
 namespace {
 

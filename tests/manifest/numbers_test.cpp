@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 
-#include "algorithms/pois/pois_settings.hpp"
 #include "manifest/resolve.hpp"
-#include "manifest/settings_schema.hpp"
+#include "pois/algorithms/pois_settings.hpp"
 #include "pois/params.hpp"
+#include "pois/settings.hpp"
 #include "run/batch_budget.hpp"
 
 using namespace pois;

@@ -1,7 +1,7 @@
 // BlockSums gives the same bits for any number of ranks (simulated here by running each
 // rank's share in rank order into the shared accumulator, as the MPI chain does), equals
 // the plain sum to rounding, and refuses columns outside the batch.
-#include "algorithms/shared/block_sums.hpp"
+#include "pois/algorithms/block_sums.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // ParallelPolicy gives the same bits for any number of workers, forward equals one
 // whole-batch call, backward equals it to rounding, and A-POIS evaluations through it
 // are identical whether or not they run in parallel.
-#include "algorithms/shared/parallel_policy.hpp"
+#include "pois/algorithms/parallel_policy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "algorithms/pois/a_pois.hpp"
+#include "a_pois.hpp"
 #include "mlp_policy.hpp"
 #include "renyi_divergence.hpp"
 #include "toy_problems.hpp"

@@ -1,4 +1,4 @@
-#include "parallel/worker_pool.hpp"
+#include "pois/worker_pool.hpp"
 
 #include "child_process.hpp"
 

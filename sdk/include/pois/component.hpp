@@ -13,6 +13,9 @@
 #else
 #define POIS_INTERFACE
 #endif
+// Functions and classes of pois's shared libraries (the algorithm toolkit,
+// pois::algorithms) that plugins and the host call.
+#define POIS_API POIS_INTERFACE
 
 namespace pois {
 
@@ -26,11 +29,13 @@ enum class Kind {
   step_rule,               // one step along a search direction (line searches, fixed, Adam)
   optimizer,               // owns the whole offline phase (NLopt)
   value_function,          // V(s, t) fitted to returns-to-go (baselines' critics)
+  algorithm,               // the [algorithm] itself (pois/algorithm.hpp); fills no slot
 };
 
 inline constexpr Kind all_kinds[] = {
     Kind::environment, Kind::action_policy, Kind::controller, Kind::parameter_distribution,
-    Kind::divergence,  Kind::step_rule,     Kind::optimizer,  Kind::value_function};
+    Kind::divergence,  Kind::step_rule,     Kind::optimizer,  Kind::value_function,
+    Kind::algorithm};
 
 inline constexpr std::string_view kind_name(Kind k) {
   switch (k) {
@@ -50,6 +55,8 @@ inline constexpr std::string_view kind_name(Kind k) {
       return "optimizer";
     case Kind::value_function:
       return "value-function";
+    case Kind::algorithm:
+      return "algorithm";
   }
   return "?";
 }

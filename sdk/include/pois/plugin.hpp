@@ -1,13 +1,16 @@
-// Registration of components. One macro per component, at namespace scope of any
-// translation unit of the plugin library:
+// Registration of components and algorithms. One macro per component, at namespace scope
+// of any translation unit of the plugin library:
 //
 //   POIS_ENVIRONMENT(cartpole, CartPole, "Cart-pole balancing (Box2D)")
 //   POIS_CONTROLLER(linear_controller, LinearController, "a = W s + b")
+//   POIS_ALGORITHM(cross_entropy, CrossEntropy, "Cross-entropy method over a hyperpolicy")
 //
 // The first argument is the component's name with '-' written as '_' (manifests say
 // "linear-controller"). The type provides `static pois::ParamSchema schema()` and a
 // constructor `(const pois::Params&, const pois::Context&)`; environments may instead be
-// a plain Task (see environment.hpp), constructed from `const pois::Params&`.
+// a plain Task (see environment.hpp), constructed from `const pois::Params&`. An
+// algorithm (algorithm.hpp) provides `static pois::AlgorithmSpec spec()` and a
+// constructor `(const pois::Params& settings, const pois::AlgorithmComponents&)`.
 //
 // Each registration exports one alias in the "pois" section, so the host lists a
 // library's components without running any of its code. pois_add_plugin() adds the
@@ -21,6 +24,7 @@
 
 #include <boost/dll/alias.hpp>
 
+#include "pois/algorithm.hpp"
 #include "pois/component.hpp"
 #include "pois/distribution.hpp"
 #include "pois/divergence.hpp"
@@ -44,6 +48,21 @@ struct ComponentRecord {
 };
 
 using RecordFunction = const ComponentRecord*();
+
+// Bumped whenever pois/algorithm.hpp's interfaces or structs, or this record, change: the
+// algorithm kind's own ABI, checked for each algorithm record on top of the library's tag.
+inline constexpr int algorithm_abi = 1;
+
+// The record of an algorithm (kind code 8).
+struct AlgorithmRecord {
+  int abi;  // algorithm_abi as the plugin was built
+  const char* identifier;
+  const char* summary;
+  AlgorithmSpec (*spec)();
+  Algorithm* (*create)(const Params& settings, const AlgorithmComponents& components);
+};
+
+using AlgorithmRecordFunction = const AlgorithmRecord*();
 using AbiTagFunction = const char*();
 
 inline constexpr const char* section = "pois";
@@ -68,11 +87,22 @@ ParamSchema schema() {
   return T::schema();
 }
 
+template <class T>
+Algorithm* create_algorithm(const Params& settings, const AlgorithmComponents& components) {
+  return new T(settings, components);
+}
+
+template <class T>
+AlgorithmSpec algorithm_spec() {
+  return T::spec();
+}
+
 static_assert(static_cast<int>(Kind::environment) == 0 && static_cast<int>(Kind::action_policy) == 1 &&
                   static_cast<int>(Kind::controller) == 2 &&
                   static_cast<int>(Kind::parameter_distribution) == 3 &&
                   static_cast<int>(Kind::divergence) == 4 && static_cast<int>(Kind::step_rule) == 5 &&
-                  static_cast<int>(Kind::optimizer) == 6 && static_cast<int>(Kind::value_function) == 7,
+                  static_cast<int>(Kind::optimizer) == 6 && static_cast<int>(Kind::value_function) == 7 &&
+                  static_cast<int>(Kind::algorithm) == 8,
               "registration macros encode these kind codes");
 
 template <Kind K, class T>
@@ -121,3 +151,15 @@ constexpr void check_kind() {
 #define POIS_STEP_RULE(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(5, IDENT, TYPE, SUMMARY)
 #define POIS_OPTIMIZER(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(6, IDENT, TYPE, SUMMARY)
 #define POIS_VALUE_FUNCTION(IDENT, TYPE, SUMMARY) POIS_REGISTER_COMPONENT(7, IDENT, TYPE, SUMMARY)
+
+#define POIS_ALGORITHM(IDENT, TYPE, SUMMARY)                                                            \
+  namespace {                                                                                           \
+  const ::pois::plugin::AlgorithmRecord* pois_record_##IDENT() {                                        \
+    static_assert(std::is_base_of_v<::pois::Algorithm, TYPE>, "must derive from pois::Algorithm");      \
+    static const ::pois::plugin::AlgorithmRecord record{::pois::plugin::algorithm_abi, #IDENT, SUMMARY, \
+                                                        &::pois::plugin::algorithm_spec<TYPE>,          \
+                                                        &::pois::plugin::create_algorithm<TYPE>};       \
+    return &record;                                                                                     \
+  }                                                                                                     \
+  }                                                                                                     \
+  BOOST_DLL_ALIAS_SECTIONED(pois_record_##IDENT, pois_component_8_##IDENT, pois)

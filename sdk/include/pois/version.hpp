@@ -9,7 +9,7 @@
 #define POIS_VERSION_PATCH 0
 #define POIS_VERSION_STRING "0.1.0"
 // Bumped whenever an SDK interface, struct layout or the registration record changes.
-#define POIS_SDK_ABI 6
+#define POIS_SDK_ABI 7
 
 #define POIS_STRINGIFY_IMPL(x) #x
 #define POIS_STRINGIFY(x) POIS_STRINGIFY_IMPL(x)

@@ -1,1 +1,0 @@
-target_sources(pois_framework PRIVATE importance_sampling.cpp)

@@ -1,1 +1,0 @@
-target_sources(pois_framework PRIVATE worker_pool.cpp)
