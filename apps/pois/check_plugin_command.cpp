@@ -181,15 +181,24 @@ const char* outcome_text(conformance::Outcome o) {
   return "?";
 }
 
+// The checks keep every lane's trajectory (steps x lanes observations, several times over),
+// so larger values would exhaust memory and be reported as the plugin's failure.
+constexpr std::int64_t most_steps = 1000000, most_lanes = 4096, most_lane_steps = 1000000;
+
 }  // namespace
 
 int check_plugin_command(const CheckPluginOptions& options) {
-  if (options.steps < 1) {
-    std::cerr << "--steps " << options.steps << ": must be at least 1\n";
+  if (options.steps < 1 || options.steps > most_steps) {
+    std::cerr << "--steps " << options.steps << ": must be in [1, " << most_steps << "]\n";
     return exit_bad_input;
   }
-  if (options.lanes < 2) {
-    std::cerr << "--lanes " << options.lanes << ": must be at least 2\n";
+  if (options.lanes < 2 || options.lanes > most_lanes) {
+    std::cerr << "--lanes " << options.lanes << ": must be in [2, " << most_lanes << "] (as run.lanes)\n";
+    return exit_bad_input;
+  }
+  if (options.steps * options.lanes > most_lane_steps) {
+    std::cerr << "--lanes " << options.lanes << " with --steps " << options.steps << ": at most "
+              << most_lane_steps << " steps over all lanes (--lanes x --steps)\n";
     return exit_bad_input;
   }
   if (!options.params.empty() && options.component.empty()) {

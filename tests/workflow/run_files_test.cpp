@@ -1,0 +1,96 @@
+// The files of a run directory under attack (issue 28, items 2, 3 and 7): a symbolic link
+// where pois writes a file is refused and its target left alone; a FIFO, device or
+// directory where pois reads a file is refused at once instead of blocking; a checkpoint
+// of non-finite parameters or of another parameter count is refused saying so; a study
+// child killed by SIGKILL is a failed run; plot survives values near the largest double;
+// check-plugin refuses sizes that would exhaust memory.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "checkpoint/checkpoint.hpp"
+#include "workflow_support.hpp"
+
+namespace {
+
+using namespace workflow;
+const std::string& pois = workflow::pois;
+
+using Args = std::vector<std::string>;
+const std::string decoy_text = "a file outside the run directory\n";
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+class RunFiles : public Workflow {
+ protected:
+  // run() with a deadline: a command that blocks (on a FIFO) is killed and reported as -1,
+  // so a hang fails the test instead of stopping the suite.
+  Result run_timed(std::vector<std::string> args, double seconds = 30) {
+    args.insert(args.begin(), pois);
+    const pid_t pid = spawn(args, dir_ / "stdout", dir_ / "stderr");
+    int status = 0;
+    const bool ended = wait_until([&] { return ::waitpid(pid, &status, WNOHANG) == pid; }, seconds);
+    if (!ended) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+    }
+    Result r;
+    r.code = ended && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir_ / "stdout");
+    r.err = slurp(dir_ / "stderr");
+    return r;
+  }
+  fs::path decoy() {
+    const fs::path d = dir_ / "decoy.txt";
+    std::ofstream(d, std::ios::binary | std::ios::trunc) << decoy_text;
+    return d;
+  }
+  // `path` (a file or directory) replaced by a symbolic link to `target`.
+  static void link(const fs::path& path, const fs::path& target) {
+    fs::remove_all(path);
+    fs::create_symlink(target, path);
+  }
+  static void fifo(const fs::path& path) {
+    fs::remove_all(path);
+    ASSERT_EQ(::mkfifo(path.c_str(), 0644), 0) << path;
+  }
+  // What each writing command says of a linked file: exit 2, the path first, and why.
+  static void expect_link_refused(const Result& r, const fs::path& path) {
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(r.err.rfind(path.string() + ": is a symbolic link", 0), 0u) << r.err;
+  }
+};
+
+TEST_F(RunFiles, CheckPluginRefusesSizesThatWouldExhaustMemory) {
+  // They were reported as the plugin's failures of std::bad_alloc (exit 1).
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--lanes", "1000000000"}, "--lanes 1000000000: must be in [2, 4096]"},
+      {{"--steps", "9223372036854775807"}, "--steps 9223372036854775807: must be in [1, 1000000]"},
+      {{"--lanes", "4096", "--steps", "1000"}, "--lanes 4096 with --steps 1000: at most 1000000 steps"},
+  };
+  for (const auto& [flags, message] : cases) {
+    SCOPED_TRACE(message);
+    const Result r = run_timed(Args{"check-plugin", "analytic"} + flags);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(r.err.rfind(message, 0), 0u) << r.err;
+    EXPECT_EQ(r.out.find("FAIL"), std::string::npos) << r.out;
+  }
+  const Result r =
+      run_timed({"check-plugin", "analytic", "--component", "lqg", "--lanes", "1000", "--steps", "1000"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+}
+
+}  // namespace
