@@ -142,6 +142,7 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
   for (const auto& s : series)
     for (std::size_t i = 0; i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i])) continue;  // not drawn
       xmax = std::max(xmax, s.x[i]);
       for (double v : {s.y[i], s.low[i], s.high[i]})
         if (std::isfinite(v)) {
@@ -158,12 +159,27 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   if (!(xmax > xmin)) xmax = xmin + 1;
   if (!std::isfinite(ymin)) ymin = 0, ymax = 1;
   if (!(ymax > ymin)) ymin -= 1, ymax += 1;
-  const double xstep = nice_step(xmax - xmin, 6), ystep = nice_step(ymax - ymin, 6);
-  xmax = std::ceil(xmax / xstep - 1e-9) * xstep;
-  ymin = std::floor(ymin / ystep + 1e-9) * ystep;
-  ymax = std::ceil(ymax / ystep - 1e-9) * ystep;
-  auto px = [&](double x) { return left + (x - xmin) / (xmax - xmin) * pw; };
-  auto py = [&](double y) { return top + (ymax - y) / (ymax - ymin) * ph; };
+  // Differences of values that may span +-1.8e308 overflow; their halves do not. Halving is
+  // exact, so ordinary figures are the same to the last digit.
+  auto span = [](double low, double high) { return high / 2 - low / 2; };
+  auto step_of = [&](double low, double high) {
+    const double range = high - low;
+    return std::isfinite(range) ? nice_step(range, 6) : 2 * nice_step(span(low, high), 6);
+  };
+  const double xstep = step_of(xmin, xmax), ystep = step_of(ymin, ymax);
+  // Out to whole steps, unless that passes the largest double.
+  auto outward = [](double v, double rounded) { return std::isfinite(rounded) ? rounded : v; };
+  xmax = outward(xmax, std::ceil(xmax / xstep - 1e-9) * xstep);
+  ymin = outward(ymin, std::floor(ymin / ystep + 1e-9) * ystep);
+  ymax = outward(ymax, std::ceil(ymax / ystep - 1e-9) * ystep);
+  auto px = [&](double x) { return left + (x / 2 - xmin / 2) / span(xmin, xmax) * pw; };
+  auto py = [&](double y) { return top + (ymax / 2 - y / 2) / span(ymin, ymax) * ph; };
+  // Ticks until past the end, or until a step no longer moves the value (a range far
+  // below the values' precision, or at the largest doubles).
+  auto next_tick = [](double v, double step) {
+    const double n = v + step;
+    return n == v || !std::isfinite(n) ? std::numeric_limits<double>::infinity() : n;
+  };
 
   std::ostringstream o;
   o.setf(std::ios::fixed);
@@ -181,13 +197,13 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
       << escape(subtitle) << "</text>\n";
   // Grid and ticks.
   o << "<g class=\"axes\" font-size=\"13\" fill=\"#333\">\n";
-  for (double v = ymin; v <= ymax + ystep * 1e-6; v += ystep) {
+  for (double v = ymin; v <= ymax + ystep * 1e-6; v = next_tick(v, ystep)) {
     o << "<line x1=\"" << left << "\" x2=\"" << left + pw << "\" y1=\"" << py(v) << "\" y2=\"" << py(v)
       << "\" stroke=\"#e3e3e3\"/>\n"
       << "<text x=\"" << left - 8 << "\" y=\"" << py(v) + 4.5 << "\" text-anchor=\"end\">"
       << tick_text(v, ystep) << "</text>\n";
   }
-  for (double v = xmin; v <= xmax + xstep * 1e-6; v += xstep) {
+  for (double v = xmin; v <= xmax + xstep * 1e-6; v = next_tick(v, xstep)) {
     o << "<line x1=\"" << px(v) << "\" x2=\"" << px(v) << "\" y1=\"" << top << "\" y2=\"" << top + ph
       << "\" stroke=\"#e3e3e3\"/>\n"
       << "<text x=\"" << px(v) << "\" y=\"" << top + ph + 20 << "\" text-anchor=\"middle\">"

@@ -74,6 +74,32 @@ class RunFiles : public Workflow {
   }
 };
 
+TEST_F(RunFiles, PlotOfValuesNearTheLargestDoubleDrawsEveryPoint) {
+  // return_mean spanning +-1.7e308: the range overflowed to inf and every coordinate was
+  // -nan, so the series vanished with exit 0.
+  const fs::path d = dir_ / "huge";
+  fs::create_directories(d);
+  std::ofstream(d / "progress.csv") << "iteration,episodes,timesteps,return_mean,return_std\n"
+                                    << "1,10,100,1.7e308,0\n2,20,200,-1.7e308,0\n3,30,300,1.6e308,0\n"
+                                    << "4,1.7e308,400,0,0\n";
+  for (const std::string x : {"trajectories", "iterations"}) {
+    SCOPED_TRACE(x);
+    const fs::path svg = dir_ / ("huge-" + x + ".svg");
+    const Result r = run_timed({"plot", d.string(), "-o", svg.string(), "--x", x, "--no-png"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string text = slurp(svg);
+    std::map<std::string, int> classes;
+    EXPECT_EQ(check_xml(text, classes), "svg");
+    EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+    EXPECT_EQ(text.find("inf"), std::string::npos) << text;
+    const std::size_t at = text.find("class=\"mean\"");
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t points = text.find("points=\"", at) + 8;
+    const auto coordinates = text.substr(points, text.find('"', points) - points);
+    EXPECT_EQ(std::count(coordinates.begin(), coordinates.end(), ','), 4) << coordinates;
+  }
+}
+
 TEST_F(RunFiles, CheckPluginRefusesSizesThatWouldExhaustMemory) {
   // They were reported as the plugin's failures of std::bad_alloc (exit 1).
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
