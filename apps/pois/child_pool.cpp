@@ -60,6 +60,11 @@ ChildRun child_run(const fs::path& dir, const std::string& manifest,
   return r;
 }
 
+std::string ChildEnd::how() const {
+  if (signal) return "(killed by signal " + std::to_string(signal) + ": " + strsignal(signal) + ")";
+  return "with exit code " + std::to_string(code);
+}
+
 ChildPool::~ChildPool() {
   for (const auto& [pid, r] : running_) ::kill(pid, SIGTERM);
   for (const auto& [pid, r] : running_) ::waitpid(pid, nullptr, 0);
@@ -95,6 +100,7 @@ ChildEnd ChildPool::wait(const std::atomic<bool>& stop) {
     end.job = found->second.job;
     end.resumed = found->second.resumed;
     end.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    end.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
     end.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - found->second.started).count();
     end.usage = usage;

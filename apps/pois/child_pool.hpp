@@ -31,11 +31,17 @@ ChildRun child_run(const std::filesystem::path& dir, const std::string& manifest
                    const std::vector<std::string>& overrides, std::uint64_t seed, std::size_t iterations,
                    std::size_t threads);
 
-// How a child ended: 0 complete, above 128 interrupted (128 + signal), else failed.
+// How a child ended: 0 complete, an exit code above 128 interrupted (pois saved its
+// checkpoint and exited 128 + signal), else failed, as is a child a signal killed (SIGKILL
+// from the OOM killer: code 128 + signal too, but `signal` set).
 struct ChildEnd {
   std::uint64_t job = 0;  // the caller's number for it
   bool resumed = false;   // it was started as `pois resume` (ChildRun::resume)
   int code = 0;
+  int signal = 0;  // the signal that killed it, 0 when it exited
+  bool interrupted() const { return signal == 0 && code > 128; }
+  // How it failed, after "failed ": "with exit code 2", "(killed by signal 9: Killed)".
+  std::string how() const;
   double wall_s = 0;
   rusage usage{};  // its CPU times
 };

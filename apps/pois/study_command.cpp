@@ -394,12 +394,12 @@ int study_command(const StudyOptions& o) {
       append_cost(dir, end.resumed ? "resume" : "run", end.wall_s, end.usage, end.code);
       if (end.code == 0) {
         std::printf("%s: complete\n", name(j).c_str());
-      } else if (end.code > 128) {
+      } else if (end.interrupted()) {
         ++interrupted;
         std::printf("%s: interrupted (checkpoint kept)\n", name(j).c_str());
       } else {
         ++failed;
-        std::printf("%s: failed with exit code %d, see %s\n", name(j).c_str(), end.code,
+        std::printf("%s: failed %s, see %s\n", name(j).c_str(), end.how().c_str(),
                     (dir / "pois.log").string().c_str());
       }
       std::fflush(stdout);

@@ -88,12 +88,12 @@ int sweep_command(const SweepOptions& o) {
       const auto s = static_cast<unsigned long long>(end.job);
       if (end.code == 0) {
         std::printf("seed %llu: complete\n", s);
-      } else if (end.code > 128) {
+      } else if (end.interrupted()) {
         ++interrupted;
         std::printf("seed %llu: interrupted (checkpoint kept)\n", s);
       } else {
         ++failed;
-        std::printf("seed %llu: failed with exit code %d, see %s\n", s, end.code,
+        std::printf("seed %llu: failed %s, see %s\n", s, end.how().c_str(),
                     (seed_dir(end.job) / "pois.log").string().c_str());
       }
       std::fflush(stdout);

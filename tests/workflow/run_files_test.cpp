@@ -119,4 +119,29 @@ TEST_F(RunFiles, CheckPluginRefusesSizesThatWouldExhaustMemory) {
   EXPECT_EQ(r.code, 0) << r.out << r.err;
 }
 
+TEST_F(RunFiles, AStudyChildKilledBySigkillIsAFailedRunNotAnInterruption) {
+  // The OOM killer's SIGKILL was reported as "study interrupted", exit 130, as if Ctrl-C.
+  const fs::path file = dir_ / "one.toml", out = dir_ / "study";
+  std::ofstream(file)
+      << "[study]\niterations = 100000\nseeds = 1\n[[figure]]\nname = \"f\"\n[[figure.curve]]\n"
+         "label = \"P-POIS\"\nmanifest = \""
+      << ppois_manifest << "\"\n";
+  const pid_t study = spawn({pois, "study", file.string(), "--out", out.string(), "--jobs", "1", "--set",
+                             "run.episodes=20", "--set", "run.horizon=200", "--no-png"},
+                            dir_ / "study.out", dir_ / "study.err");
+  const fs::path seed = out / "f" / "p-pois" / "seed-1";
+  ASSERT_TRUE(wait_until([&] { return rows(seed) >= 2; })) << slurp(dir_ / "study.err");
+  const long child = std::strtol(slurp(seed / "pois.lock").c_str(), nullptr, 10);
+  ASSERT_GT(child, 0);
+  ::kill(static_cast<pid_t>(child), SIGKILL);
+  int status = 0;
+  ASSERT_TRUE(wait_until([&] { return ::waitpid(study, &status, WNOHANG) == study; }, 60));
+  ASSERT_TRUE(WIFEXITED(status));
+  const std::string printed = slurp(dir_ / "study.out");
+  EXPECT_EQ(WEXITSTATUS(status), 1) << printed << slurp(dir_ / "study.err");
+  EXPECT_NE(printed.find("f/p-pois seed 1: failed (killed by signal 9: Killed)"), std::string::npos)
+      << printed;
+  EXPECT_EQ(printed.find("interrupted"), std::string::npos) << printed;
+}
+
 }  // namespace
