@@ -115,6 +115,7 @@ int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet
   loaded.experiment->set_communicator(&c);
   RunControl control;
   control.stop = &install_stop_signals();
+  control.stop_signal = &stop_signal_number();
   control.resume = resume;
   control.resume_path = resume_path;
   control.communicator = &c;
@@ -122,7 +123,7 @@ int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet
   if (c.rank() != 0) {
     try {
       const RunOutcome o = follow_experiment(*loaded.experiment, control);
-      if (o.status == "interrupted") return 128 + stop_signal();
+      if (o.status == "interrupted") return 128 + (o.stop_signal ? o.stop_signal : stop_signal());
       return o.status == "complete" ? exit_success : exit_failure;
     } catch (const RankFailure&) {
       return exit_failure;  // rank 0 reports it
@@ -150,13 +151,15 @@ int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet
       std::printf("\n");
     }
     if (o.status == "interrupted") {
+      // The signal may have reached another rank only: the agreed one, not this rank's.
+      const int signal = o.stop_signal ? o.stop_signal : stop_signal();
       std::printf(
           "interrupted by signal %d after iteration %zu of %lld; checkpoint %s\n"
           "continue with: mpirun -n K pois-mpi resume %s (any K)\n",
-          stop_signal(), o.iterations, static_cast<long long>(loaded.manifest.run.iterations),
+          signal, o.iterations, static_cast<long long>(loaded.manifest.run.iterations),
           o.checkpoint.string().c_str(), dir.string().c_str());
       std::fflush(stdout);
-      return 128 + stop_signal();
+      return 128 + signal;
     }
     if (o.status == "failed") {
       std::fflush(stdout);
@@ -353,19 +356,21 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
     report += "seed " + std::to_string(seed) + " (rank " + std::to_string(c.rank()) + "): " + line + "\n";
   }
   // Rank 0 prints every rank's seeds, then writes the aggregate over all of them.
-  const std::vector<std::string> all =
-      c.all_gather(pack({std::to_string(failed), std::to_string(interrupted), report}));
+  const std::vector<std::string> all = c.all_gather(
+      pack({std::to_string(failed), std::to_string(interrupted), report, std::to_string(stop_signal())}));
   if (c.rank() != 0) return failed ? exit_failure : interrupted ? 128 + stop_signal() : exit_success;
   std::size_t total_failed = 0, total_interrupted = 0;
+  int signal = 0;  // the lowest rank's that was signalled, as a run's agreement has it
   for (const auto& a : all) {
     const std::vector<std::string> f = unpack(a);
     total_failed += std::stoull(f[0]);
     total_interrupted += std::stoull(f[1]);
     std::fputs(f[2].c_str(), stdout);
+    if (signal == 0) signal = std::stoi(f[3]);
   }
   if (stop.load() || total_interrupted) {
     std::printf("sweep interrupted; run the same pois-mpi sweep command again to continue it\n");
-    return 128 + (stop_signal() ? stop_signal() : 2);
+    return 128 + (signal ? signal : 2);
   }
   if (total_failed) {
     std::fprintf(stderr, "pois-mpi: %zu of %lld seeds failed; aggregate.csv not written\n", total_failed,

@@ -76,6 +76,7 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
   if (resume) progress.set_resumed(directory.string(), resume->measured_iterations);
   RunControl control;
   control.stop = &install_stop_signals();
+  control.stop_signal = &stop_signal_number();
   control.resume = resume;
   control.resume_path = resume_path;
   try {

@@ -33,4 +33,8 @@ int stop_signal() {
   return stop_signo.load();
 }
 
+const std::atomic<int>& stop_signal_number() {
+  return stop_signo;
+}
+
 }  // namespace pois::app

@@ -10,5 +10,7 @@ namespace pois::app {
 const std::atomic<bool>& install_stop_signals();
 // The signal that set the flag (0: none).
 int stop_signal();
+// The same, as the run loop reads it (RunControl::stop_signal).
+const std::atomic<int>& stop_signal_number();
 
 }  // namespace pois::app

@@ -1,20 +1,26 @@
 #include "distributed/communicator.hpp"
 
+#include <cstdlib>
+
 namespace pois {
 
 void Communicator::abandon(const std::string& error) {
   throw RankFailure(rank(), error);
 }
 
-Agreement agree(Communicator& communicator, const std::string& error, bool stop) {
-  // "e<message>" for a failed rank, "s" asked to stop, "-" neither.
-  const std::vector<std::string> all = communicator.all_gather(!error.empty() ? "e" + error
-                                                               : stop         ? std::string("s")
-                                                                              : std::string("-"));
+Agreement agree(Communicator& communicator, const std::string& error, bool stop, int signal) {
+  // "e<message>" for a failed rank, "s<signal>" asked to stop, "-" neither.
+  std::string mine = !error.empty() ? "e" : stop ? "s" : "-";
+  mine += !error.empty() ? error : stop ? std::to_string(signal) : std::string();
+  const std::vector<std::string> all = communicator.all_gather(mine);
   Agreement a;
   for (std::size_t r = 0; r < all.size(); ++r) {
     if (!all[r].empty() && all[r][0] == 'e') throw RankFailure(static_cast<int>(r), all[r].substr(1));
-    a.stop = a.stop || all[r] == "s";
+    if (all[r].empty() || all[r][0] != 's') continue;
+    // The signal goes with the stop, so that every rank exits 128 + the signal that was sent.
+    const int s = std::atoi(all[r].c_str() + 1);
+    if (!a.stop || a.signal == 0) a.signal = s;
+    a.stop = true;
   }
   return a;
 }

@@ -64,10 +64,12 @@ struct RankFailure : std::runtime_error {
 // What the ranks agreed on at a synchronisation point.
 struct Agreement {
   bool stop = false;  // some rank was asked to stop (SIGINT/SIGTERM)
+  int signal = 0;     // the signal that asked the lowest such rank (0: not known)
 };
 
-// Collective: every rank passes its error (empty: none) and whether it was asked to
-// stop. Throws RankFailure naming the lowest failing rank on every rank if any failed.
-Agreement agree(Communicator& communicator, const std::string& error, bool stop = false);
+// Collective: every rank passes its error (empty: none), whether it was asked to stop and
+// by which signal (0: none or not known). Throws RankFailure naming the lowest failing rank
+// on every rank if any failed.
+Agreement agree(Communicator& communicator, const std::string& error, bool stop = false, int signal = 0);
 
 }  // namespace pois

@@ -67,10 +67,18 @@ RunSummary summary_of(Experiment& experiment, const RunOutcome& o) {
           experiment.algorithm().parameters()};
 }
 
-// Whether to stop before the next iteration: this process's flag, or any rank's.
-bool stop_requested(const RunControl& control) {
+// Whether to stop before the next iteration: this process's flag, or any rank's; the
+// outcome records the signal that asked.
+bool stop_requested(const RunControl& control, RunOutcome& outcome) {
   const bool local = control.stop && control.stop->load();
-  return control.communicator ? agree(*control.communicator, "", local).stop : local;
+  const int signal = local && control.stop_signal ? control.stop_signal->load() : 0;
+  if (!control.communicator) {
+    outcome.stop_signal = signal;
+    return local;
+  }
+  const Agreement a = agree(*control.communicator, "", local, signal);
+  outcome.stop_signal = a.signal;
+  return a.stop;
 }
 
 // The update; with ranks, its failure on any rank stops every rank (RankFailure).
@@ -104,7 +112,7 @@ RunOutcome follow_experiment(Experiment& experiment, const RunControl& control) 
   }
   outcome.iterations = first;
   for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
-    if (stop_requested(control)) {
+    if (stop_requested(control, outcome)) {
       outcome.status = "interrupted";
       break;
     }
@@ -236,7 +244,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
   std::size_t current = first;
   try {
     for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
-      if (stop_requested(control)) {
+      if (stop_requested(control, outcome)) {
         outcome.status = "interrupted";
         break;
       }

@@ -38,10 +38,14 @@ struct RunOutcome {
   double last_return_mean = 0;
   std::string error;
   std::filesystem::path checkpoint;  // the last checkpoint written (empty: none)
+  int stop_signal = 0;               // "interrupted": the signal that asked (on any rank; 0: not known)
 };
 
 struct RunControl {
   const std::atomic<bool>* stop = nullptr;  // checked between iterations
+  // The signal that set *stop (0: none or not known), agreed on with the other ranks so
+  // that rank 0 reports the signal another rank received.
+  const std::atomic<int>* stop_signal = nullptr;
   // Continue the run in the directory from this checkpoint (RunDirectory::resume checks
   // and repairs progress.csv; events.jsonl is appended to). Throws InputError when the
   // checkpoint does not belong to this experiment.

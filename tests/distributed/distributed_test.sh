@@ -10,6 +10,8 @@
 #                                                  in iteration 3 (time-limited), exit 1, rank 1 and the error
 #                                                  named, summary.json "failed", checkpoints whole
 #   sweep    BIN WORK MANIFEST                     pois sweep vs mpirun -n 2 pois-mpi sweep: same aggregate.csv
+#   signal   BIN WORK MANIFEST                     SIGTERM to rank 1 only: rank 0 reports signal 15 and
+#                                                  mpirun exits 143, the run resumable
 # mpirun as root (CI) needs OMPI_ALLOW_RUN_AS_ROOT*; --oversubscribe lets 3 ranks share 2 cores.
 set -euo pipefail
 mode=$1 bin=$2 work=$3 manifest=$4
@@ -129,6 +131,31 @@ case $mode in
     cmp "$work/processes/aggregate.csv" "$work/ranks/aggregate.csv" || fail "aggregate.csv differs"
     for s in 1 2 3; do same_run "$work/processes/seed-$s" "$work/ranks/seed-$s"; done
     echo "ok: pois-mpi sweep = pois sweep"
+    ;;
+  signal)
+    # The signal reaches one rank; the ranks agree on stopping at the end of the iteration
+    # and on which signal asked, so rank 0 reports it and every rank exits 128 + 15.
+    "${mpirun[@]}" -n 2 "$bin/pois-mpi" run "$manifest" --out "$work/run" --set run.iterations=30 \
+      --set run.checkpoint_every=1 > "$work/out.log" 2> "$work/err.log" &
+    pid=$!
+    for _ in $(seq 600); do
+      [[ -f $work/run/progress.csv && $(wc -l < "$work/run/progress.csv") -ge 3 ]] && break
+      sleep 0.1
+    done
+    rank1=""
+    for p in $(pgrep -f "pois-mpi run $manifest"); do
+      tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1' && rank1=$p
+    done
+    [[ -n $rank1 ]] || fail "rank 1's process not found"
+    kill -TERM "$rank1"
+    rc=0
+    timeout 120 tail --pid="$pid" -f /dev/null || fail "mpirun did not end after rank 1's SIGTERM"
+    wait "$pid" || rc=$?
+    cat "$work/out.log" "$work/err.log"
+    [[ $rc -eq 143 ]] || fail "exit code $rc, not 143 (128 + SIGTERM)"
+    grep -q "interrupted by signal 15 after iteration" "$work/out.log" || fail "rank 0 does not report signal 15"
+    grep -q '"status": "interrupted"' "$work/run/summary.json" || fail "summary.json is not interrupted"
+    echo "ok: SIGTERM to rank 1 is reported by rank 0 as signal 15, exit 143"
     ;;
   *) fail "unknown mode $mode" ;;
 esac
