@@ -4,13 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "checkpoint/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 #include "csv_table.hpp"
 #include "manifest/document.hpp"
 #include "statistics.hpp"
@@ -73,11 +73,11 @@ std::string csv_text(const std::string& text) {
 }
 
 bool is_complete(const fs::path& run, std::size_t iterations) {
-  std::ifstream in(run / "summary.json");
-  std::stringstream s;
-  s << in.rdbuf();
-  if (s.str().find("\"status\": \"complete\"") == std::string::npos) return false;
   try {
+    // Not complete unless a regular file says so: a FIFO would block; the run refuses it.
+    if (read_regular_file(run / "summary.json", Links::follow).find("\"status\": \"complete\"") ==
+        std::string::npos)
+      return false;
     return CsvTable::read(run / "progress.csv").rows.size() >= iterations;
   } catch (const InputError&) {
     return false;

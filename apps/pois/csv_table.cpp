@@ -2,10 +2,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 
 namespace pois::app {
 
@@ -38,8 +39,8 @@ double number(const std::string& cell, const std::filesystem::path& path, std::s
 }  // namespace
 
 CsvTable CsvTable::read(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw pois::InputError({path.string(), 0, 0}, "cannot read");
+  // Read only when it is a regular file: a FIFO or device would block plot, sweep and study.
+  std::istringstream in(pois::read_regular_file(path, pois::Links::follow));
   CsvTable t;
   std::string line;
   if (!std::getline(in, line)) throw pois::InputError({path.string(), 0, 0}, "empty file");

@@ -4,12 +4,15 @@
 // (or sampled actions). Episode e draws from Rng::derive(seed, evaluation_iteration, e,
 // stream), an iteration index no training batch uses. --render FILE.svg records one
 // episode (--episode K) and writes it as an animation (episode_animation.hpp).
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -19,6 +22,7 @@
 #include "checkpoint/checkpoint.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 #include "episode_animation.hpp"
 #include "loading.hpp"
 #include "run/run_lock.hpp"
@@ -60,21 +64,63 @@ Source locate(const std::string& source) {
   return s;
 }
 
-// Whether `file` would be written inside `directory`.
+// Whether `file`'s directory entry would be inside `directory` (a link there points
+// elsewhere, but is the run's to refuse, so its own directory counts, not its target's).
 bool inside(const fs::path& file, const fs::path& directory) {
   std::error_code ec;
-  const fs::path f = fs::weakly_canonical(fs::absolute(file), ec);
+  const fs::path absolute = fs::absolute(file).lexically_normal();
+  const fs::path f = fs::weakly_canonical(absolute.parent_path(), ec) / absolute.filename();
   const fs::path d = fs::weakly_canonical(fs::absolute(directory), ec);
   auto [d_end, f_at] = std::mismatch(d.begin(), d.end(), f.begin(), f.end());
   return d_end == d.end();
 }
+
+// The trace as a stream on a descriptor, for a trace inside the run directory, opened
+// without following a link (open_regular_file).
+class DescriptorBuffer : public std::streambuf {
+ public:
+  explicit DescriptorBuffer(int fd) : fd_(fd) { setp(buffer_, buffer_ + sizeof buffer_); }
+  ~DescriptorBuffer() override {
+    sync();
+    ::close(fd_);
+  }
+  DescriptorBuffer(const DescriptorBuffer&) = delete;
+  DescriptorBuffer& operator=(const DescriptorBuffer&) = delete;
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  bool drain() {
+    for (char* at = pbase(); at < pptr();) {
+      const ssize_t n = ::write(fd_, at, static_cast<std::size_t>(pptr() - at));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return false;
+      at += n;
+    }
+    setp(buffer_, buffer_ + sizeof buffer_);
+    return true;
+  }
+  int fd_;
+  char buffer_[1 << 16];
+};
 
 }  // namespace
 
 int eval_command(const EvalOptions& options) {
   std::unique_ptr<Loaded> loaded;
   Checkpoint checkpoint;
-  std::ofstream trace;
+  std::unique_ptr<std::streambuf> trace_file;
+  std::ostream trace(nullptr);  // on trace_file once it is open
+  const bool tracing = !options.trace.empty();
   std::optional<RunLock> lock;
   try {
     if (options.episodes < 1) throw InputError({"--episodes", 0, 0}, "must be at least 1");
@@ -93,16 +139,26 @@ int eval_command(const EvalOptions& options) {
     else if (!options.render.empty() && inside(options.render, source.run_directory))
       lock.emplace(RunLock::acquire(source.run_directory, "eval --render"));
     checkpoint = read_checkpoint(source.checkpoint);
-    loaded =
-        load_experiment((source.run_directory / "manifest.toml").string(), {"run.threads=1", "run.lanes=1"});
+    loaded = load_run_experiment(source.run_directory, {"run.threads=1", "run.lanes=1"}, Links::follow);
     if (checkpoint.manifest_fingerprint != manifest_fingerprint(loaded->manifest) ||
         checkpoint.parameters.size() != loaded->experiment->algorithm().parameters().size())
       throw InputError({source.checkpoint.string(), 0, 0},
                        "the checkpoint does not belong to the experiment of " +
                            (source.run_directory / "manifest.toml").string());
     if (!options.trace.empty()) {
-      trace.open(options.trace, std::ios::binary | std::ios::trunc);
-      if (!trace) throw InputError({"--trace", 0, 0}, "cannot write " + options.trace);
+      if (lock) {
+        // In the run directory: never through a link, nor into a FIFO or device.
+        const int fd = open_regular_file(options.trace, O_WRONLY | O_CREAT | O_TRUNC, Links::refuse);
+        if (fd < 0)
+          throw InputError({"--trace", 0, 0}, "cannot write " + options.trace + ": " + std::strerror(errno));
+        trace_file = std::make_unique<DescriptorBuffer>(fd);
+      } else {
+        auto file = std::make_unique<std::filebuf>();
+        if (!file->open(options.trace, std::ios::out | std::ios::binary | std::ios::trunc))
+          throw InputError({"--trace", 0, 0}, "cannot write " + options.trace);
+        trace_file = std::move(file);
+      }
+      trace.rdbuf(trace_file.get());
     }
     if (!options.render.empty()) {
       // Refused now rather than after the episodes (the file is written atomically at the end).
@@ -130,7 +186,7 @@ int eval_command(const EvalOptions& options) {
     Eigen::MatrixXd observation(no, 1), action(na, 1), distribution(2 * na, 1);
     Eigen::MatrixXd theta(controller ? static_cast<Eigen::Index>(hyper->dimension()) : 0, 1);
     if (controller && !options.stochastic) hyper->mean(x, theta.col(0));
-    if (trace) {
+    if (tracing) {
       trace << "episode,t";
       for (Eigen::Index i = 0; i < no; ++i) trace << ",observation_" << i;
       for (Eigen::Index i = 0; i < na; ++i) trace << ",action_" << i;
@@ -176,7 +232,7 @@ int eval_command(const EvalOptions& options) {
             for (Eigen::Index i = 0; i < na; ++i)
               action(i, 0) += std::exp(distribution(na + i, 0)) * eval_rng.normal();
         }
-        if (trace) {
+        if (tracing) {
           trace << episode << "," << t;
           for (Eigen::Index i = 0; i < no; ++i) trace << "," << format_real(observation(i, 0));
           for (Eigen::Index i = 0; i < na; ++i) trace << "," << format_real(action(i, 0));
@@ -186,7 +242,7 @@ int eval_command(const EvalOptions& options) {
         std::uint8_t done = 0;
         env.step(action.data(), &active, &env_rng, observation.data(), &reward, &done);
         terminal = done != 0;
-        if (trace) trace << "," << format_real(reward) << "," << (terminal ? 1 : 0) << "\n";
+        if (tracing) trace << "," << format_real(reward) << "," << (terminal ? 1 : 0) << "\n";
         ret += reward;
         if (episode == rendered) record(ret);
         disc += discount * reward;
@@ -197,7 +253,7 @@ int eval_command(const EvalOptions& options) {
       returns.push_back(ret);
       discounted.push_back(disc);
     }
-    if (trace) {
+    if (tracing) {
       trace.flush();
       if (!trace) throw std::runtime_error("cannot write " + options.trace);
     }

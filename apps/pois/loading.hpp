@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/regular_file.hpp"
 #include "manifest/resolve.hpp"
 #include "registry/registry.hpp"
 #include "run/experiment.hpp"
@@ -24,6 +25,11 @@ struct Loaded {
 // Throws InputError for bad manifests or overrides. `manifest` empty: the default experiment.
 std::unique_ptr<Loaded> load_experiment(const std::string& manifest,
                                         const std::vector<std::string>& overrides);
+
+// The same from a run directory's manifest.toml, read only when it is a regular file (and,
+// with Links::refuse, not a symbolic link): InputError naming it otherwise.
+std::unique_ptr<Loaded> load_run_experiment(const std::filesystem::path& directory,
+                                            const std::vector<std::string>& overrides, Links links);
 
 // Throws InputError unless `directory` holds a run (manifest.toml and progress.csv).
 std::filesystem::path require_run_directory(const std::string& directory);

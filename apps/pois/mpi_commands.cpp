@@ -71,6 +71,14 @@ ManifestText read_manifest(const std::string& manifest) {
   return {text.str(), manifest, base.empty() ? "." : base, fs::path(manifest).stem().string()};
 }
 
+// A run directory's manifest.toml, read only when it is a regular file (not a link, FIFO
+// or device: InputError naming it), since the run rewrites it.
+ManifestText read_run_manifest(const fs::path& directory) {
+  const fs::path file = directory / "manifest.toml";
+  return {read_regular_file(file, Links::refuse), file.string(), directory.empty() ? "." : directory.string(),
+          file.stem().string()};
+}
+
 std::unique_ptr<Loaded> load(const ManifestText& m, const std::vector<std::string>& overrides) {
   auto l = std::make_unique<Loaded>();
   ManifestDocument doc = ManifestDocument::parse_string(m.text, m.source, m.base);
@@ -240,7 +248,7 @@ int mpi_resume_command(Communicator& c, const ResumeOptions& options) {
         throw InputError({options.directory, 0, 0},
                          "the run has no checkpoint (checkpoints/iteration-*.ckpt)");
       checkpoint_text = format_checkpoint(read_checkpoint(latest));
-      m = read_manifest((directory / "manifest.toml").string());
+      m = read_run_manifest(directory);
     } catch (...) {
       code = report_error(std::current_exception());
     }
@@ -324,8 +332,7 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
       try {
         if (!latest.empty()) {
           checkpoint = read_checkpoint(latest);
-          loaded = load({read_manifest((dir / "manifest.toml").string())},
-                        {"run.iterations=" + std::to_string(iterations)});
+          loaded = load(read_run_manifest(dir), {"run.iterations=" + std::to_string(iterations)});
           control.resume = &checkpoint;
           control.resume_path = latest;
         } else {

@@ -20,16 +20,12 @@ namespace pois::app {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<Loaded> load_experiment(const std::string& manifest,
-                                        const std::vector<std::string>& overrides) {
+namespace {
+
+std::unique_ptr<Loaded> load_document(ManifestDocument doc, std::string name,
+                                      const std::vector<std::string>& overrides) {
   auto l = std::make_unique<Loaded>();
-  ManifestDocument doc =
-      manifest.empty()
-          ? ManifestDocument::parse_string(
-                default_manifest_text,
-                std::string("<default experiment: ") + default_manifest_name + ".toml>", fs::current_path())
-          : ManifestDocument::parse_file(manifest);
-  l->name = manifest.empty() ? default_manifest_name : fs::path(manifest).stem().string();
+  l->name = std::move(name);
   for (const auto& o : overrides) doc.apply_override(o);
   l->registry = std::make_unique<Registry>(plugin_directories(doc));
   l->manifest = resolve_manifest(doc, *l->registry);
@@ -37,6 +33,27 @@ std::unique_ptr<Loaded> load_experiment(const std::string& manifest,
   // Once the manifest is accepted: a refusal's message stays the first line on stderr.
   for (const auto& note : doc.notes()) std::fprintf(stderr, "pois: %s\n", note.c_str());
   return l;
+}
+
+}  // namespace
+
+std::unique_ptr<Loaded> load_experiment(const std::string& manifest,
+                                        const std::vector<std::string>& overrides) {
+  if (manifest.empty())
+    return load_document(
+        ManifestDocument::parse_string(
+            default_manifest_text, std::string("<default experiment: ") + default_manifest_name + ".toml>",
+            fs::current_path()),
+        default_manifest_name, overrides);
+  return load_document(ManifestDocument::parse_file(manifest), fs::path(manifest).stem().string(), overrides);
+}
+
+std::unique_ptr<Loaded> load_run_experiment(const fs::path& directory,
+                                            const std::vector<std::string>& overrides, Links links) {
+  const fs::path file = directory / "manifest.toml";
+  return load_document(ManifestDocument::parse_string(read_regular_file(file, links), file.string(),
+                                                      directory.empty() ? fs::path(".") : directory),
+                       file.stem().string(), overrides);
 }
 
 fs::path require_run_directory(const std::string& directory) {
@@ -179,7 +196,7 @@ int resume_command(const ResumeOptions& options) {
     if (latest.empty())
       throw InputError({options.directory, 0, 0}, "the run has no checkpoint (checkpoints/iteration-*.ckpt)");
     checkpoint = read_checkpoint(latest);
-    loaded = load_experiment((directory / "manifest.toml").string(), options.overrides);
+    loaded = load_run_experiment(directory, options.overrides, Links::refuse);
   } catch (...) {
     return report_error(std::current_exception());
   }

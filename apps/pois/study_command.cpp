@@ -23,6 +23,7 @@
 #include "child_runs.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 #include "csv_table.hpp"
 #include "learning_curve_figure.hpp"
 #include "loading.hpp"
@@ -145,7 +146,7 @@ Cost read_cost(const fs::path& run) {
   const fs::path file = run / cost_file;
   std::error_code ec;
   if (!fs::exists(file, ec)) return c;
-  std::ifstream in(file, std::ios::binary);
+  std::istringstream in(read_regular_file(file, Links::follow));  // a FIFO would block the study
   std::string line;
   if (!std::getline(in, line) || line != cost_header)
     throw InputError({file.string(), 1, 1},

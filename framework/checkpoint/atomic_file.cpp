@@ -24,7 +24,10 @@ namespace {
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // A fresh file: whatever a killed writer (or anyone) left under the temporary name, a
+  // symbolic link or a FIFO included, is removed rather than written through or blocked on.
+  ::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) fail("create", tmp, tmp);
   std::size_t written = 0;
   while (written < text.size()) {

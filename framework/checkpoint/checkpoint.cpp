@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "checkpoint/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 
 namespace pois {
 
@@ -187,11 +188,8 @@ void write_checkpoint(const fs::path& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path.string(), 0, 0}, "cannot read the checkpoint");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_checkpoint(s.str(), path.string());
+  // Never blocks: a FIFO or device is refused before it is opened (core/regular_file.hpp).
+  return parse_checkpoint(read_regular_file(path, Links::follow), path.string());
 }
 
 fs::path checkpoint_path(const fs::path& run_directory, std::size_t iteration) {

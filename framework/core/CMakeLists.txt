@@ -1,1 +1,1 @@
-target_sources(pois_framework PRIVATE version.cpp)
+target_sources(pois_framework PRIVATE version.cpp regular_file.cpp)

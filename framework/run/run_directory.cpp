@@ -1,6 +1,7 @@
 #include "run/run_directory.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,13 +9,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
 #include "checkpoint/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 #include "core/version.hpp"
 #include "pois/params.hpp"
 #include "run/batch_file.hpp"
@@ -51,12 +52,31 @@ std::string json_number(double v) {
   return os.str();
 }
 
-std::string read_text(const fs::path& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path.string(), 0, 0}, std::string("cannot read the run's ") + what);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// The files a run writes in its directory, and its two directories of files. Each must be
+// a regular file (a directory) or absent: a symbolic link would make the run write the file
+// it points to, and a FIFO or device would block it.
+constexpr const char* run_files[] = {"manifest.toml", "progress.csv", "events.jsonl", "summary.json",
+                                     reserve_name};
+constexpr const char* run_subdirectories[] = {"checkpoints", "batches"};
+
+void check_subdirectory(const fs::path& dir) {
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) != 0) return;
+  if (S_ISLNK(st.st_mode)) throw InputError({dir.string(), 0, 0}, special_file_problem(dir, Links::refuse));
+  if (!S_ISDIR(st.st_mode))
+    throw InputError({dir.string(), 0, 0}, "is " + file_type_name(st.st_mode) + ", not a directory");
+}
+
+// Refuses (InputError naming it) any of the run's files that is a link or not regular, and
+// any checkpoint that is: checked before the run changes anything in the directory.
+void check_run_files(const fs::path& dir) {
+  for (const char* name : run_files)
+    if (const std::string problem = special_file_problem(dir / name, Links::refuse); !problem.empty())
+      throw InputError({(dir / name).string(), 0, 0}, problem);
+  for (const char* name : run_subdirectories) check_subdirectory(dir / name);
+  for (const fs::path& c : checkpoints(dir))
+    if (const std::string problem = special_file_problem(c, Links::refuse); !problem.empty())
+      throw InputError({c.string(), 0, 0}, problem);
 }
 
 std::string plural(std::size_t n, const char* one) {
@@ -69,7 +89,7 @@ std::string plural(std::size_t n, const char* one) {
 class RunDirectory::AppendFile {
  public:
   AppendFile(fs::path path, bool truncate) : path_(std::move(path)) {
-    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (truncate ? O_TRUNC : 0), 0644);
+    fd_ = open_regular_file(path_, O_WRONLY | O_CREAT | O_APPEND | (truncate ? O_TRUNC : 0), Links::refuse);
     if (fd_ < 0) fail("open");
   }
   ~AppendFile() {
@@ -94,7 +114,9 @@ class RunDirectory::AppendFile {
   int fd_ = -1;
 };
 
-RunDirectory::RunDirectory(RunLock lock) : lock_(std::move(lock)) {}
+RunDirectory::RunDirectory(RunLock lock) : lock_(std::move(lock)) {
+  check_run_files(path());
+}
 
 RunDirectory::~RunDirectory() {
   release_space();
@@ -141,6 +163,7 @@ void RunDirectory::remove_batches_after(std::size_t kept) {
 void RunDirectory::write_batch(const IterationRecord& record, const Batch& batch,
                                std::string_view algorithm) {
   const fs::path dir = path() / "batches";
+  check_subdirectory(dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
@@ -149,7 +172,7 @@ void RunDirectory::write_batch(const IterationRecord& record, const Batch& batch
 
 ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& latest_path) {
   const fs::path csv = path() / "progress.csv";
-  const std::string text = read_text(csv, "progress.csv");
+  const std::string text = read_regular_file(csv, Links::refuse);
   const std::size_t header_end = text.find('\n');
   if (header_end == std::string::npos || text.compare(0, header_end, progress_header()) != 0)
     throw InputError({csv.string(), 1, 1},
@@ -262,7 +285,7 @@ ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& lates
   const fs::path log = path() / "events.jsonl";
   std::error_code ec;
   if (fs::exists(log, ec)) {
-    const std::string events = read_text(log, "events.jsonl");
+    const std::string events = read_regular_file(log, Links::refuse);
     if (!events.empty() && events.back() != '\n') {
       const std::size_t last = events.rfind('\n');
       write_file_atomically(log, last == std::string::npos ? std::string() : events.substr(0, last + 1));
@@ -286,6 +309,7 @@ void RunDirectory::append_event(const RunEvent& e) {
 
 fs::path RunDirectory::save_checkpoint(const Checkpoint& c) {
   const fs::path p = checkpoint_path(path(), c.measured_iterations);
+  check_subdirectory(p.parent_path());
   write_checkpoint(p, c);
   return p;
 }
@@ -311,7 +335,8 @@ void RunDirectory::write_summary(const RunSummary& s) {
 
 void RunDirectory::reserve_space(std::size_t bytes) {
   const fs::path p = path() / reserve_name;
-  const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // Through a link, the zeros would overwrite the file it points to: refused (InputError).
+  const int fd = open_regular_file(p, O_WRONLY | O_CREAT | O_TRUNC, Links::refuse);
   if (fd < 0) return;
   const int rc = ::posix_fallocate(fd, 0, static_cast<off_t>(bytes));
   ::close(fd);

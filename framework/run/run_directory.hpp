@@ -9,7 +9,9 @@
 //   pois.reserve    disk space held while the run writes, given back so that summary.json
 //                   can still be written when the disk fills up
 // Whole files are replaced atomically (checkpoint/atomic_file.hpp: temporary file, fsync,
-// rename); progress.csv and events.jsonl are appended to a line at a time.
+// rename); progress.csv and events.jsonl are appended to a line at a time. None is written
+// through a symbolic link or read unless it is a regular file (core/regular_file.hpp): a
+// link, FIFO or device in the place of one is refused with InputError naming it.
 #pragma once
 
 #include <Eigen/Core>
@@ -59,7 +61,9 @@ struct ResumePoint {
 
 class RunDirectory {
  public:
-  // Takes over a lock on the directory (RunLock::acquire).
+  // Takes over a lock on the directory (RunLock::acquire). Throws InputError, before
+  // anything changes, when one of the files above (or a checkpoint) is a symbolic link or
+  // not a regular file, or checkpoints/ or batches/ is a link or not a directory.
   explicit RunDirectory(RunLock lock);
   ~RunDirectory();
   RunDirectory(const RunDirectory&) = delete;

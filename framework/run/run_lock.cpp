@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 
 namespace pois {
 
@@ -51,7 +52,9 @@ RunLock RunLock::acquire(const fs::path& directory, const std::string& command) 
   const fs::path path = directory / file_name;
   RunLock lock;
   lock.directory_ = directory;
-  lock.fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // Never through a symbolic link (the truncation below would empty the file it points to)
+  // nor on a FIFO or device: InputError naming the file.
+  lock.fd_ = open_regular_file(path, O_RDWR | O_CREAT, Links::refuse);
   if (lock.fd_ < 0) throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
   if (::flock(lock.fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;

@@ -13,7 +13,8 @@ namespace pois {
 class RunLock {
  public:
   // Creates `directory` if needed and takes its lock without waiting. Throws InputError
-  // naming the directory and the holder's pid when another process holds it, and
+  // naming the directory and the holder's pid when another process holds it, InputError
+  // naming the lock file when it is a symbolic link or not a regular file, and
   // std::runtime_error (with the OS error) when the lock file cannot be made.
   static RunLock acquire(const std::filesystem::path& directory, const std::string& command);
 

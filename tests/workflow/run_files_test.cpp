@@ -74,6 +74,152 @@ class RunFiles : public Workflow {
   }
 };
 
+TEST_F(RunFiles, ALinkWherePoisWritesIsRefusedAndItsTargetKept) {
+  // The reproducers: pois.lock, pois.reserve and events.jsonl through a link were
+  // emptied, overwritten with zeros, truncated or appended to; the others were replaced
+  // (summary.json, manifest.toml: renamed over) or read from elsewhere (checkpoints).
+  const fs::path source = small_run("source", 4);
+  const fs::path target = decoy();
+  const std::string checkpoint = pois::latest_checkpoint(source).filename().string();
+  for (const std::string& name : Args{"pois.lock", "pois.reserve", "progress.csv", "events.jsonl",
+                                      "summary.json", "manifest.toml", "checkpoints/" + checkpoint}) {
+    SCOPED_TRACE(name);
+    const fs::path d = dir_ / "linked";
+    fs::remove_all(d);
+    fs::copy(source, d, fs::copy_options::recursive);
+    link(d / name, target);
+    const std::string before = slurp(d / "progress.csv");
+    expect_link_refused(run_timed({"resume", d.string(), "--quiet", "--set", "run.iterations=6"}), d / name);
+    expect_link_refused(
+        run_timed(Args{"run", ppois_manifest, "--out", d.string(), "--quiet", "--force"} + small), d / name);
+    EXPECT_EQ(slurp(target), decoy_text);
+    if (name != "progress.csv") {
+      EXPECT_EQ(slurp(d / "progress.csv"), before) << "refused, yet changed";
+    }
+  }
+}
+
+TEST_F(RunFiles, ALinkedProgressFileNeverReplacesAnotherRunsRows) {
+  // B/progress.csv -> ../A/progress.csv, then `pois run --out B --force`: A's rows were
+  // replaced by B's, A could not resume, and plot drew B's curve for A.
+  const fs::path a = small_run("A", 4);
+  const fs::path b = small_run("B", 2);
+  const std::string rows_of_a = slurp(a / "progress.csv");
+  link(b / "progress.csv", fs::path("..") / "A" / "progress.csv");
+  expect_link_refused(run_timed(Args{"run", ppois_manifest, "--out", b.string(), "--quiet", "--force",
+                                     "--set", "run.seed=9"} +
+                                small),
+                      b / "progress.csv");
+  EXPECT_EQ(slurp(a / "progress.csv"), rows_of_a);
+  const Result r = run_timed({"resume", a.string(), "--quiet", "--set", "run.iterations=6"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(rows(a), 6u);
+}
+
+TEST_F(RunFiles, LinkedDirectoriesOfARunAreRefused) {
+  // checkpoints/ -> another run's: resume would read its checkpoints and remove them;
+  // batches/ -> elsewhere: a new run would delete that directory's iteration files.
+  const fs::path other = small_run("other", 4);
+  const std::string their_checkpoints = slurp(pois::latest_checkpoint(other));
+  for (const std::string name : {"checkpoints", "batches"}) {
+    SCOPED_TRACE(name);
+    const fs::path d = small_run("run-" + name, 2);
+    fs::create_directories(dir_ / "elsewhere");
+    std::ofstream(dir_ / "elsewhere" / "iteration-000001.csv") << "not pois's\n";
+    link(d / name, name == "checkpoints" ? other / "checkpoints" : dir_ / "elsewhere");
+    expect_link_refused(run_timed({"resume", d.string(), "--quiet", "--set", "run.iterations=6"}), d / name);
+    expect_link_refused(run_timed(Args{"run", ppois_manifest, "--out", d.string(), "--quiet", "--force",
+                                       "--set", "run.save_batches=true"} +
+                                  small),
+                        d / name);
+    EXPECT_EQ(slurp(pois::latest_checkpoint(other)), their_checkpoints);
+    EXPECT_EQ(slurp(dir_ / "elsewhere" / "iteration-000001.csv"), "not pois's\n");
+  }
+}
+
+TEST_F(RunFiles, ATemporaryFileLeftAsALinkIsReplacedNotWrittenThrough) {
+  // <name>.tmp is pois's own scratch name (atomic replacement): whatever is there is
+  // removed and made afresh, so the run goes on and the link's target is untouched.
+  const fs::path d = small_run("run", 2);
+  const fs::path target = decoy();
+  for (const char* name : {"summary.json.tmp", "manifest.toml.tmp"}) link(d / name, target);
+  link(d / "checkpoints" / "iteration-000004.ckpt.tmp", target);
+  const Result r = run_timed({"resume", d.string(), "--quiet", "--set", "run.iterations=4"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(target), decoy_text);
+  EXPECT_FALSE(fs::exists(d / "summary.json.tmp"));
+  EXPECT_EQ(pois::read_checkpoint(d / "checkpoints" / "iteration-000004.ckpt").measured_iterations, 4u);
+}
+
+TEST_F(RunFiles, ATraceIntoTheRunDirectoryIsNotWrittenThroughALink) {
+  const fs::path d = small_run("run", 2);
+  const fs::path target = decoy();
+  link(d / "trace.csv", target);
+  const Result r = run_timed({"eval", d.string(), "--episodes", "2", "--trace", (d / "trace.csv").string()});
+  expect_link_refused(r, d / "trace.csv");
+  EXPECT_EQ(slurp(target), decoy_text);
+  // A trace outside the run directory may be a link: the user's own file.
+  const fs::path outside = dir_ / "trace-link.csv";
+  link(outside, target);
+  EXPECT_EQ(run_timed({"eval", d.string(), "--episodes", "2", "--trace", outside.string()}).code, 0);
+  EXPECT_EQ(lines(slurp(target)).front().rfind("episode,t,observation_0", 0), 0u);
+}
+
+TEST_F(RunFiles, AFifoOrDirectoryWherePoisReadsIsRefusedAtOnce) {
+  // The reproducer: `mkfifo F/progress.csv; pois resume F` blocked in open()
+  // forever with the lock held; so did a FIFO events.jsonl, manifest.toml or checkpoint
+  // (resume, eval) and progress.csv under plot.
+  const fs::path source = small_run("source", 4);
+  const std::string checkpoint = "checkpoints/" + pois::latest_checkpoint(source).filename().string();
+  struct Case {
+    std::string name;
+    std::vector<std::string> commands;  // of resume, run, eval, plot
+  };
+  const std::vector<Case> cases = {
+      {"progress.csv", {"resume", "run", "plot"}},  {"events.jsonl", {"resume", "run"}},
+      {"manifest.toml", {"resume", "run", "eval"}}, {checkpoint, {"resume", "run", "eval"}},
+      {"summary.json", {"resume", "run"}},          {"pois.lock", {"resume", "run"}},
+      {"pois.reserve", {"resume", "run"}},
+  };
+  const fs::path d = dir_ / "special";
+  for (const auto& c : cases)
+    for (const bool as_fifo : {true, false}) {
+      for (const auto& command : c.commands) {
+        SCOPED_TRACE(c.name + (as_fifo ? " as a FIFO, " : " as a directory, ") + command);
+        fs::remove_all(d);
+        fs::copy(source, d, fs::copy_options::recursive);
+        if (as_fifo)
+          fifo(d / c.name);
+        else
+          fs::remove(d / c.name), fs::create_directory(d / c.name);
+        std::vector<std::string> args;
+        if (command == "resume") args = {"resume", d.string(), "--quiet", "--set", "run.iterations=6"};
+        if (command == "run") args = {"run", ppois_manifest, "--out", d.string(), "--quiet", "--force"};
+        if (command == "eval") args = {"eval", d.string(), "--episodes", "2"};
+        if (command == "plot") args = {"plot", d.string(), "-o", (dir_ / "figure.svg").string(), "--no-png"};
+        const Result r = run_timed(args + (command == "run" ? small : Args{}), 20);
+        EXPECT_EQ(r.code, 2) << "-1: it blocked\n" << r.out << r.err;
+        EXPECT_EQ(r.err.rfind((d / c.name).string() + ": is a " + (as_fifo ? "FIFO" : "directory"), 0), 0u)
+            << r.err;
+      }
+    }
+}
+
+TEST_F(RunFiles, ASweepWithAFifoInASeedDirectoryFailsThatSeedWithoutBlocking) {
+  // sweep and study read each seed's summary.json and progress.csv to decide what to keep.
+  const fs::path out = dir_ / "sweep";
+  const std::vector<std::string> sweep = {"sweep", ppois_manifest, "--seeds",    "2",     "--jobs",
+                                          "1",     "--out",        out.string(), "--set", "run.iterations=3"};
+  ASSERT_EQ(run_timed(sweep + small).code, 0);
+  fifo(out / "seed-2" / "summary.json");
+  fifo(out / "seed-1" / "progress.csv");
+  const Result r = run_timed(sweep + small + Args{"--set", "run.iterations=4"});
+  EXPECT_EQ(r.code, 1) << "-1: it blocked\n" << r.out << r.err;
+  EXPECT_NE(r.out.find("seed 1: failed with exit code 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("seed 2: failed with exit code 2"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(out / "seed-2" / "pois.log").find("summary.json: is a FIFO"), std::string::npos);
+}
+
 TEST_F(RunFiles, PlotOfValuesNearTheLargestDoubleDrawsEveryPoint) {
   // return_mean spanning +-1.7e308: the range overflowed to inf and every coordinate was
   // -nan, so the series vanished with exit 0.
