@@ -140,11 +140,15 @@ int eval_command(const EvalOptions& options) {
       lock.emplace(RunLock::acquire(source.run_directory, "eval --render"));
     checkpoint = read_checkpoint(source.checkpoint);
     loaded = load_run_experiment(source.run_directory, {"run.threads=1", "run.lanes=1"}, Links::follow);
-    if (checkpoint.manifest_fingerprint != manifest_fingerprint(loaded->manifest) ||
-        checkpoint.parameters.size() != loaded->experiment->algorithm().parameters().size())
+    if (checkpoint.manifest_fingerprint != manifest_fingerprint(loaded->manifest))
       throw InputError({source.checkpoint.string(), 0, 0},
                        "the checkpoint does not belong to the experiment of " +
                            (source.run_directory / "manifest.toml").string());
+    if (const auto n = loaded->experiment->algorithm().parameters().size(); checkpoint.parameters.size() != n)
+      throw InputError({source.checkpoint.string(), 0, 0},
+                       "the checkpoint has " + std::to_string(checkpoint.parameters.size()) +
+                           " parameters; the experiment of " +
+                           (source.run_directory / "manifest.toml").string() + " has " + std::to_string(n));
     if (!options.trace.empty()) {
       if (lock) {
         // In the run directory: never through a link, nor into a FIFO or device.

@@ -173,8 +173,14 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& origin) 
   const std::uint64_t n = r.unsigned_value("parameters");
   if (n > (1u << 24)) r.refuse("implausible parameter count");
   c.parameters.resize(static_cast<Eigen::Index>(n));
-  for (Eigen::Index i = 0; i < c.parameters.size(); ++i)
+  for (Eigen::Index i = 0; i < c.parameters.size(); ++i) {
     c.parameters[i] = r.real(r.line("parameter " + std::to_string(i)), "parameter " + std::to_string(i));
+    // A run writes finite parameters only (a non-finite batch fails it): a checksum over a
+    // nan or inf was made by hand, and training on from it would learn nothing.
+    if (!std::isfinite(c.parameters[i]))
+      r.refuse("parameter " + std::to_string(i) + " is " + shortest(c.parameters[i]) +
+               "; a run's parameters are finite");
+  }
   if (!r.at_end()) r.refuse("unexpected lines after the parameters");
   if (c.measured_iterations < c.iteration || c.measured_iterations > c.iteration + 1)
     r.refuse("measured_iterations must be iteration or iteration + 1");

@@ -236,6 +236,12 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     c.rng_seed = run.seed;
     c.parameters = experiment.algorithm().parameters();
     c.algorithm_state = experiment.algorithm().state();
+    // What read_checkpoint refuses is never written: a run cannot continue from it.
+    for (Eigen::Index i = 0; i < c.parameters.size(); ++i)
+      if (!std::isfinite(c.parameters[i]))
+        throw std::runtime_error("iteration " + std::to_string(updated) + ": parameter " + std::to_string(i) +
+                                 " is " + format_real(c.parameters[i]) +
+                                 "; the run stops without a checkpoint of non-finite parameters");
     outcome.checkpoint = dir.save_checkpoint(c);
     emit(measured, wall(), "checkpoint", outcome.checkpoint.filename().string());
   };

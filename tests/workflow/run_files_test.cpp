@@ -220,6 +220,56 @@ TEST_F(RunFiles, ASweepWithAFifoInASeedDirectoryFailsThatSeedWithoutBlocking) {
   EXPECT_NE(slurp(out / "seed-2" / "pois.log").find("summary.json: is a FIFO"), std::string::npos);
 }
 
+// The latest checkpoint of `run`, its parameters changed by `change`, written back with a
+// valid checksum.
+template <typename Change>
+fs::path rewrite_checkpoint(const fs::path& run, Change change) {
+  const fs::path p = pois::latest_checkpoint(run);
+  pois::Checkpoint c = pois::read_checkpoint(p);
+  change(c.parameters);
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << pois::format_checkpoint(c);
+  return p;
+}
+
+TEST_F(RunFiles, ACheckpointOfNonFiniteParametersIsRefused) {
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+    SCOPED_TRACE(bad);
+    fs::remove_all(dir_ / "run");
+    const fs::path d = small_run("run", 4);
+    const fs::path p = rewrite_checkpoint(d, [&](Eigen::VectorXd& x) { x[1] = bad; });
+    const std::string value = std::isnan(bad) ? "nan" : bad > 0 ? "inf" : "-inf";
+    for (const std::vector<std::string>& args :
+         {Args{"resume", d.string(), "--quiet", "--set", "run.iterations=6"},
+          Args{"eval", d.string(), "--episodes", "2"}}) {
+      const Result r = run_timed(args);
+      EXPECT_EQ(r.code, 2) << r.out << r.err;
+      EXPECT_NE(r.err.find(p.string() + ": not a usable checkpoint: parameter 1 is " + value +
+                           "; a run's parameters are finite"),
+                std::string::npos)
+          << r.err;
+    }
+    EXPECT_EQ(rows(d), 4u) << "training went on from a non-finite policy";
+  }
+}
+
+TEST_F(RunFiles, EvalNamesTheParameterCountOfACheckpoint) {
+  // Same experiment (fingerprint), one parameter fewer: the count is the reason, not
+  // "does not belong to the experiment".
+  const fs::path d = small_run("run", 4);
+  const std::size_t n =
+      static_cast<std::size_t>(pois::read_checkpoint(pois::latest_checkpoint(d)).parameters.size());
+  const fs::path p = rewrite_checkpoint(d, [](Eigen::VectorXd& x) { x.conservativeResize(x.size() - 1); });
+  const Result r = run_timed({"eval", d.string(), "--episodes", "2"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_EQ(r.err.rfind(p.string() + ": the checkpoint has " + std::to_string(n - 1) +
+                            " parameters; the experiment of " + (d / "manifest.toml").string() + " has " +
+                            std::to_string(n),
+                        0),
+            0u)
+      << r.err;
+}
+
 TEST_F(RunFiles, PlotOfValuesNearTheLargestDoubleDrawsEveryPoint) {
   // return_mean spanning +-1.7e308: the range overflowed to inf and every coordinate was
   // -nan, so the series vanished with exit 0.
