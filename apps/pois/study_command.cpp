@@ -23,6 +23,7 @@
 #include "child_runs.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 #include "csv_table.hpp"
 #include "learning_curve_figure.hpp"
 #include "loading.hpp"
@@ -145,7 +146,7 @@ Cost read_cost(const fs::path& run) {
   const fs::path file = run / cost_file;
   std::error_code ec;
   if (!fs::exists(file, ec)) return c;
-  std::ifstream in(file, std::ios::binary);
+  std::istringstream in(read_regular_file(file, Links::follow));  // a FIFO would block the study
   std::string line;
   if (!std::getline(in, line) || line != cost_header)
     throw InputError({file.string(), 1, 1},
@@ -394,12 +395,12 @@ int study_command(const StudyOptions& o) {
       append_cost(dir, end.resumed ? "resume" : "run", end.wall_s, end.usage, end.code);
       if (end.code == 0) {
         std::printf("%s: complete\n", name(j).c_str());
-      } else if (end.code > 128) {
+      } else if (end.interrupted()) {
         ++interrupted;
         std::printf("%s: interrupted (checkpoint kept)\n", name(j).c_str());
       } else {
         ++failed;
-        std::printf("%s: failed with exit code %d, see %s\n", name(j).c_str(), end.code,
+        std::printf("%s: failed %s, see %s\n", name(j).c_str(), end.how().c_str(),
                     (dir / "pois.log").string().c_str());
       }
       std::fflush(stdout);

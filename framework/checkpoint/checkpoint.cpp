@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "checkpoint/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 
 namespace pois {
 
@@ -172,8 +173,14 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& origin) 
   const std::uint64_t n = r.unsigned_value("parameters");
   if (n > (1u << 24)) r.refuse("implausible parameter count");
   c.parameters.resize(static_cast<Eigen::Index>(n));
-  for (Eigen::Index i = 0; i < c.parameters.size(); ++i)
+  for (Eigen::Index i = 0; i < c.parameters.size(); ++i) {
     c.parameters[i] = r.real(r.line("parameter " + std::to_string(i)), "parameter " + std::to_string(i));
+    // A run writes finite parameters only (a non-finite batch fails it): a checksum over a
+    // nan or inf was made by hand, and training on from it would learn nothing.
+    if (!std::isfinite(c.parameters[i]))
+      r.refuse("parameter " + std::to_string(i) + " is " + shortest(c.parameters[i]) +
+               "; a run's parameters are finite");
+  }
   if (!r.at_end()) r.refuse("unexpected lines after the parameters");
   if (c.measured_iterations < c.iteration || c.measured_iterations > c.iteration + 1)
     r.refuse("measured_iterations must be iteration or iteration + 1");
@@ -187,11 +194,8 @@ void write_checkpoint(const fs::path& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path.string(), 0, 0}, "cannot read the checkpoint");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_checkpoint(s.str(), path.string());
+  // Never blocks: a FIFO or device is refused before it is opened (core/regular_file.hpp).
+  return parse_checkpoint(read_regular_file(path, Links::follow), path.string());
 }
 
 fs::path checkpoint_path(const fs::path& run_directory, std::size_t iteration) {

@@ -70,10 +70,18 @@ RunSummary summary_of(Experiment& experiment, const RunOutcome& o) {
           experiment.algorithm().parameters()};
 }
 
-// Whether to stop before the next iteration: this process's flag, or any rank's.
-bool stop_requested(const RunControl& control) {
+// Whether to stop before the next iteration: this process's flag, or any rank's; the
+// outcome records the signal that asked.
+bool stop_requested(const RunControl& control, RunOutcome& outcome) {
   const bool local = control.stop && control.stop->load();
-  return control.communicator ? agree(*control.communicator, "", local).stop : local;
+  const int signal = local && control.stop_signal ? control.stop_signal->load() : 0;
+  if (!control.communicator) {
+    outcome.stop_signal = signal;
+    return local;
+  }
+  const Agreement a = agree(*control.communicator, "", local, signal);
+  outcome.stop_signal = a.signal;
+  return a.stop;
 }
 
 // The update; with ranks, its failure on any rank stops every rank (RankFailure).
@@ -107,7 +115,7 @@ RunOutcome follow_experiment(Experiment& experiment, const RunControl& control) 
   }
   outcome.iterations = first;
   for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
-    if (stop_requested(control)) {
+    if (stop_requested(control, outcome)) {
       outcome.status = "interrupted";
       break;
     }
@@ -232,6 +240,12 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     c.rng_seed = run.seed;
     c.parameters = experiment.algorithm().parameters();
     c.algorithm_state = experiment.algorithm().state();
+    // What read_checkpoint refuses is never written: a run cannot continue from it.
+    for (Eigen::Index i = 0; i < c.parameters.size(); ++i)
+      if (!std::isfinite(c.parameters[i]))
+        throw std::runtime_error("iteration " + std::to_string(updated) + ": parameter " + std::to_string(i) +
+                                 " is " + format_real(c.parameters[i]) +
+                                 "; the run stops without a checkpoint of non-finite parameters");
     outcome.checkpoint = dir.save_checkpoint(c);
     emit(measured, wall(), "checkpoint", outcome.checkpoint.filename().string());
   };
@@ -240,7 +254,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
   std::size_t current = first;
   try {
     for (std::size_t it = first; it < n_iterations && outcome.status == "running"; ++it) {
-      if (stop_requested(control)) {
+      if (stop_requested(control, outcome)) {
         outcome.status = "interrupted";
         break;
       }
