@@ -74,6 +74,50 @@ std::vector<fs::path> Registry::standard_directories() {
   return dirs;
 }
 
+namespace {
+
+// Levenshtein distance with adjacent transpositions (optimal string alignment): the slips
+// of typing a name.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] =
+          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// "; did you mean "x"?" with the plugin names of `directories` nearest to `plugin`, when
+// they are near enough to be a slip (at most 2 edits, or a third of a longer name); else "".
+std::string suggestion(const std::string& plugin, const std::vector<fs::path>& directories) {
+  const std::size_t most = std::max<std::size_t>(2, plugin.size() / 3);
+  std::size_t best = most + 1;
+  std::set<std::string> nearest;
+  for (const auto& d : directories) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(d, ec)) {
+      const std::string name = plugin_name_from_path(entry.path());
+      if (name.empty()) continue;
+      const std::size_t distance = edit_distance(plugin, name);
+      if (distance < best) best = distance, nearest.clear();
+      if (distance == best) nearest.insert(name);
+    }
+  }
+  if (nearest.empty()) return "";
+  const std::vector<std::string> names(nearest.begin(), nearest.end());
+  std::string text = "; did you mean ";
+  for (std::size_t i = 0; i < names.size(); ++i)
+    text += std::string(i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + "\"" + names[i] + "\"";
+  return text + "?";
+}
+
+}  // namespace
+
 fs::path Registry::locate(const std::string& plugin, const fs::path& base) const {
   if (is_path_like(plugin)) {
     fs::path p(plugin);
@@ -91,7 +135,9 @@ fs::path Registry::locate(const std::string& plugin, const fs::path& base) const
   os << "no plugin library \"" << plugin << "\" (" << file << ") in ";
   if (directories_.empty()) os << "any plugin directory (none exists)";
   for (std::size_t i = 0; i < directories_.size(); ++i) os << (i ? ", " : "") << directories_[i].string();
-  os << "; set [plugins] paths in the manifest or POIS_PLUGIN_PATH";
+  const std::string near = suggestion(plugin, directories_);
+  os << (near.empty() ? "; set" : near + " Otherwise set")
+     << " [plugins] paths in the manifest or POIS_PLUGIN_PATH";
   throw PluginLoadError(os.str());
 }
 

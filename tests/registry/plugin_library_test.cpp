@@ -202,6 +202,21 @@ TEST(Registry, SearchesNamedDirectoriesFirstAndExplainsMisses) {
   EXPECT_EQ(registry.locate("pois-testkit.so", dir), dir / "pois-testkit.so");
 }
 
+// Issue 27, item 5: a misspelt name gets the nearest names of the search directories.
+TEST(Registry, AMisspeltPluginNameGetsTheNearestNames) {
+  Registry registry({dir});
+  for (const char* slip : {"testkt", "tsetkit", "testkits", "Testkit"}) {
+    const auto msg = error_of([&] { registry.locate(slip); });
+    EXPECT_NE(msg.find("no plugin library \"" + std::string(slip) + "\""), std::string::npos) << msg;
+    EXPECT_NE(msg.find("; did you mean \"testkit\"? Otherwise set [plugins] paths"), std::string::npos)
+        << msg;
+  }
+  // A name far from every library's gets no guess.
+  const auto far = error_of([&] { registry.locate("absent"); });
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+  EXPECT_NE(far.find("; set [plugins] paths"), std::string::npos) << far;
+}
+
 TEST(Registry, ReadsPoisPluginPath) {
   ::setenv("POIS_PLUGIN_PATH", ("/nonexistent:" + dir.string()).c_str(), 1);
   auto dirs = Registry::standard_directories();
