@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "conformance/allocation_hook.hpp"
 #include "conformance/check_component.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "registry/registry.hpp"
 
@@ -257,8 +258,8 @@ int check_plugin_command(const CheckPluginOptions& options) {
     }
     std::fflush(stdout);
   }
-  std::printf("\n%zu checks: %zu passed, %zu failed, %zu skipped\n", passes + failures + skips, passes,
-              failures, skips);
+  std::printf("\n%s: %zu passed, %zu failed, %zu skipped\n",
+              count(passes + failures + skips, "check").c_str(), passes, failures, skips);
   return failures ? exit_failure : exit_success;
 }
 

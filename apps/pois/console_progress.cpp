@@ -1,7 +1,12 @@
 #include "console_progress.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <string>
+
+#include "core/count.hpp"
 
 namespace pois::app {
 
@@ -37,17 +42,24 @@ std::string rate_text(double steps_per_s) {
 
 }  // namespace
 
+bool live_console(std::FILE* out) {
+  if (::isatty(::fileno(out)) == 0) return false;
+  for (const char* launched : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"})
+    if (std::getenv(launched) != nullptr) return false;
+  return true;
+}
+
 void ConsoleProgress::on_start(const Experiment& experiment) {
   const auto& run = experiment.manifest().run;
   if (!resumed_directory_.empty()) {
-    const std::string on_ranks = ranks_ > 1 ? " on " + std::to_string(ranks_) + " ranks" : "";
+    const std::string on_ranks = ranks_ > 1 ? " on " + count(ranks_, "rank") : "";
     std::fprintf(out_, "resuming %s after iteration %zu%s\n", resumed_directory_.c_str(), resumed_rows_,
                  on_ranks.c_str());
   }
-  std::fprintf(out_, "%s: %lld iterations x %lld episodes, horizon %lld, %zu thread%s%s\n",
-               experiment.description().c_str(), static_cast<long long>(run.iterations),
-               static_cast<long long>(run.episodes), static_cast<long long>(run.horizon),
-               experiment.threads(), experiment.threads() == 1 ? "" : "s", ranks_text().c_str());
+  std::fprintf(out_, "%s: %s x %s, horizon %lld, %s%s\n", experiment.description().c_str(),
+               count(run.iterations, "iteration").c_str(), count(run.episodes, "episode").c_str(),
+               static_cast<long long>(run.horizon), count(experiment.threads(), "thread").c_str(),
+               ranks_text().c_str());
   std::fflush(out_);
   session_start_ = Clock::now();
 }
@@ -81,7 +93,7 @@ void ConsoleProgress::on_iteration(const IterationRecord& r) {
 }
 
 std::string ConsoleProgress::ranks_text() const {
-  return ranks_ > 1 ? ", " + std::to_string(ranks_) + " ranks" : std::string();
+  return ranks_ > 1 ? ", " + count(ranks_, "rank") : std::string();
 }
 
 void ConsoleProgress::on_event(const RunEvent& e) {

@@ -15,6 +15,14 @@
 
 namespace pois::app {
 
+// Whether progress on `out` may rewrite one line in place: `out` is a terminal, and the
+// process was not started by an MPI launcher. Open MPI's mpirun gives its ranks a
+// pseudo-terminal whatever its own output goes to, so a rank cannot tell a terminal from a
+// redirected log: a launched process (OMPI_COMM_WORLD_SIZE, PMIX_RANK or PMI_RANK set, as
+// Open MPI, PMIx launchers such as srun --mpi=pmix, and MPICH's hydra set them) prints
+// plain lines.
+bool live_console(std::FILE* out);
+
 class ConsoleProgress final : public RunObserver {
  public:
   // `live`: rewrite one line in place (stdout is a terminal).

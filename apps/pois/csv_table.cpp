@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "core/count.hpp"
 #include "core/errors.hpp"
 
 namespace pois::app {
@@ -51,7 +52,7 @@ CsvTable CsvTable::read(const std::filesystem::path& path) {
     const auto cells = split(line);
     if (cells.size() != t.columns.size())
       throw pois::InputError({path.string(), static_cast<std::uint32_t>(n), 0},
-                             "has " + std::to_string(cells.size()) + " cells; the header has " +
+                             "has " + count(cells.size(), "cell") + "; the header has " +
                                  std::to_string(t.columns.size()) + " (truncated file?)");
     std::vector<double> row;
     row.reserve(cells.size());

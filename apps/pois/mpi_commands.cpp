@@ -17,6 +17,7 @@
 #include "checkpoint/checkpoint.hpp"
 #include "child_runs.hpp"
 #include "console_progress.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "default_manifest.hpp"
 #include "distributed/metered_communicator.hpp"
@@ -134,7 +135,7 @@ int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet
   }
   const fs::path& dir = directory->path();
   loaded.experiment->set_output_directory(dir.string());
-  ConsoleProgress progress(stdout, ::isatty(::fileno(stdout)) != 0);
+  ConsoleProgress progress(stdout, live_console(stdout));
   progress.set_ranks(ranks);
   if (resume) progress.set_resumed(dir.string(), resume->measured_iterations);
   try {
@@ -164,11 +165,10 @@ int execute(Communicator& c, Loaded& loaded, RunDirectory* directory, bool quiet
                 << "run directory (see summary.json and events.jsonl): " << dir.string() << "\n";
       return exit_failure;
     }
-    std::printf(
-        "%s: %zu iterations, %zu episodes, %zu steps in %.2f s on %d rank%s; last mean return %.2f\n"
-        "run directory: %s\n",
-        o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, ranks, ranks == 1 ? "" : "s",
-        o.last_return_mean, dir.string().c_str());
+    std::printf("%s: %s, %s, %s in %.2f s on %s; last mean return %.2f\nrun directory: %s\n",
+                o.status.c_str(), count(o.iterations, "iteration").c_str(),
+                count(o.episodes, "episode").c_str(), count(o.timesteps, "step").c_str(), o.wall_s,
+                count(ranks, "rank").c_str(), o.last_return_mean, dir.string().c_str());
     return o.status == "complete" ? exit_success : exit_failure;
   } catch (const RankFailure& e) {
     progress.finish();
@@ -276,9 +276,9 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
       base_seed = loaded->manifest.run.seed;
       check_seed_range(base_seed, o.seeds);
       lock.emplace(lock_output_directory(o.out, "sweep"));
-      std::printf("sweep %s: %lld seeds from %llu over %d rank%s -> %s\n", o.manifest.c_str(),
-                  static_cast<long long>(o.seeds), static_cast<unsigned long long>(base_seed), c.size(),
-                  c.size() == 1 ? "" : "s", out.string().c_str());
+      std::printf("sweep %s: %s from %llu over %s -> %s\n", o.manifest.c_str(),
+                  count(o.seeds, "seed").c_str(), static_cast<unsigned long long>(base_seed),
+                  count(c.size(), "rank").c_str(), out.string().c_str());
       std::fflush(stdout);
     } catch (...) {
       code = report_error(std::current_exception());
@@ -368,8 +368,8 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
     return 128 + (stop_signal() ? stop_signal() : 2);
   }
   if (total_failed) {
-    std::fprintf(stderr, "pois-mpi: %zu of %lld seeds failed; aggregate.csv not written\n", total_failed,
-                 static_cast<long long>(o.seeds));
+    std::fprintf(stderr, "pois-mpi: %zu of %s failed; aggregate.csv not written\n", total_failed,
+                 count(o.seeds, "seed").c_str());
     return exit_failure;
   }
   try {
@@ -381,8 +381,8 @@ int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
     std::cerr << "pois-mpi: " << e.what() << "\n";
     return exit_failure;
   }
-  std::printf("aggregate: %s (mean and 95%% Student-t interval over %lld seeds)\n",
-              (out / "aggregate.csv").string().c_str(), static_cast<long long>(o.seeds));
+  std::printf("aggregate: %s (mean and 95%% Student-t interval over %s)\n",
+              (out / "aggregate.csv").string().c_str(), count(o.seeds, "seed").c_str());
   return exit_success;
 }
 

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "console_progress.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "default_manifest.hpp"
 #include "loading.hpp"
@@ -72,7 +73,7 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
   const fs::path& directory = run_directory.path();
   // The copy in the run directory names the directory it was written to.
   loaded.experiment->set_output_directory(directory.string());
-  ConsoleProgress progress(stdout, ::isatty(::fileno(stdout)) != 0);
+  ConsoleProgress progress(stdout, live_console(stdout));
   if (resume) progress.set_resumed(directory.string(), resume->measured_iterations);
   RunControl control;
   control.stop = &install_stop_signals();
@@ -96,10 +97,9 @@ int execute(Loaded& loaded, RunDirectory& run_directory, bool quiet, const Check
                 << "run directory (see summary.json and events.jsonl): " << directory.string() << "\n";
       return exit_failure;
     }
-    std::printf(
-        "%s: %zu iterations, %zu episodes, %zu steps in %.2f s; last mean return %.2f\nrun directory: %s\n",
-        o.status.c_str(), o.iterations, o.episodes, o.timesteps, o.wall_s, o.last_return_mean,
-        directory.string().c_str());
+    std::printf("%s: %s, %s, %s in %.2f s; last mean return %.2f\nrun directory: %s\n", o.status.c_str(),
+                count(o.iterations, "iteration").c_str(), count(o.episodes, "episode").c_str(),
+                count(o.timesteps, "step").c_str(), o.wall_s, o.last_return_mean, directory.string().c_str());
     return o.status == "complete" ? exit_success : exit_failure;
   } catch (const InputError& e) {
     progress.finish();

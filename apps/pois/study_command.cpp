@@ -22,6 +22,7 @@
 #include "child_pool.hpp"
 #include "child_runs.hpp"
 #include "commands.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
 #include "learning_curve_figure.hpp"
@@ -244,7 +245,7 @@ std::size_t draw_study_figures(const Study& study, const fs::path& dir, const fs
       const std::pair<std::size_t, double> budget{r.seeds, r.trajectories};
       if (!common) common = budget;
       same = same && *common == budget;
-      caption += (caption.empty() ? "" : "; ") + c.label + " " + std::to_string(r.seeds) + " seeds, " +
+      caption += (caption.empty() ? "" : "; ") + c.label + " " + count(r.seeds, "seed") + ", " +
                  short_count(r.trajectories);
     }
     if (!ready) {
@@ -252,7 +253,7 @@ std::size_t draw_study_figures(const Study& study, const fs::path& dir, const fs
       continue;
     }
     const std::string subtitle =
-        same ? "mean and 95% Student-t interval over " + std::to_string(common->first) + " seeds; budget " +
+        same ? "mean and 95% Student-t interval over " + count(common->first, "seed") + "; budget " +
                    short_count(common->second) + " trajectories"
              : "mean and 95% Student-t interval over seeds; " + caption + " trajectories";
     const fs::path svg = figures / (f.name + ".svg");
@@ -355,8 +356,9 @@ int study_command(const StudyOptions& o) {
   const std::size_t parallel = std::max<std::size_t>(
       1, std::min<std::size_t>(jobs.size(), o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores));
   const std::size_t threads = std::max<std::size_t>(1, cores / parallel);
-  std::printf("study %s: %zu figures, %zu runs, %zu at a time -> %s\n", o.file.c_str(), study.figures.size(),
-              jobs.size(), parallel, out.string().c_str());
+  std::printf("study %s: %s, %s, %zu at a time -> %s\n", o.file.c_str(),
+              count(study.figures.size(), "figure").c_str(), count(jobs.size(), "run").c_str(), parallel,
+              out.string().c_str());
   std::fflush(stdout);
 
   const std::atomic<bool>& stop = install_stop_signals();
@@ -408,7 +410,7 @@ int study_command(const StudyOptions& o) {
     std::cerr << "pois: study failed: " << e.what() << "\n";
     return exit_failure;
   }
-  if (kept) std::printf("%zu runs already had their budget, kept\n", kept);
+  if (kept) std::printf("%s already had their budget, kept\n", count(kept, "run").c_str());
   if (stop.load() || interrupted) {
     std::printf("study interrupted; run the same pois study command again to continue it\n");
     return 128 + (stop_signal() ? stop_signal() : SIGINT);
@@ -457,8 +459,8 @@ int study_command(const StudyOptions& o) {
     if (failed || unfinished) {
       std::error_code ec;
       fs::remove(out / "final.csv", ec);
-      std::fprintf(stderr, "pois: %zu runs failed; %zu curves unfinished; final.csv not written\n", failed,
-                   unfinished);
+      std::fprintf(stderr, "pois: %s failed; %s unfinished; final.csv not written\n",
+                   count(failed, "run").c_str(), count(unfinished, "curve").c_str());
       draw_study_figures(plan, out, out, o.png);
       return exit_failure;
     }
@@ -487,8 +489,8 @@ int plot_study(const fs::path& dir, const fs::path& figures, bool png) {
   try {
     const std::size_t drawn = draw_study_figures(study, dir, figures, png);
     if (drawn != study.figures.size()) {
-      std::fprintf(stderr, "pois: %zu of %zu figures drawn; run the study to the end first\n", drawn,
-                   study.figures.size());
+      std::fprintf(stderr, "pois: %zu of %s drawn; run the study to the end first\n", drawn,
+                   count(study.figures.size(), "figure").c_str());
       return exit_failure;
     }
   } catch (...) {

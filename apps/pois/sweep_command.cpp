@@ -19,6 +19,7 @@
 #include "child_pool.hpp"
 #include "child_runs.hpp"
 #include "commands.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "loading.hpp"
 #include "run/run_lock.hpp"
@@ -54,9 +55,10 @@ int sweep_command(const SweepOptions& o) {
   const std::size_t threads = std::max<std::size_t>(1, cores / jobs);
   const std::uint64_t base_seed = loaded->manifest.run.seed;
   const auto iterations = static_cast<std::size_t>(loaded->manifest.run.iterations);
-  std::printf("sweep %s: %llu seeds from %llu, %zu at a time, %s threads each -> %s\n", o.manifest.c_str(),
-              static_cast<unsigned long long>(seeds), static_cast<unsigned long long>(base_seed), jobs,
-              own_threads ? "run.threads" : std::to_string(threads).c_str(), out.string().c_str());
+  std::printf("sweep %s: %s from %llu, %zu at a time, %s each -> %s\n", o.manifest.c_str(),
+              count(seeds, "seed").c_str(), static_cast<unsigned long long>(base_seed), jobs,
+              (own_threads ? std::string("run.threads threads") : count(threads, "thread")).c_str(),
+              out.string().c_str());
   std::fflush(stdout);
   loaded.reset();
 
@@ -107,8 +109,8 @@ int sweep_command(const SweepOptions& o) {
     return 128 + (stop_signal() ? stop_signal() : SIGINT);
   }
   if (failed) {
-    std::fprintf(stderr, "pois: %zu of %llu seeds failed; aggregate.csv not written\n", failed,
-                 static_cast<unsigned long long>(seeds));
+    std::fprintf(stderr, "pois: %zu of %s failed; aggregate.csv not written\n", failed,
+                 count(seeds, "seed").c_str());
     return exit_failure;
   }
   try {
@@ -119,8 +121,8 @@ int sweep_command(const SweepOptions& o) {
     std::cerr << "pois: " << e.what() << "\n";
     return exit_failure;
   }
-  std::printf("aggregate: %s (mean and 95%% Student-t interval over %llu seeds)\n",
-              (out / "aggregate.csv").string().c_str(), static_cast<unsigned long long>(seeds));
+  std::printf("aggregate: %s (mean and 95%% Student-t interval over %s)\n",
+              (out / "aggregate.csv").string().c_str(), count(seeds, "seed").c_str());
   return exit_success;
 }
 

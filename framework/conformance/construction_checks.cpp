@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "conformance/checks.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 
 namespace pois::conformance {
@@ -190,7 +191,7 @@ CheckResults check_construction(const ComponentMaker& maker, const Params& given
   if (!refusals.empty())
     out.push_back(failed(ranges_check, summary(refusals)));
   else
-    out.push_back(passed(ranges_check, outside_count ? std::to_string(outside_count) + " values just outside"
+    out.push_back(passed(ranges_check, outside_count ? count(outside_count, "value") + " just outside"
                                                      : "no ranges or choices declared"));
   if (!edge_problems.empty())
     out.push_back(failed(edges_check, summary(edge_problems)));

@@ -4,6 +4,7 @@
 
 #include "conformance/checks.hpp"
 #include "conformance/finite_difference.hpp"
+#include "core/count.hpp"
 #include "pois/distribution.hpp"
 #include "pois/divergence.hpp"
 #include "pois/rng.hpp"
@@ -176,7 +177,7 @@ CheckResults check_divergence(const ComponentMaker& maker, const CheckOptions& o
     };
     if (auto m = gradient_mismatch(f, x, analytic, "entry (column-major) of p"))
       return out.push_back(failed(gradient, *m));
-    out.push_back(passed(gradient, std::to_string(p.size()) + " entries of the target"));
+    out.push_back(passed(gradient, count(p.size(), "entry", "entries") + " of the target"));
   });
 
   const char* columns_check = "each value from its own pair only";

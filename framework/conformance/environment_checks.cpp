@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "conformance/checks.hpp"
+#include "core/count.hpp"
 #include "pois/environment.hpp"
 #include "pois/rng.hpp"
 
@@ -151,7 +152,7 @@ bool same_bits(double a, double b) {
 // The first difference between two trajectories, or nothing.
 std::optional<std::string> difference(const Trajectory& a, const Trajectory& b, std::size_t obs_dim) {
   if (a.rewards.size() != b.rewards.size())
-    return "lasted " + std::to_string(a.rewards.size()) + " steps, then " + std::to_string(b.rewards.size());
+    return "lasted " + count(a.rewards.size(), "step") + ", then " + std::to_string(b.rewards.size());
   for (std::size_t i = 0; i < a.observations.size(); ++i)
     if (!same_bits(a.observations[i], b.observations[i])) {
       const std::size_t step = i / obs_dim;
@@ -201,7 +202,7 @@ CheckResults check_environment(const ComponentMaker& maker, const CheckOptions& 
       out.push_back(failed(determinism, "an instance reused for the same episode: " + *d2));
     else
       out.push_back(passed(determinism, "two instances and a reused one agree bit for bit over " +
-                                            std::to_string(first[0].rewards.size()) + " steps"));
+                                            count(first[0].rewards.size(), "step")));
   });
   if (out.back().outcome == Outcome::fail) return out;
 
@@ -213,8 +214,8 @@ CheckResults check_environment(const ComponentMaker& maker, const CheckOptions& 
     auto multi = maker.make_as<Environment>(many);
     auto single = maker.make_as<Environment>(one);
     if (multi->lanes() != lanes)
-      return out.push_back(failed(lanes_check, "made with " + std::to_string(lanes) + " lanes, reports " +
-                                                   std::to_string(multi->lanes())));
+      return out.push_back(failed(
+          lanes_check, "made with " + count(lanes, "lane") + ", reports " + std::to_string(multi->lanes())));
     std::vector<LanePlan> forward, reversed;
     for (std::size_t k = 0; k < lanes; ++k) {
       forward.push_back({k + 1, 2 * k, {}});
@@ -254,16 +255,13 @@ CheckResults check_environment(const ComponentMaker& maker, const CheckOptions& 
     runner.run(*env, {{10, 0, {}}, {11, 1, {}}});  // warm-up: buffers sized, caches filled
     AllocationTally tally;
     runner.run(*env, {{12, 0, {}}, {13, 1, {}}}, &tally);
-    const std::string steps_text =
-        std::to_string(tally.steps) + " step() calls (2 lanes) of a second episode";
-    const std::string resets_text =
-        std::to_string(tally.resets) + " reset() calls after a first episode per lane";
-    out.push_back(tally.step
-                      ? failed(step_allocation, std::to_string(tally.step) + " allocations in " + steps_text)
-                      : passed(step_allocation, "0 allocations in " + steps_text));
-    out.push_back(
-        tally.reset ? failed(reset_allocation, std::to_string(tally.reset) + " allocations in " + resets_text)
-                    : passed(reset_allocation, "0 allocations in " + resets_text));
+    const std::string steps_text = count(tally.steps, "step() call") + " (2 lanes) of a second episode";
+    const std::string resets_text = count(tally.resets, "reset() call") + " after a first episode per lane";
+    out.push_back(tally.step ? failed(step_allocation, count(tally.step, "allocation") + " in " + steps_text)
+                             : passed(step_allocation, "0 allocations in " + steps_text));
+    out.push_back(tally.reset
+                      ? failed(reset_allocation, count(tally.reset, "allocation") + " in " + resets_text)
+                      : passed(reset_allocation, "0 allocations in " + resets_text));
   });
 
   const char* finite_check = "outputs finite for actions in the box and at its corners";
@@ -304,8 +302,7 @@ CheckResults check_environment(const ComponentMaker& maker, const CheckOptions& 
           return out.push_back(failed(finite_check, t.label + ", step " + std::to_string(s + 1) +
                                                         ": reward is " + format_real(t.rewards[s])));
     }
-    out.push_back(passed(finite_check, std::to_string(seen.size()) + " episodes (" +
-                                           std::to_string(corners.size()) +
+    out.push_back(passed(finite_check, count(seen.size(), "episode") + " (" + std::to_string(corners.size()) +
                                            " at corners of the action box) finite"));
   });
 
@@ -323,7 +320,7 @@ CheckResults check_environment(const ComponentMaker& maker, const CheckOptions& 
                                                        format_real(obs_space.low(j)) + ", " +
                                                        format_real(obs_space.high(j)) + "]"));
       }
-    out.push_back(passed(space_check, "every observation of " + std::to_string(seen.size()) + " episodes"));
+    out.push_back(passed(space_check, "every observation of " + count(seen.size(), "episode")));
   });
   return out;
 }

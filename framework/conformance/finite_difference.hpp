@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/count.hpp"
 #include "pois/params.hpp"
 
 namespace pois::conformance {
@@ -24,7 +25,7 @@ inline std::optional<std::string> gradient_mismatch(const std::function<double(c
                                                     const std::string& coordinate_name,
                                                     Eigen::Index max_coordinates = 64) {
   if (analytic.size() != x.size())
-    return "gradient has " + std::to_string(analytic.size()) + " entries for " + std::to_string(x.size()) +
+    return "gradient has " + count(analytic.size(), "entry", "entries") + " for " + std::to_string(x.size()) +
            " parameters";
   const Eigen::Index n = x.size();
   const Eigen::Index stride = n > max_coordinates ? (n + max_coordinates - 1) / max_coordinates : 1;

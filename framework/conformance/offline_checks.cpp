@@ -6,6 +6,7 @@
 
 #include "conformance/checks.hpp"
 #include "conformance/quadratic_surrogate.hpp"
+#include "core/count.hpp"
 #include "pois/optimization.hpp"
 #include "pois/rng.hpp"
 
@@ -121,7 +122,7 @@ CheckResults check_step_rule(const ComponentMaker& maker, const CheckOptions& op
                                                        format_real(rec.result.step_size) + ")"));
       }
     }
-    out.push_back(passed(never_lower, std::to_string(total) + " steps on three concave quadratics"));
+    out.push_back(passed(never_lower, count(total, "step") + " on three concave quadratics"));
   });
   guarded_check(out, reports, [&] {
     std::uint64_t index = 0;
@@ -144,7 +145,7 @@ CheckResults check_step_rule(const ComponentMaker& maker, const CheckOptions& op
                                                    " evaluations, made " + std::to_string(rec.counted)));
       }
     }
-    out.push_back(passed(reports, std::to_string(total) + " steps: value is L(x), evaluations as counted"));
+    out.push_back(passed(reports, count(total, "step") + ": value is L(x), evaluations as counted"));
   });
 
   guarded_check(out, limits, [&] {
@@ -164,7 +165,7 @@ CheckResults check_step_rule(const ComponentMaker& maker, const CheckOptions& op
       for (const auto& rec : run_steps(*rule, p, s.name, 5))
         if (rec.counted > limit)
           return out.push_back(
-              failed(limits, rec.where + ": " + std::to_string(rec.counted) + " evaluations with " + what));
+              failed(limits, rec.where + ": " + count(rec.counted, "evaluation") + " with " + what));
     }
     out.push_back(passed(limits, what));
   });
@@ -227,14 +228,14 @@ CheckResults check_optimizer(const ComponentMaker& maker, const CheckOptions& op
                                                      format_real(runs.back().before) + " to " +
                                                      format_real(runs.back().after) + " (" + r.status + ")"));
     }
-    out.push_back(passed(never_lower, std::to_string(runs.size()) + " phases on concave quadratics"));
+    out.push_back(passed(never_lower, count(runs.size(), "phase") + " on concave quadratics"));
   });
 
   guarded_check(out, reports, [&] {
     for (const auto& r : runs) {
       if (r.result.x.size() != dim)
         return out.push_back(
-            failed(reports, r.where + ": x has " + std::to_string(r.result.x.size()) + " entries"));
+            failed(reports, r.where + ": x has " + count(r.result.x.size(), "entry", "entries")));
       if (!close(r.result.value, r.after))
         return out.push_back(failed(reports, r.where + ": reports L = " + format_real(r.result.value) +
                                                  ", L(x) is " + format_real(r.after)));
@@ -267,8 +268,8 @@ CheckResults check_optimizer(const ComponentMaker& maker, const CheckOptions& op
       Problem p = make_problem(s, options.seed, index++);
       const PhaseResult r = opt->optimize(p.f, p.x0, tight);
       if (r.iterations > tight.max_iterations)
-        return out.push_back(failed(
-            limits, std::string(s.name) + ": " + std::to_string(r.iterations) + " iterations with " + what));
+        return out.push_back(
+            failed(limits, std::string(s.name) + ": " + count(r.iterations, "iteration") + " with " + what));
     }
     out.push_back(passed(limits, "iterations within max_iterations 50, and within " + what));
   });

@@ -4,6 +4,7 @@
 
 #include "conformance/checks.hpp"
 #include "conformance/finite_difference.hpp"
+#include "core/count.hpp"
 #include "pois/policy.hpp"
 #include "pois/rng.hpp"
 
@@ -57,11 +58,11 @@ CheckResults check_action_policy(const ComponentMaker& maker, const CheckOptions
   guarded_check(out, initial, [&] {
     Eigen::VectorXd theta0 = policy->initial_parameters(rng);
     if (theta0.size() != np)
-      return out.push_back(failed(
-          initial, std::to_string(theta0.size()) + " values for parameter_count() " + std::to_string(np)));
+      return out.push_back(
+          failed(initial, count(theta0.size(), "value") + " for parameter_count() " + std::to_string(np)));
     if (!all_finite(theta0)) return out.push_back(failed(initial, "not finite"));
     theta = away_from(theta0, rng);
-    out.push_back(passed(initial, std::to_string(np) + " parameters"));
+    out.push_back(passed(initial, count(np, "parameter")));
   });
   if (theta.size() != np) return out;
   const Eigen::MatrixXd states = random_states(no, columns, rng);
@@ -142,12 +143,12 @@ CheckResults check_controller(const ComponentMaker& maker, const CheckOptions& o
   guarded_check(out, initial, [&] {
     Eigen::VectorXd theta0 = controller->initial_parameters(rng);
     if (theta0.size() != np)
-      return out.push_back(failed(
-          initial, std::to_string(theta0.size()) + " values for parameter_count() " + std::to_string(np)));
+      return out.push_back(
+          failed(initial, count(theta0.size(), "value") + " for parameter_count() " + std::to_string(np)));
     if (!all_finite(theta0)) return out.push_back(failed(initial, "not finite"));
     for (Eigen::Index k = 0; k < columns; ++k) params.col(k) = away_from(theta0, rng);
     ok = true;
-    out.push_back(passed(initial, std::to_string(np) + " parameters"));
+    out.push_back(passed(initial, count(np, "parameter")));
   });
   if (!ok) return out;
   const Eigen::MatrixXd states = random_states(no, columns, rng);
@@ -192,8 +193,7 @@ CheckResults check_controller(const ComponentMaker& maker, const CheckOptions& o
     for (int i = 0; i < 10; ++i) controller->act(params, states, batch);
     const long allocations = counter.stop();
     if (allocations > 0)
-      return out.push_back(
-          failed(allocation_check, std::to_string(allocations) + " allocations in 10 calls"));
+      return out.push_back(failed(allocation_check, count(allocations, "allocation") + " in 10 calls"));
     out.push_back(passed(allocation_check, "0 allocations in 10 calls"));
   });
 
@@ -204,7 +204,7 @@ CheckResults check_controller(const ComponentMaker& maker, const CheckOptions& o
       if (groups.size() != static_cast<std::size_t>(np))
         return out.push_back(failed(groups_check, "grouping \"" + grouping +
                                                       "\": " + std::to_string(groups.size()) +
-                                                      " entries for " + std::to_string(np) + " parameters"));
+                                                      " entries for " + count(np, "parameter")));
       std::size_t count = 0;
       for (auto g : groups) count = std::max(count, g + 1);
       std::vector<char> used(count, 0);
@@ -214,7 +214,7 @@ CheckResults check_controller(const ComponentMaker& maker, const CheckOptions& o
           return out.push_back(failed(
               groups_check, "grouping \"" + grouping + "\": group " + std::to_string(g) + " is empty"));
     }
-    out.push_back(passed(groups_check, std::to_string(controller->groupings().size()) + " groupings"));
+    out.push_back(passed(groups_check, count(controller->groupings().size(), "grouping")));
   });
   return out;
 }

@@ -13,6 +13,7 @@
 
 #include "conformance/checks.hpp"
 #include "conformance/finite_difference.hpp"
+#include "core/count.hpp"
 #include "pois/rng.hpp"
 #include "pois/value_function.hpp"
 #include "pois/value_function_fit.hpp"
@@ -136,8 +137,7 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
     }
     if (rounds == 0) return out.push_back(failed(additive, "a fit of no rounds"));
     out.push_back(passed(
-        additive,
-        std::to_string(rounds) + " rounds of two fits, one block vs six: relative " + format_real(worst)));
+        additive, count(rounds, "round") + " of two fits, one block vs six: relative " + format_real(worst)));
   });
 
   const char* non_finite = "a non-finite round sum is an error, not a crash";
@@ -200,8 +200,7 @@ CheckResults check_value_function(const ComponentMaker& maker, const CheckOption
     for (int i = 0; i < 10; ++i) v->predict(states, steps, values);
     const long allocations = counter.stop();
     if (allocations > 0)
-      return out.push_back(
-          failed(allocation_check, std::to_string(allocations) + " allocations in 10 calls"));
+      return out.push_back(failed(allocation_check, count(allocations, "allocation") + " in 10 calls"));
     out.push_back(
         passed(allocation_check, "0 allocations in 10 calls of " + std::to_string(columns) + " states"));
   });

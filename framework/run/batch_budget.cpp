@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/count.hpp"
 #include "pois/policy.hpp"
 
 namespace pois {
@@ -92,7 +93,7 @@ void check_batch_budget(const ResolvedManifest& m, const Context& policy_context
   };
   std::string sizes = "run.episodes = " + std::to_string(m.run.episodes);
   if (shape.record_steps)
-    sizes += " x run.horizon = " + std::to_string(m.run.horizon) + " steps of " +
+    sizes += " x run.horizon = " + count(m.run.horizon, "step") + " of " +
              std::to_string(shape.observation_dim) + " observation and " + std::to_string(shape.action_dim) +
              " action values";
   else

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "pois/params.hpp"
 
@@ -208,7 +209,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
     emit(first, wall_before, "resumed",
          "resumed after iteration " + std::to_string(first) + " of " + std::to_string(n_iterations) +
              (resumed.recomputed_rows
-                  ? " (" + std::to_string(resumed.recomputed_rows) + " later rows are computed again)"
+                  ? " (computing " + count(resumed.recomputed_rows, "later row") + " again)"
                   : ""));
 
   // The state after `updated` updated iterations, with the counters through that row.
@@ -265,8 +266,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       for (const auto& e : p.events) emit(rec.iteration, rec.wall_s, "algorithm", e);
       if (p.rollbacks > 0)
         emit(rec.iteration, rec.wall_s, "rollback",
-             std::to_string(p.rollbacks) + " non-finite evaluation" + (p.rollbacks == 1 ? "" : "s") +
-                 " rolled back");
+             count(p.rollbacks, "non-finite evaluation") + " rolled back");
       if (const std::string inf = infinite_diagnostics(p); !inf.empty())
         emit(rec.iteration, rec.wall_s, "non-finite", inf + " at the accepted point");
       if (observer) observer->on_iteration(rec);

@@ -353,6 +353,64 @@ TEST_F(Cli, LiveLineOnATerminal) {
   EXPECT_NE(text.find("bound -  ess -", fourth), std::string::npos) << text.substr(fourth);
 }
 
+// Issue 27, item 6: Open MPI's mpirun gives every rank a pseudo-terminal, whatever its own
+// output goes to; a process an MPI launcher started prints plain lines, never "\r\e[K".
+TEST_F(Cli, PlainLinesUnderAnMpiLauncherEvenOnATerminal) {
+  auto m = write("walk.toml", walk_manifest());
+  for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
+    SCOPED_TRACE(variable);
+    const std::string out = (dir_ / variable).string();
+    int master = -1;
+    const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      ::setenv(variable, "1", 1);
+      ::execl(pois.c_str(), pois.c_str(), "run", m.c_str(), "--out", out.c_str(),
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::string text;
+    char buf[4096];
+    for (;;) {
+      const ssize_t n = ::read(master, buf, sizeof buf);
+      if (n <= 0) break;  // EIO once the child has exited
+      text.append(buf, static_cast<std::size_t>(n));
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ::close(master);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+    EXPECT_EQ(text.find('\033'), std::string::npos) << text;
+    // One line per iteration (the terminal turns "\n" into "\r\n").
+    for (const char* line : {"iter 1/4", "iter 2/4", "iter 3/4", "iter 4/4"})
+      EXPECT_NE(text.find(std::string("\n") + line), std::string::npos) << line << "\n" << text;
+  }
+}
+
+// Issue 27, item 10: "1 iteration", never "1 iterations" (the helper: tests/workflow/figure_test.cpp).
+TEST_F(Cli, PrintedCountsAgreeWithTheirNumber) {
+  auto m = write("walk.toml", walk_manifest());
+  const fs::path out = dir_ / "one";
+  auto r =
+      run({"run", m.string(), "--out", out.string(), "--set", "run.iterations=1", "--set", "run.threads=1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(": 1 iteration x 20 episodes, horizon 30, 1 thread\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("complete: 1 iteration, 20 episodes, "), std::string::npos) << r.out;
+  auto e = run({"eval", out.string(), "--episodes", "2"});
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find(" after 1 iteration ("), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("(Student t, 2 episodes)"), std::string::npos) << e.out;
+  auto s = run(
+      {"sweep", m.string(), "--seeds", "1", "--out", (dir_ / "sweep").string(), "--set", "run.iterations=1"});
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NE(s.out.find(": 1 seed from 2, 1 at a time, "), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("over 1 seed)"), std::string::npos) << s.out;
+  auto p = run({"plot", out.string(), "-o", (dir_ / "one.svg").string(), "--no-png"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(p.out.find("(1 series)"), std::string::npos) << p.out;
+}
+
 TEST_F(Cli, PlainLinesShowADashForWhatAnIterationDoesNotCompute) {
   auto m = write("walk.toml", walk_manifest());
   auto r = run({"run", m.string(), "--out", (dir_ / "plain").string()});
