@@ -31,11 +31,13 @@ struct ResumeOptions {
 struct EvalOptions {
   std::string source;  // run directory or checkpoint file
   std::int64_t episodes = 100;
-  std::optional<std::uint64_t> seed;    // default: the run's seed
-  std::string trace;                    // CSV of every step, or empty
-  bool stochastic = false;              // sample actions (action-based) or controller parameters
-  std::string render;                   // animated SVG of one episode, or empty
-  std::optional<std::int64_t> episode;  // the episode --render draws (default 0)
+  std::optional<std::uint64_t> seed;      // default: the run's seed
+  std::string trace;                      // CSV of every step, or empty
+  bool stochastic = false;                // sample actions (action-based) or controller parameters
+  std::string render;                     // one episode as SVG (animated) or PNG, or empty
+  std::optional<std::int64_t> episode;    // the episode --render draws (default 0)
+  std::optional<std::int64_t> frame;      // a still of this recorded step (negative: from the end)
+  std::optional<std::int64_t> filmstrip;  // this many stills side by side
 };
 
 struct SweepOptions {

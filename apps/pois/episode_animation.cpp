@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 #include <utility>
 
@@ -181,102 +182,132 @@ std::string frame_label(const EpisodeRecording& r, std::size_t step) {
   return text;
 }
 
+// An episode's picture: its size, what every frame shares (the grid, or the observation
+// panels), and the shapes of one recorded step. The animation, a still and a filmstrip are
+// all made of these.
+struct Picture {
+  double width = 0, height = 0;
+  std::string background;
+  std::function<std::string(std::size_t)> frame;  // the shapes of recorded step s
+};
+
+Picture picture(const EpisodeRecording& r) {
+  Picture out;
+  if (!r.scenes.empty()) {
+    const View v = fit(r.scenes);
+    out.width = v.width, out.height = v.height;
+    out.background = grid(v);
+    out.frame = [&r, v](std::size_t s) {
+      std::ostringstream f;
+      for (const Shape& shape : r.scenes[s].shapes) draw_shape(f, v, shape);
+      return f.str();
+    };
+    return out;
+  }
+  Plot p;
+  p.shown = std::min<Eigen::Index>(r.observations.rows(), 8);
+  out.width = p.width, out.height = p.height();
+  const auto n = static_cast<std::size_t>(r.observations.cols());
+  // Panel i's range [lo, hi] (an empty or non-finite one widened) and its pixel rows.
+  std::vector<std::pair<double, double>> range;
+  for (Eigen::Index i = 0; i < p.shown; ++i) {
+    double lo = n ? r.observations.row(i).minCoeff() : -1.0, hi = n ? r.observations.row(i).maxCoeff() : 1.0;
+    if (!std::isfinite(lo) || !std::isfinite(hi)) lo = -1, hi = 1;
+    if (!(hi > lo)) lo -= 1, hi += 1;
+    range.emplace_back(lo, hi);
+  }
+  const auto py = [p, range](Eigen::Index i, double y) {
+    const auto [lo, hi] = range[static_cast<std::size_t>(i)];
+    const double top = header + static_cast<double>(i) * (p.panel + 8);
+    return top + p.panel * (hi - std::clamp(std::isfinite(y) ? y : lo, lo, hi)) / (hi - lo);
+  };
+  std::ostringstream background;
+  for (Eigen::Index i = 0; i < p.shown; ++i) {
+    const double top = header + static_cast<double>(i) * (p.panel + 8);
+    const auto [lo, hi] = range[static_cast<std::size_t>(i)];
+    background << "<rect x=\"" << num(p.left) << "\" y=\"" << num(top) << "\" width=\""
+               << num(p.width - p.left - margin) << "\" height=\"" << num(p.panel)
+               << "\" fill=\"#fafafa\" stroke=\"#ddd\"/>\n";
+    char label[96];
+    std::snprintf(label, sizeof label, "observation %ld", static_cast<long>(i));
+    background << "<text x=\"8\" y=\"" << num(top + 16)
+               << "\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\">" << label << "</text>\n";
+    std::snprintf(label, sizeof label, "[%.3g, %.3g]", lo, hi);
+    background << "<text x=\"8\" y=\"" << num(top + 32)
+               << "\" font-family=\"sans-serif\" font-size=\"10\" fill=\"#888\">" << label << "</text>\n";
+    background << "<polyline fill=\"none\" stroke=\"#4c78a8\" stroke-width=\"1.5\" points=\"";
+    for (std::size_t s = 0; s < n; ++s)
+      background << num(p.px(s, n)) << ',' << num(py(i, r.observations(i, static_cast<Eigen::Index>(s))))
+                 << ' ';
+    background << "\"/>\n";
+  }
+  if (r.observations.rows() > p.shown)
+    background << "<text x=\"8\" y=\"" << num(out.height - 6)
+               << "\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#888\">the first 8 of "
+               << r.observations.rows() << " observations</text>\n";
+  out.background = background.str();
+  out.frame = [&r, p, py, n, height = out.height](std::size_t s) {
+    std::ostringstream f;
+    const double x = p.px(s, n);
+    f << "<line x1=\"" << num(x) << "\" y1=\"" << num(header - 4) << "\" x2=\"" << num(x) << "\" y2=\""
+      << num(height - 20) << "\" stroke=\"#e45756\" stroke-width=\"1.5\"/>\n";
+    for (Eigen::Index i = 0; i < p.shown && s < n; ++i)
+      f << "<circle cx=\"" << num(x) << "\" cy=\""
+        << num(py(i, r.observations(i, static_cast<Eigen::Index>(s)))) << "\" r=\"3\" fill=\"#e45756\"/>\n";
+    return f.str();
+  };
+  return out;
+}
+
+std::string svg_open(double width, double height) {
+  std::ostringstream os;
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\"" << num(height)
+     << "\" viewBox=\"0 0 " << num(width) << ' ' << num(height) << "\">\n";
+  os << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  return os.str();
+}
+
+std::string title_text(const EpisodeRecording& r) {
+  return "<text x=\"8\" y=\"18\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" +
+         escaped(r.title) + "</text>\n";
+}
+
+// Recorded step s's shapes and its line (time, return); `animation` (may be empty) makes it
+// part of the animation.
+std::string frame_group(const EpisodeRecording& r, const Picture& pic, std::size_t s, bool visible,
+                        const std::string& animation) {
+  std::ostringstream os;
+  os << "<g class=\"frame\" data-step=\"" << s << "\" visibility=\"" << (visible ? "visible" : "hidden")
+     << "\">\n"
+     << pic.frame(s);
+  os << "<text x=\"8\" y=\"36\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#555\">"
+     << escaped(r.returns.empty() ? std::string() : frame_label(r, s)) << "</text>\n";
+  os << animation << "</g>\n";
+  return os.str();
+}
+
 }  // namespace
 
 std::string animated_svg(const EpisodeRecording& r) {
   const std::size_t recorded = r.returns.size();
-  const bool drawn = !r.scenes.empty();
   const std::vector<std::size_t> steps = frame_steps(std::max<std::size_t>(recorded, 1));
   const double seconds_per_step = r.time_step > 0 ? r.time_step : 1.0 / 30.0;
   const double play = static_cast<double>(std::max<std::size_t>(recorded, 1)) * seconds_per_step;
   const double duration = play + animation_pause_s;
-
-  std::ostringstream background;
-  std::vector<std::string> frames;
-  double width = 0, height = 0;
-  if (drawn) {
-    const View v = fit(r.scenes);
-    width = v.width, height = v.height;
-    background << grid(v);
-    for (std::size_t s : steps) {
-      std::ostringstream f;
-      for (const Shape& shape : r.scenes[s].shapes) draw_shape(f, v, shape);
-      frames.push_back(f.str());
-    }
-  } else {
-    Plot p;
-    p.shown = std::min<Eigen::Index>(r.observations.rows(), 8);
-    width = p.width, height = p.height();
-    const auto n = static_cast<std::size_t>(r.observations.cols());
-    // Panel i's range [lo, hi] (an empty or non-finite one widened) and its pixel rows.
-    std::vector<std::pair<double, double>> range;
-    for (Eigen::Index i = 0; i < p.shown; ++i) {
-      double lo = n ? r.observations.row(i).minCoeff() : -1.0,
-             hi = n ? r.observations.row(i).maxCoeff() : 1.0;
-      if (!std::isfinite(lo) || !std::isfinite(hi)) lo = -1, hi = 1;
-      if (!(hi > lo)) lo -= 1, hi += 1;
-      range.emplace_back(lo, hi);
-    }
-    const auto py = [&](Eigen::Index i, double y) {
-      const auto [lo, hi] = range[static_cast<std::size_t>(i)];
-      const double top = header + static_cast<double>(i) * (p.panel + 8);
-      return top + p.panel * (hi - std::clamp(std::isfinite(y) ? y : lo, lo, hi)) / (hi - lo);
-    };
-    for (Eigen::Index i = 0; i < p.shown; ++i) {
-      const double top = header + static_cast<double>(i) * (p.panel + 8);
-      const auto [lo, hi] = range[static_cast<std::size_t>(i)];
-      background << "<rect x=\"" << num(p.left) << "\" y=\"" << num(top) << "\" width=\""
-                 << num(p.width - p.left - margin) << "\" height=\"" << num(p.panel)
-                 << "\" fill=\"#fafafa\" stroke=\"#ddd\"/>\n";
-      char label[96];
-      std::snprintf(label, sizeof label, "observation %ld", static_cast<long>(i));
-      background << "<text x=\"8\" y=\"" << num(top + 16)
-                 << "\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\">" << label << "</text>\n";
-      std::snprintf(label, sizeof label, "[%.3g, %.3g]", lo, hi);
-      background << "<text x=\"8\" y=\"" << num(top + 32)
-                 << "\" font-family=\"sans-serif\" font-size=\"10\" fill=\"#888\">" << label << "</text>\n";
-      background << "<polyline fill=\"none\" stroke=\"#4c78a8\" stroke-width=\"1.5\" points=\"";
-      for (std::size_t s = 0; s < n; ++s)
-        background << num(p.px(s, n)) << ',' << num(py(i, r.observations(i, static_cast<Eigen::Index>(s))))
-                   << ' ';
-      background << "\"/>\n";
-    }
-    for (std::size_t s : steps) {
-      std::ostringstream f;
-      const double x = p.px(s, n);
-      f << "<line x1=\"" << num(x) << "\" y1=\"" << num(header - 4) << "\" x2=\"" << num(x) << "\" y2=\""
-        << num(height - 20) << "\" stroke=\"#e45756\" stroke-width=\"1.5\"/>\n";
-      for (Eigen::Index i = 0; i < p.shown && s < n; ++i)
-        f << "<circle cx=\"" << num(x) << "\" cy=\""
-          << num(py(i, r.observations(i, static_cast<Eigen::Index>(s)))) << "\" r=\"3\" fill=\"#e45756\"/>\n";
-      frames.push_back(f.str());
-    }
-    if (r.observations.rows() > p.shown)
-      background << "<text x=\"8\" y=\"" << num(height - 6)
-                 << "\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#888\">the first 8 of "
-                 << r.observations.rows() << " observations</text>\n";
-  }
+  const Picture pic = picture(r);
 
   std::ostringstream os;
-  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\"" << num(height)
-     << "\" viewBox=\"0 0 " << num(width) << ' ' << num(height) << "\">\n";
-  os << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" << background.str();
-  os << "<text x=\"8\" y=\"18\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">"
-     << escaped(r.title) << "</text>\n";
+  os << svg_open(pic.width, pic.height) << pic.background << title_text(r);
   // Progress bar along the top: full at the end of the episode, then held for the pause.
   char key[32];
   std::snprintf(key, sizeof key, "%.6f", play / duration);
   os << "<rect x=\"0\" y=\"0\" height=\"3\" width=\"0\" fill=\"#4c78a8\"><animate attributeName=\"width\" "
         "values=\"0;"
-     << num(width) << ';' << num(width) << "\" keyTimes=\"0;" << key << ";1\" dur=\"" << seconds(duration)
-     << "\" repeatCount=\"indefinite\"/></rect>\n";
+     << num(pic.width) << ';' << num(pic.width) << "\" keyTimes=\"0;" << key << ";1\" dur=\""
+     << seconds(duration) << "\" repeatCount=\"indefinite\"/></rect>\n";
   for (std::size_t j = 0; j < steps.size(); ++j) {
     const std::size_t s = steps[j];
-    os << "<g class=\"frame\" data-step=\"" << s << "\" visibility=\"" << (j == 0 ? "visible" : "hidden")
-       << "\">\n"
-       << frames[j];
-    os << "<text x=\"8\" y=\"36\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#555\">"
-       << escaped(recorded ? frame_label(r, s) : std::string()) << "</text>\n";
+    std::ostringstream animation;
     if (steps.size() > 1) {
       // Discrete: the value of the last keyTime passed. Frame j is visible from its start
       // to the next frame's start (the last frame to the end of the loop).
@@ -285,17 +316,54 @@ std::string animated_svg(const EpisodeRecording& r) {
       std::snprintf(
           t1, sizeof t1, "%.6f",
           j + 1 < steps.size() ? static_cast<double>(steps[j + 1]) * seconds_per_step / duration : 1.0);
-      os << "<animate attributeName=\"visibility\" calcMode=\"discrete\" dur=\"" << seconds(duration)
-         << "\" repeatCount=\"indefinite\" ";
+      animation << "<animate attributeName=\"visibility\" calcMode=\"discrete\" dur=\"" << seconds(duration)
+                << "\" repeatCount=\"indefinite\" ";
       if (j == 0)
-        os << "values=\"visible;hidden\" keyTimes=\"0;" << t1 << "\"";
+        animation << "values=\"visible;hidden\" keyTimes=\"0;" << t1 << "\"";
       else if (j + 1 == steps.size())
-        os << "values=\"hidden;visible\" keyTimes=\"0;" << t0 << "\"";
+        animation << "values=\"hidden;visible\" keyTimes=\"0;" << t0 << "\"";
       else
-        os << "values=\"hidden;visible;hidden\" keyTimes=\"0;" << t0 << ';' << t1 << "\"";
-      os << "/>\n";
+        animation << "values=\"hidden;visible;hidden\" keyTimes=\"0;" << t0 << ';' << t1 << "\"";
+      animation << "/>\n";
     }
-    os << "</g>\n";
+    os << frame_group(r, pic, s, j == 0, animation.str());
+  }
+  os << "</svg>\n";
+  return os.str();
+}
+
+std::string still_svg(const EpisodeRecording& r, std::size_t step) {
+  const Picture pic = picture(r);
+  std::ostringstream os;
+  os << svg_open(pic.width, pic.height) << pic.background << title_text(r)
+     << frame_group(r, pic, step, true, "") << "</svg>\n";
+  return os.str();
+}
+
+std::vector<std::size_t> filmstrip_steps(std::size_t recorded, std::size_t frames) {
+  std::vector<std::size_t> steps;
+  if (recorded == 0 || frames == 0) return steps;
+  const std::size_t last = recorded - 1;
+  for (std::size_t i = 0; i < frames; ++i)
+    steps.push_back(frames == 1 ? 0 : (i * last * 2 + (frames - 1)) / (2 * (frames - 1)));  // rounded
+  return steps;
+}
+
+std::string filmstrip_svg(const EpisodeRecording& r, std::size_t frames) {
+  const Picture pic = picture(r);
+  const std::vector<std::size_t> steps = filmstrip_steps(r.returns.size(), frames);
+  const double gap = 8;
+  const double width = static_cast<double>(steps.size()) * (pic.width + gap) - gap;
+  std::ostringstream os;
+  os << svg_open(width, pic.height);
+  for (std::size_t j = 0; j < steps.size(); ++j) {
+    // Each panel is the still of its step, moved right; only the first carries the title.
+    os << "<g class=\"panel\" transform=\"translate(" << num(static_cast<double>(j) * (pic.width + gap))
+       << " 0)\">\n"
+       << pic.background << (j == 0 ? title_text(r) : std::string())
+       << frame_group(r, pic, steps[j], true, "");
+    os << "<rect x=\"0.5\" y=\"0.5\" width=\"" << num(pic.width - 1) << "\" height=\"" << num(pic.height - 1)
+       << "\" fill=\"none\" stroke=\"#bbb\"/>\n</g>\n";
   }
   os << "</svg>\n";
   return os.str();

@@ -3,7 +3,8 @@
 // --stochastic, a controller sampled per episode); action-based runs with the mean action
 // (or sampled actions). Episode e draws from Rng::derive(seed, evaluation_iteration, e,
 // stream), an iteration index no training batch uses. --render FILE.svg records one
-// episode (--episode K) and writes it as an animation (episode_animation.hpp).
+// episode (--episode K) and writes it as an animation (episode_animation.hpp); --frame K
+// and --filmstrip N write stills instead, and FILE.png a still converted to PNG.
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -18,8 +19,10 @@
 #include "checkpoint/atomic_file.hpp"
 #include "checkpoint/checkpoint.hpp"
 #include "commands.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "episode_animation.hpp"
+#include "figure_file.hpp"
 #include "loading.hpp"
 #include "run/run_lock.hpp"
 #include "run/run_loop.hpp"
@@ -76,10 +79,24 @@ int eval_command(const EvalOptions& options) {
   Checkpoint checkpoint;
   std::ofstream trace;
   std::optional<RunLock> lock;
+  FigureFormat format = FigureFormat::svg;
   try {
     if (options.episodes < 1) throw InputError({"--episodes", 0, 0}, "must be at least 1");
     if (options.episode && options.render.empty())
       throw InputError({"--episode", 0, 0}, "chooses the episode --render draws; give --render FILE.svg too");
+    if (options.frame && options.render.empty())
+      throw InputError({"--frame", 0, 0},
+                       "chooses the step --render draws as a still; give --render FILE too");
+    if (options.filmstrip && options.render.empty())
+      throw InputError({"--filmstrip", 0, 0}, "lays out the episode --render draws; give --render FILE too");
+    if (options.frame && options.filmstrip)
+      throw InputError({"--filmstrip", 0, 0}, "and --frame exclude each other: a filmstrip shows " +
+                                                  std::string("several steps, --frame one"));
+    if (options.filmstrip &&
+        (*options.filmstrip < 2 || *options.filmstrip > static_cast<std::int64_t>(max_filmstrip_frames)))
+      throw InputError({"--filmstrip", 0, 0}, "must be in [2, " + std::to_string(max_filmstrip_frames) +
+                                                  "] (--frame K draws one step)");
+    if (!options.render.empty()) format = figure_format(options.render, "--render", true);
     if (options.episode && (*options.episode < 0 || *options.episode >= options.episodes))
       throw InputError({"--episode", 0, 0}, "must be in [0, " + std::to_string(options.episodes - 1) +
                                                 "] (--episodes " + std::to_string(options.episodes) + ")");
@@ -201,20 +218,52 @@ int eval_command(const EvalOptions& options) {
       trace.flush();
       if (!trace) throw std::runtime_error("cannot write " + options.trace);
     }
+    std::string drawing;  // what the render line says was drawn
     if (rendered >= 0) {
       recording.title = e.description() + ", episode " + std::to_string(rendered) + " (" +
                         (options.stochastic ? "stochastic" : "deterministic") + ")";
-      write_file_atomically(options.render, animated_svg(recording));
+      // Known only now: the episode's length bounds --frame and --filmstrip.
+      const auto recorded = static_cast<std::int64_t>(recording.returns.size());
+      const std::string length =
+          "episode " + std::to_string(rendered) + " has " + count(recorded - 1, "step");
+      std::string svg;
+      if (options.frame) {
+        const std::int64_t k = *options.frame;
+        if (k >= recorded || k < -recorded)
+          throw InputError({"--frame", 0, 0}, "must be in [0, " + std::to_string(recorded - 1) +
+                                                  "], or in [-" + std::to_string(recorded) +
+                                                  ", -1] from the end: " + length);
+        const auto step = static_cast<std::size_t>(k >= 0 ? k : recorded + k);
+        svg = still_svg(recording, step);
+        drawing = "a still of step " + std::to_string(step);
+      } else if (options.filmstrip) {
+        if (*options.filmstrip > recorded)
+          throw InputError({"--filmstrip", 0, 0},
+                           "must be at most " + std::to_string(recorded) +
+                               ", the states after reset and after each step: " + length);
+        const auto n = static_cast<std::size_t>(*options.filmstrip);
+        svg = filmstrip_svg(recording, n);
+        drawing = "a filmstrip of steps";
+        for (std::size_t s : filmstrip_steps(recording.returns.size(), n))
+          (drawing += ' ') += std::to_string(s);  // not " " + ...: GCC 12's -Wrestrict misfires on it
+      } else if (format == FigureFormat::png) {
+        svg = still_svg(recording, 0);
+        drawing = "a still of step 0 (a PNG does not play: --frame K or --filmstrip N draw others)";
+      } else {
+        svg = animated_svg(recording);
+        drawing = "an animation of " + count(recorded - 1, "step");
+      }
+      write_figure(options.render, format, svg);
     }
     const MeanInterval m = mean_interval(returns);
     const MeanInterval d = mean_interval(discounted);
-    std::printf("%s after %zu iterations (%s), %s policy, seed %llu\n", e.description().c_str(),
-                checkpoint.measured_iterations, options.source.c_str(),
+    std::printf("%s after %s (%s), %s policy, seed %llu\n", e.description().c_str(),
+                count(checkpoint.measured_iterations, "iteration").c_str(), options.source.c_str(),
                 options.stochastic ? "stochastic" : "deterministic", static_cast<unsigned long long>(seed));
     std::printf("episodes %zu, steps %zu, ended by the task %zu\n", m.n, steps, terminated);
     if (m.n >= 2)
-      std::printf("mean return %.6g, 95%% CI [%.6g, %.6g] (Student t, %zu episodes)\n", m.mean,
-                  m.mean - m.half_width, m.mean + m.half_width, m.n);
+      std::printf("mean return %.6g, 95%% CI [%.6g, %.6g] (Student t, %s)\n", m.mean, m.mean - m.half_width,
+                  m.mean + m.half_width, count(m.n, "episode").c_str());
     else
       std::printf("mean return %.6g, 95%% CI - (an interval needs at least 2 episodes)\n", m.mean);
     if (run.gamma != 1.0) {
@@ -225,10 +274,15 @@ int eval_command(const EvalOptions& options) {
     }
     if (!options.trace.empty()) std::printf("trace: %s\n", options.trace.c_str());
     if (rendered >= 0)
-      std::printf("render: %s (episode %lld, %s)\n", options.render.c_str(), static_cast<long long>(rendered),
+      std::printf("render: %s (episode %lld, %s; %s)\n", options.render.c_str(),
+                  static_cast<long long>(rendered),
                   recording.scenes.empty() ? "observations against time; the task does not draw itself"
-                                           : "the task's drawing");
+                                           : "the task's drawing",
+                  drawing.c_str());
     return exit_success;
+  } catch (const InputError&) {
+    std::fflush(stdout);
+    return report_error(std::current_exception());
   } catch (const std::exception& e) {
     std::fflush(stdout);
     std::cerr << "pois: evaluation failed: " << e.what() << "\n";

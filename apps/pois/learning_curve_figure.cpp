@@ -1,9 +1,5 @@
 #include "learning_curve_figure.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,11 +7,10 @@
 #include <limits>
 #include <sstream>
 
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
 #include "statistics.hpp"
-
-extern char** environ;
 
 namespace pois::app {
 
@@ -65,30 +60,6 @@ std::string escape(const std::string& s) {
 const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
-bool run_quietly(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return false;
-  int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return false;
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
-
-bool is_png(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  char magic[8] = {};
-  in.read(magic, 8);
-  return in && std::string(magic + 1, 3) == "PNG";
-}
-
 }  // namespace
 
 Series read_series(const std::string& input, const std::string& x_axis) {
@@ -109,7 +80,10 @@ Series read_series(const std::string& input, const std::string& x_axis) {
     s.low = t.values("return_ci_low", p.string());
     s.high = t.values("return_ci_high", p.string());
     const auto seeds = t.values("seeds", p.string());
-    if (!seeds.empty()) s.label += " (" + std::to_string(static_cast<long>(seeds.front())) + " seeds)";
+    if (!seeds.empty()) {
+      s.band = count(static_cast<long>(seeds.front()), "seed");
+      s.label += " (" + s.band + ")";
+    }
   } else if (fs::exists(dir / "progress.csv", ec)) {
     const fs::path p = dir / "progress.csv";
     const CsvTable t = CsvTable::read(p);
@@ -117,13 +91,18 @@ Series read_series(const std::string& input, const std::string& x_axis) {
     s.y = t.values("return_mean", p.string());
     const auto sd = t.values("return_std", p.string());
     const auto episodes = t.values("episodes", p.string());
+    bool same_batches = true;
     for (std::size_t i = 0; i < s.y.size(); ++i) {
       const double n = episodes[i] - (i ? episodes[i - 1] : 0.0);
+      same_batches = same_batches && n == episodes[0];
       // return_std divides by N; the interval uses the sample deviation.
       const double half = n > 1 ? student_t_quantile(0.975, n - 1) * sd[i] / std::sqrt(n - 1) : nan;
       s.low.push_back(s.y[i] - half);
       s.high.push_back(s.y[i] + half);
     }
+    s.band = same_batches && !episodes.empty()
+                 ? "each batch's " + count(static_cast<long>(episodes[0]), "episode")
+                 : std::string("each batch's episodes");
   } else {
     throw InputError({input, 0, 0},
                      "neither a run directory (progress.csv) nor a sweep directory (aggregate.csv)");
@@ -134,8 +113,30 @@ Series read_series(const std::string& input, const std::string& x_axis) {
 
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
                                const std::string& title, const std::string& subtitle) {
-  const double width = 860, height = 540;
-  const double left = 88, right = 28, top = title.empty() ? 24 : (subtitle.empty() ? 52 : 70), bottom = 66;
+  // The caption: per distinct band, the series whose band it is (named when there are several).
+  std::vector<std::pair<std::string, std::vector<std::string>>> bands;
+  for (const auto& s : series) {
+    if (s.band.empty()) continue;
+    auto it = std::find_if(bands.begin(), bands.end(), [&](const auto& b) { return b.first == s.band; });
+    if (it == bands.end()) it = bands.insert(bands.end(), {s.band, {}});
+    it->second.push_back(s.label);
+  }
+  std::vector<std::string> caption;
+  for (const auto& [band, labels] : bands) {
+    std::string line = "band";
+    if (bands.size() > 1) {
+      line += " of ";
+      for (std::size_t i = 0; i < labels.size(); ++i) line += (i ? ", " : "") + labels[i];
+    }
+    caption.push_back(line + ": 95% Student-t interval of the mean over " + band);
+  }
+  // The caption goes below the axes, which keep their size.
+  const double axes_height = 540, caption_line = 17;
+  const double caption_height =
+      caption.empty() ? 0.0 : 8 + caption_line * static_cast<double>(caption.size());
+  const double width = 860, height = axes_height + caption_height;
+  const double left = 88, right = 28, top = title.empty() ? 24 : (subtitle.empty() ? 52 : 70),
+               bottom = 66 + caption_height;
   const double pw = width - left - right, ph = height - top - bottom;
 
   double xmin = 0, xmax = -std::numeric_limits<double>::infinity();
@@ -198,7 +199,7 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   const char* x_label = x_axis == "iterations"  ? "iterations"
                         : x_axis == "timesteps" ? "environment steps"
                                                 : "trajectories";
-  o << "<text x=\"" << left + pw / 2 << "\" y=\"" << height - 18
+  o << "<text x=\"" << left + pw / 2 << "\" y=\"" << axes_height - 18
     << "\" text-anchor=\"middle\" font-size=\"15\">" << x_label << "</text>\n"
     << "<text transform=\"translate(24 " << top + ph / 2
     << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">"
@@ -283,23 +284,13 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
       << "\" stroke=\"" << palette[k % 10] << "\" stroke-width=\"2.2\"/>\n"
       << "<text x=\"" << best_x + 44 << "\" y=\"" << y + 5 << "\">" << escape(series[k].label) << "</text>\n";
   }
-  o << "</g>\n</svg>\n";
+  o << "</g>\n";
+  for (std::size_t i = 0; i < caption.size(); ++i)
+    o << "<text class=\"caption\" x=\"" << left << "\" y=\""
+      << axes_height + caption_line * static_cast<double>(i + 1) << "\" font-size=\"12\" fill=\"#444\">"
+      << escape(caption[i]) << "</text>\n";
+  o << "</svg>\n";
   return o.str();
-}
-
-std::string convert_to_png(const fs::path& svg_path, const fs::path& png_path) {
-  std::error_code ec;
-  fs::remove(png_path, ec);
-  if (run_quietly({"rsvg-convert", "-b", "white", "-o", png_path.string(), svg_path.string()}) &&
-      is_png(png_path))
-    return "rsvg-convert";
-  fs::remove(png_path, ec);
-  if (run_quietly(
-          {"convert", "-background", "white", "-density", "96", svg_path.string(), png_path.string()}) &&
-      is_png(png_path))
-    return "ImageMagick";
-  fs::remove(png_path, ec);
-  return "";
 }
 
 }  // namespace pois::app

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "figure_file.hpp"  // convert_to_png, for the figures' PNG copies
+
 namespace pois::app {
 
 struct Series {
@@ -15,6 +17,9 @@ struct Series {
   std::vector<double> x, y, low, high;
   std::optional<double> reference;  // drawn dashed in the series' colour, labelled
   std::string reference_label;      // e.g. "paper A-POIS"
+  // What the band's interval is over, said in the figure's caption: "3 seeds" (a sweep) or
+  // "each batch's 100 episodes" (a run); empty: not said.
+  std::string band;
 };
 
 // A run directory (progress.csv: batch mean with its t interval over the batch's episodes)
@@ -22,12 +27,9 @@ struct Series {
 // trajectories, iterations or timesteps. Throws InputError naming `input`.
 Series read_series(const std::string& input, const std::string& x_axis);
 
-// The whole SVG document; `subtitle` (may be empty) is a smaller line under the title.
+// The whole SVG document; `subtitle` (may be empty) is a smaller line under the title. A
+// caption under the axes says what each band is over (Series::band), one line per kind.
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
                                const std::string& title, const std::string& subtitle = "");
-
-// Writes `svg_path` as PNG with the first converter that works here (rsvg-convert, then
-// ImageMagick); returns its name, or "" when none does.
-std::string convert_to_png(const std::filesystem::path& svg_path, const std::filesystem::path& png_path);
 
 }  // namespace pois::app

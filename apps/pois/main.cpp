@@ -33,8 +33,18 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--seed", eval.seed, "Evaluation seed (default: the run's seed)")->check(uint64_flag);
   eval_cmd->add_option("--trace", eval.trace, "Write every step to this CSV file");
   eval_cmd->add_option("--render", eval.render,
-                       "Write one episode as an animated SVG (the task's drawing, or its observations)");
+                       "Write one episode as an animated SVG (the task's drawing, or its observations), or "
+                       "as a still PNG (FILE.png, with rsvg-convert)");
   eval_cmd->add_option("--episode", eval.episode, "The episode --render draws, 0 to episodes - 1 (default 0)")
+      ->check(int64_flag);
+  eval_cmd
+      ->add_option(
+          "--frame", eval.frame,
+          "--render draws a still of this step (0: after reset; negative from the end, -1: the last)")
+      ->check(int64_flag);
+  eval_cmd
+      ->add_option("--filmstrip", eval.filmstrip,
+                   "--render draws this many steps side by side, first to last (2 to 32)")
       ->check(int64_flag);
   eval_cmd->add_flag(
       "--stochastic", eval.stochastic,

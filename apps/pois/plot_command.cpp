@@ -3,10 +3,6 @@
 // A sweep (aggregate.csv) shows the mean over seeds with its Student-t band; a single
 // run (progress.csv) the batch mean return with the band t_{0.975,N-1} s / sqrt(N) over
 // its N episodes. FILE.png is written too when rsvg-convert or ImageMagick works here.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,12 +12,11 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "core/count.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
 #include "learning_curve_figure.hpp"
 #include "statistics.hpp"
-
-extern char** environ;
 
 namespace pois::app {
 
@@ -39,8 +34,7 @@ int plot_command(const PlotOptions& o) {
       throw InputError({"--label", 0, 0},
                        "give one label per input (" + std::to_string(o.inputs.size()) + ")");
     const fs::path out(o.out);
-    if (out.extension() != ".svg")
-      throw InputError({"-o", 0, 0}, o.out + ": the figure is written as SVG; name it .svg");
+    figure_format(o.out, "-o", false);  // SVG only: the PNG is written beside it
     for (std::size_t i = 0; i < o.inputs.size(); ++i) {
       series.push_back(read_series(o.inputs[i], o.x));
       if (!o.labels.empty()) series.back().label = o.labels[i];
@@ -65,7 +59,7 @@ int plot_command(const PlotOptions& o) {
   } catch (...) {
     return report_error(std::current_exception());
   }
-  std::printf("figure: %s (%zu series)\n", o.out.c_str(), series.size());
+  std::printf("figure: %s (%s)\n", o.out.c_str(), count(series.size(), "series", "series").c_str());
   if (o.png) {
     fs::path png = fs::path(o.out).replace_extension(".png");
     const std::string tool = convert_to_png(o.out, png);

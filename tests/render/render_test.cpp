@@ -305,6 +305,161 @@ TEST_F(Render, BadFlagsAreRefusedByName) {
   EXPECT_FALSE(fs::exists(dir_ / "a.svg"));
 }
 
+// The width and height a PNG file's IHDR chunk records (0, 0 when it is no PNG).
+std::pair<unsigned, unsigned> png_size(const std::string& png) {
+  if (png.size() < 24 || png.compare(1, 3, "PNG") != 0) return {0, 0};
+  const auto be32 = [&](std::size_t at) {
+    unsigned v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(png[at + i]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+bool rsvg_convert_installed() {
+  return std::system("command -v rsvg-convert >/dev/null 2>&1") == 0;
+}
+
+// Issue 27, item 2: a .png is a PNG (a still: a PNG does not play), or refused by name; any
+// other suffix is refused. Nothing is written under another format's name.
+TEST_F(Render, PngIsAPngOrRefusedNamingTheFlag) {
+  const fs::path d = small_run("run", 2);
+  Result r = run({"eval", d.string(), "--episodes", "1", "--render", (dir_ / "episode.pdf").string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--render: " + (dir_ / "episode.pdf").string() + ": writes SVG or PNG"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "episode.pdf"));
+  // No converter on the PATH: refused before any episode runs.
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", (dir_ / "no-tools").c_str(), 1);
+  r = run({"eval", d.string(), "--episodes", "1", "--render", (dir_ / "episode.png").string()});
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--render: " + (dir_ / "episode.png").string() + ": a PNG needs rsvg-convert"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(dir_ / "episode.png"));
+
+  if (!rsvg_convert_installed()) GTEST_SKIP() << "rsvg-convert (package librsvg2-bin) is not installed";
+  r = run({"eval", d.string(), "--episodes", "1", "--render", (dir_ / "episode.png").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("a still of step 0"), std::string::npos) << r.out;
+  const auto [width, height] = png_size(slurp(dir_ / "episode.png"));
+  // The picture's own size: the SVG's width and height in pixels.
+  r = run({"eval", d.string(), "--episodes", "1", "--render", (dir_ / "episode.svg").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string svg = slurp(dir_ / "episode.svg");
+  EXPECT_EQ(width,
+            static_cast<unsigned>(std::lround(attribute_number(svg.substr(0, svg.find('>')), "width"))));
+  EXPECT_EQ(height,
+            static_cast<unsigned>(std::lround(attribute_number(svg.substr(0, svg.find('>')), "height"))));
+  // Nothing temporary is left beside it.
+  for (const auto& entry : fs::directory_iterator(dir_))
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+// Issue 27, item 3: --frame K is the animation's frame K alone, --filmstrip N shows N steps
+// from the first to the last side by side; neither animates.
+TEST_F(Render, FrameAndFilmstripDrawStills) {
+  std::size_t steps = 0;
+  const std::string animated =
+      render(manifests + "/cartpole-classic-ppois.toml", {"run.horizon=40"}, 0, &steps);
+  ASSERT_GE(steps, 6u);
+  const auto all = frames(animated);
+  ASSERT_EQ(all.size(), steps + 1);
+  const fs::path d = dir_ / "run";
+  const auto still = [&](const std::vector<std::string>& flags) {
+    std::vector<std::string> args = {"eval", d.string(), "--episodes",
+                                     "1",    "--render", (dir_ / "still.svg").string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    const std::string text = slurp(dir_ / "still.svg");
+    EXPECT_EQ(xml_problem(text), "");
+    EXPECT_EQ(text.find("<animate"), std::string::npos);
+    return text;
+  };
+  const auto without_animation = [](std::string body) {
+    const std::size_t at = body.find("<animate ");
+    return at == std::string::npos ? body : body.erase(at, body.find("/>", at) + 3 - at);
+  };
+  auto f = frames(still({"--frame", "5"}));
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].step, 5u);
+  EXPECT_EQ(f[0].body, without_animation(all[5].body));
+  f = frames(still({"--frame", "-1"}));
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].step, steps);
+  EXPECT_EQ(f[0].body, without_animation(all[steps].body));
+
+  const std::string strip = still({"--filmstrip", "4"});
+  f = frames(strip);
+  ASSERT_EQ(f.size(), 4u);
+  const std::vector<std::size_t> expected = {0, (steps + 1) / 3, (2 * steps + 1) / 3, steps};
+  for (std::size_t j = 0; j < 4; ++j) {
+    EXPECT_EQ(f[j].step, expected[j]) << j;
+    EXPECT_EQ(f[j].body, without_animation(all[expected[j]].body)) << j;
+  }
+  std::size_t panels = 0;
+  for (std::size_t at = strip.find("class=\"panel\""); at != std::string::npos;
+       at = strip.find("class=\"panel\"", at + 1))
+    ++panels;
+  EXPECT_EQ(panels, 4u);
+  // Four pictures wide.
+  const double one = attribute_number(animated.substr(0, animated.find('>')), "width");
+  EXPECT_NEAR(attribute_number(strip.substr(0, strip.find('>')), "width"), 4 * one + 3 * 8, 0.01);
+
+  // Bad values are refused by name, and nothing is written.
+  fs::remove(dir_ / "still.svg");
+  const std::string last = std::to_string(steps);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"--frame", std::to_string(steps + 1)}, "--frame: must be in [0, " + last + "]"},
+      {{"--frame", "-" + std::to_string(steps + 2)}, "--frame: must be in [0, " + last + "]"},
+      {{"--filmstrip", "1"}, "--filmstrip: must be in [2, 32]"},
+      {{"--filmstrip", "33"}, "--filmstrip: must be in [2, 32]"},
+      {{"--filmstrip", "3", "--frame", "2"}, "--filmstrip: and --frame exclude each other"},
+      {{"--frame", "x"}, "--frame"}};
+  for (const auto& [flags, message] : bad) {
+    std::vector<std::string> args = {"eval", d.string(), "--episodes",
+                                     "1",    "--render", (dir_ / "still.svg").string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << flags[0] << " " << flags[1];
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "still.svg")) << flags[0] << " " << flags[1];
+  }
+  Result r = run({"eval", d.string(), "--frame", "2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--frame: chooses the step --render draws"), std::string::npos) << r.err;
+  r = run({"eval", d.string(), "--filmstrip", "2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--filmstrip: "), std::string::npos) << r.err;
+
+  if (!rsvg_convert_installed()) GTEST_SKIP() << "rsvg-convert (package librsvg2-bin) is not installed";
+  r = run(
+      {"eval", d.string(), "--episodes", "1", "--render", (dir_ / "strip.png").string(), "--filmstrip", "3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("a filmstrip of steps 0 "), std::string::npos) << r.out;
+  EXPECT_EQ(png_size(slurp(dir_ / "strip.png")).first, static_cast<unsigned>(std::lround(3 * one + 2 * 8)));
+}
+
+TEST_F(Render, AFilmstripLongerThanTheEpisodeIsRefused) {
+  std::size_t steps = 0;
+  render(walk_manifest(5), {}, 0, &steps);
+  ASSERT_EQ(steps, 5u);
+  const Result r = run({"eval", (dir_ / "run").string(), "--episodes", "1", "--render",
+                        (dir_ / "strip.svg").string(), "--filmstrip", "7"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(
+      r.err.find("--filmstrip: must be at most 6, the states after reset and after each step: episode 0 "
+                 "has 5 steps"),
+      std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "strip.svg"));
+}
+
 // Headless Chromium (Debian's `chromium`, not part of the Quick start): a screenshot in
 // the middle of the animation differs from one at its start.
 TEST_F(Render, PlaysInChromium) {

@@ -2,7 +2,7 @@
 # directory under faults (locks, damaged files, a full disk).
 pois_add_test(NAME workflow_tests
   SOURCES checkpoint_test.cpp run_directory_test.cpp workflow_test.cpp hardening_test.cpp study_test.cpp
-    batch_files_test.cpp
+    batch_files_test.cpp figure_test.cpp
   LINK pois_framework)
 target_compile_definitions(workflow_tests PRIVATE
   POIS_EXECUTABLE="$<TARGET_FILE:pois>"
