@@ -69,6 +69,9 @@ set(POIS_ABI_SOURCE "${PROJECT_SOURCE_DIR}/sdk/src/abi_tag.cpp")
 add_subdirectory(framework)
 add_subdirectory(plugins)
 add_subdirectory(apps)
+# The documentation (and its pictures) the README sends readers to, for an installed pois.
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pois/docs)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/pois)
 
 if(POIS_BUILD_TESTS)
   enable_testing()

@@ -17,6 +17,9 @@ set(POIS_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/pois")
 install(TARGETS pois_sdk EXPORT poisTargets)
 install(DIRECTORY include/pois DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES src/abi_tag.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/pois)
+# The example plugin projects (docs/writing-plugins.md), each buildable against the installed
+# package on its own; a build directory made inside one is not shipped.
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pois/examples REGEX "/build[^/]*$" EXCLUDE)
 install(EXPORT poisTargets NAMESPACE pois:: DESTINATION ${POIS_CMAKE_INSTALL_DIR})
 configure_package_config_file(cmake/poisConfig.cmake.in
   "${CMAKE_CURRENT_BINARY_DIR}/poisConfig.cmake"

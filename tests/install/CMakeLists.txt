@@ -1,4 +1,7 @@
-# Installs pois to a temporary prefix, builds sdk/examples/point-mass and every other
+# Installs pois to a temporary prefix; checks that the docs, the study files and the example
+# projects are installed under share/pois/ (the examples equal to sdk/examples/), that every
+# manifest a study file names resolves there, validates, and that `pois study` runs an
+# installed study file (one seed, one iteration). Builds share/pois/examples/point-mass and every other
 # example (a step rule, an action policy, a controller, a hyperpolicy with its divergence,
 # an optimizer, a value function) against the installed package only, without a build
 # type (pois_add_plugin's Release default), installs each there, and runs its manifest

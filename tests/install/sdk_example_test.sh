@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # usage: sdk_example_test.sh BUILD_DIR EXAMPLE_DIR WORK_DIR TESTKIT_SOURCE
+# (EXAMPLE_DIR: sdk/examples/point-mass of the source tree, compared with its installed copy,
+# which the test builds.)
 set -euo pipefail
 build=$1 example=$2 work=$3 testkit=$4
 rm -rf "$work"
@@ -15,6 +17,23 @@ test -f "$prefix/include/pois/value_function.hpp"
 for plugin in analytic box2d critics gaussian linesearch mujoco nlopt; do
   test -f "$prefix/lib/pois/pois-$plugin.so" || { echo "FAIL: plugin $plugin not installed" >&2; exit 1; }
 done
+
+echo "== the docs, the studies and the example projects are installed under share/pois"
+share=$prefix/share/pois
+for f in README.md docs/workflow.md docs/images/eval-render-cartpole-classic.png examples/point-mass/CMakeLists.txt \
+  studies/paper-linear.toml manifests/paper/cartpole-ppois.toml; do
+  test -f "$share/$f" || { echo "FAIL: $share/$f is not installed" >&2; exit 1; }
+done
+diff -r "$(dirname "$example")" "$share/examples" >"$work/examples-diff.txt" ||
+  { echo "FAIL: share/pois/examples differs from sdk/examples" >&2; cat "$work/examples-diff.txt" >&2; exit 1; }
+# Every manifest a study file names (relative to the study file) is installed where that path leads.
+for study in "$share"/studies/*.toml; do
+  sed -n 's/^ *manifest *= *"\([^"]*\)".*/\1/p' "$study" | while read -r manifest; do
+    test -f "$share/studies/$manifest" || { echo "FAIL: $study names $manifest: no $share/studies/$manifest" >&2; exit 1; }
+    echo "$share/studies/$manifest"
+  done
+done | sort -u >"$work/study-manifests.txt"
+test "$(wc -l <"$work/study-manifests.txt")" -gt 20 || { echo "FAIL: the study files name too few manifests" >&2; exit 1; }
 
 echo "== the installed app links neither Box2D, NLopt nor MuJoCo"
 # ldd's output is read whole before it is searched: with pipefail, grep -q quitting at its first
@@ -34,6 +53,19 @@ if [[ -x $prefix/bin/pois-mpi ]] && ! grep -q 'libmpi' <<<"$(ldd "$prefix/bin/po
   echo "FAIL: pois-mpi does not link MPI" >&2
   exit 1
 fi
+
+echo "== the installed studies run from the installed prefix"
+while read -r manifest; do
+  "$prefix/bin/pois" validate "$manifest" >/dev/null || { echo "FAIL: $manifest does not validate" >&2; exit 1; }
+done <"$work/study-manifests.txt"
+"$prefix/bin/pois" study "$share/studies/swing-up-angle.toml" --out "$work/study" --seeds 1 --iterations 1 \
+  --jobs 2 --no-png --set run.episodes=2 --set run.horizon=5 >"$work/study.log" ||
+  { echo "FAIL: pois study on the installed swing-up-angle.toml" >&2; cat "$work/study.log" >&2; exit 1; }
+test -f "$work/study/inverted-pendulum-angle.svg"
+test "$(($(wc -l <"$work/study/final.csv") - 1))" -eq 4 || { echo "FAIL: final.csv has not 4 curves" >&2; exit 1; }
+
+# The examples are built from their installed copies from here on.
+example=$share/examples/$(basename "$example")
 
 echo "== build the example against the installed package only (no build type: Release by default)"
 cmake -S "$example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >"$work/configure.log"
@@ -110,7 +142,7 @@ echo "== the installed mujoco plugin finds the models installed beside it"
 test -f "$prefix/lib/pois/mujoco/swimmer.xml"
 "$prefix/bin/pois" plugins --verbose >"$work/plugins-verbose.txt"
 grep -q "inverted-double-pendulum" "$work/plugins-verbose.txt"
-"$prefix/bin/pois" run "$example/../../../apps/manifests/paper/swimmer-ppois.toml" --out "$work/swimmer" --quiet \
+"$prefix/bin/pois" run "$share/manifests/paper/swimmer-ppois.toml" --out "$work/swimmer" --quiet \
   --set run.iterations=1 --set run.episodes=2 --set run.horizon=5
 grep -q '"status": "complete"' "$work/swimmer/summary.json"
 echo "install.sdk_example: ok"
