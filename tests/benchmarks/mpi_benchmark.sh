@@ -11,7 +11,10 @@
 # only as good as the cores that were free.
 set -euo pipefail
 build=$1 work=${2:-/tmp/pois-mpi-benchmark}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+if [[ $(id -u) -eq 0 ]]; then
+  echo "running as root: OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (mpirun refuses root without them)"
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
 mpirun=(mpirun --oversubscribe --mca btl self,vader)
 manifests=$(cd "$(dirname "$0")/../../apps/manifests" && pwd)
 rm -rf "$work"

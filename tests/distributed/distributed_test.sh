@@ -14,7 +14,10 @@
 set -euo pipefail
 mode=$1 bin=$2 work=$3 manifest=$4
 shift 4
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+if [[ $(id -u) -eq 0 ]]; then
+  echo "running as root: OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (mpirun refuses root without them)"
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
 # One node, shared memory only (no network interfaces probed).
 mpirun=(mpirun --oversubscribe --mca btl self,vader)
 rm -rf "$work"
