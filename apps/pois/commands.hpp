@@ -63,6 +63,7 @@ struct PlotOptions {
   std::vector<std::string> inputs;  // run or sweep directories
   std::string out;                  // .svg
   std::string x = "trajectories";   // trajectories, iterations, timesteps
+  std::string y = "return_mean";    // a progress.csv column (run directories)
   std::vector<std::string> labels;  // legend entries (default: directory names)
   std::string title;
   bool png = true;  // also FILE.png when a converter exists

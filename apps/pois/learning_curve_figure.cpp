@@ -62,7 +62,7 @@ const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
 
 }  // namespace
 
-Series read_series(const std::string& input, const std::string& x_axis) {
+Series read_series(const std::string& input, const std::string& x_axis, const std::string& y_column) {
   const fs::path dir(input);
   const char* x_column = x_axis == "iterations"  ? "iteration"
                          : x_axis == "timesteps" ? "timesteps"
@@ -72,6 +72,25 @@ Series read_series(const std::string& input, const std::string& x_axis) {
   if (s.label.empty() || s.label == ".")
     s.label = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   std::error_code ec;
+  if (y_column != "return_mean") {
+    const fs::path p = dir / "progress.csv";
+    if (!fs::exists(p, ec))
+      throw InputError({"--y", 0, 0}, y_column + ": " + input +
+                                          " is not a run directory (only a run's progress.csv has every column)");
+    const CsvTable t = CsvTable::read(p);
+    if (std::find(t.columns.begin(), t.columns.end(), y_column) == t.columns.end())
+      throw InputError({"--y", 0, 0}, p.string() + " has no column \"" + y_column + "\"");
+    const auto x = t.values(x_column, p.string()), y = t.values(y_column, p.string());
+    for (std::size_t i = 0; i < y.size(); ++i)
+      if (std::isfinite(y[i])) {  // empty cells: not computed (the last, measured batch)
+        s.x.push_back(x[i]);
+        s.y.push_back(y[i]);
+        s.low.push_back(y[i]);
+        s.high.push_back(y[i]);
+      }
+    if (s.y.empty()) throw InputError({input, 0, 0}, "has no finite \"" + y_column + "\" to plot");
+    return s;
+  }
   if (fs::exists(dir / "aggregate.csv", ec)) {
     const fs::path p = dir / "aggregate.csv";
     const CsvTable t = CsvTable::read(p);
@@ -112,7 +131,8 @@ Series read_series(const std::string& input, const std::string& x_axis) {
 }
 
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
-                               const std::string& title, const std::string& subtitle) {
+                               const std::string& title, const std::string& subtitle,
+                               const std::string& y_label) {
   // The caption: per distinct band, the series whose band it is (named when there are several).
   std::vector<std::pair<std::string, std::vector<std::string>>> bands;
   for (const auto& s : series) {
@@ -219,7 +239,7 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
     << "\" text-anchor=\"middle\" font-size=\"15\">" << x_label << "</text>\n"
     << "<text transform=\"translate(24 " << top + ph / 2
     << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">"
-    << "average return</text>\n</g>\n";
+    << y_label << "</text>\n</g>\n";
 
   // Bands, then lines on top.
   for (std::size_t k = 0; k < series.size(); ++k) {

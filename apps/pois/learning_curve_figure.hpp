@@ -24,12 +24,16 @@ struct Series {
 
 // A run directory (progress.csv: batch mean with its t interval over the batch's episodes)
 // or a sweep directory (aggregate.csv: mean over seeds with its t interval). `x_axis` is
-// trajectories, iterations or timesteps. Throws InputError naming `input`.
-Series read_series(const std::string& input, const std::string& x_axis);
+// trajectories, iterations or timesteps. `y_column` other than return_mean plots that
+// progress.csv column of a run directory (an algorithm's own included), without a band, at
+// the iterations that have a value. Throws InputError naming `input` (or --y).
+Series read_series(const std::string& input, const std::string& x_axis,
+                   const std::string& y_column = "return_mean");
 
 // The whole SVG document; `subtitle` (may be empty) is a smaller line under the title. A
 // caption under the axes says what each band is over (Series::band), one line per kind.
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
-                               const std::string& title, const std::string& subtitle = "");
+                               const std::string& title, const std::string& subtitle = "",
+                               const std::string& y_label = "average return");
 
 }  // namespace pois::app

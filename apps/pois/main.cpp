@@ -87,6 +87,9 @@ int main(int argc, char** argv) {
       ->add_option("-o,--out", plot.out, "Figure file (.svg); for a study directory, a directory of figures")
       ->required();
   plot_cmd->add_option("--x", plot.x, "x axis: trajectories (default), iterations or timesteps");
+  plot_cmd->add_option("--y", plot.y,
+                       "y axis: return_mean (default, with its band), or any other progress.csv column of "
+                       "run directories, an algorithm's own columns included");
   plot_cmd->add_option("--label", plot.labels, "Legend entry per input, in order (repeatable)")
       ->take_all()
       ->allow_extra_args(false);

@@ -36,7 +36,7 @@ int plot_command(const PlotOptions& o) {
     const fs::path out(o.out);
     figure_format(o.out, "-o", false);  // SVG only: the PNG is written beside it
     for (std::size_t i = 0; i < o.inputs.size(); ++i) {
-      series.push_back(read_series(o.inputs[i], o.x));
+      series.push_back(read_series(o.inputs[i], o.x, o.y));
       if (!o.labels.empty()) series.back().label = o.labels[i];
     }
     // Same-named directories (sweeps/a/seed-1, sweeps/b/seed-1) are told apart by their parent.
@@ -54,7 +54,7 @@ int plot_command(const PlotOptions& o) {
     }
     std::ofstream file(out, std::ios::binary | std::ios::trunc);
     if (!file) throw InputError({"-o", 0, 0}, "cannot write " + o.out);
-    file << learning_curve_svg(series, o.x, o.title);
+    file << learning_curve_svg(series, o.x, o.title, "", o.y == "return_mean" ? "average return" : o.y);
     if (!file.flush()) throw std::runtime_error("cannot write " + o.out);
   } catch (...) {
     return report_error(std::current_exception());

@@ -39,9 +39,9 @@ ParamSchema MlpValueFunction::schema() {
       .real("learning_rate", 3e-4, "Adam step size (ppo1 run_mujoco optim_stepsize 3e-4)")
       .greater_than(0.0)
       .integer("epochs", 10, "passes over the batch per fit (ppo1 run_mujoco optim_epochs 10)")
-      .at_least(1)
+      .range(1, 1e4)
       .integer("minibatch", 64, "samples per Adam step (ppo1 run_mujoco optim_batchsize 64)")
-      .at_least(1)
+      .range(1, 1e8)
       .real("adam_epsilon", 1e-5, "Adam's epsilon (ppo1 pposgd_simple adam_epsilon 1e-5)")
       .greater_than(0.0)
       .boolean("normalize_observations", true,

@@ -13,7 +13,7 @@ ParamSchema ParabolicLineSearch::schema() {
       .real("tolerance", 1e-4, "stop when the gain improves by at most this")
       .at_least(0.0)
       .integer("max_iterations", 30, "surrogate evaluations per step at most")
-      .at_least(1);
+      .range(1, 1e6);
 }
 
 ParabolicLineSearch::ParabolicLineSearch(const Params& params, const Context& /*context*/)

@@ -322,7 +322,8 @@ ParamSchema NloptOptimizer::schema() {
            "maximise the bound, or the estimate subject to d2 <= d_max");
   s.real("d_max", 1.1, "trust-region radius on the Renyi divergence d2 (mode trust-region)")
       .greater_than(1.0);
-  s.integer("max_evaluations", 200, "NLopt maxeval: objective evaluations per offline phase").at_least(1);
+  // NLopt counts evaluations in an int.
+  s.integer("max_evaluations", 200, "NLopt maxeval: objective evaluations per offline phase").range(1, 1e9);
   s.real("xtol_rel", 1e-6, "NLopt relative tolerance on x (0: off)").at_least(0.0);
   s.real("ftol_rel", 1e-8, "NLopt relative tolerance on the objective (0: off)").at_least(0.0);
   s.real("ftol_abs", 1e-6, "NLopt absolute tolerance on the objective (0: off)").at_least(0.0);

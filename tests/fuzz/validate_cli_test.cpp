@@ -238,3 +238,51 @@ TEST_F(ValidateCli, MutantsExitZeroOrTwoWithTheirPlace) {
   EXPECT_GT(refused, 0);
   std::printf("%d refused, %d accepted\n", refused, accepted);
 }
+
+// Issue 28, items 5 and 6: integer settings were cut to 32 bits (epochs=4294967326 ran as
+// 30, minibatch=4294967297 as 1, 2147483648 as a negative count) or exhausted memory
+// (minibatch=1e12: bad_alloc, exit 1). Each is refused at its flag, against its type and a
+// sensible limit, before anything runs.
+TEST_F(ValidateCli, RefusesIntegerSettingsBeyondTheirTypeAndLimits) {
+  const std::string ppo = manifests + "/baselines/cartpole-classic-ppo.toml";
+  const std::string trpo = manifests + "/baselines/cartpole-classic-trpo.toml";
+  for (const char* o : {"algorithm.epochs=2147483648", "algorithm.epochs=4294967326", "algorithm.epochs=-2147483648",
+                        "algorithm.minibatch=4294967297", "algorithm.minibatch=4294967296",
+                        "algorithm.minibatch=2147483648", "algorithm.minibatch=1000000000000"})
+    expect_refused_at_flag(validate(ppo, {o}), o, "must be in [1, ");
+  for (const char* o : {"algorithm.cg_iterations=4294967297", "algorithm.max_backtracks=2147483648"})
+    expect_refused_at_flag(validate(trpo, {o}), o, "must be in [1, 10000]");
+  for (const char* o : {"step.max_iterations=4294967297", "step.max_iterations=2147483648"})
+    expect_refused_at_flag(validate(shipped("lqg-ppois.toml"), {o}), o, "must be in [1, 1000000]");
+  EXPECT_EQ(validate(ppo, {"algorithm.epochs=10000", "algorithm.minibatch=100000000"}).code, 0);
+}
+
+// Algorithms are found by name over every plugin library; an unknown name lists the known
+// ones, a plugin that lacks the algorithm lists what it has.
+TEST_F(ValidateCli, AlgorithmNamesAndPluginsAreRefusedAtTheirKeys) {
+  const std::string text = "[algorithm]\nname = \"p-pios\"\n\n[policy]\nplugin = \"gaussian\"\n"
+                           "component = \"linear-controller\"\n\n[environment]\nplugin = \"analytic\"\n"
+                           "component = \"lqg\"\n";
+  const fs::path bad = write("bad.toml", text);
+  Result r = validate(bad.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind(bad.string() + ":" + position_of(text, "\"p-pios\"") + ": unknown algorithm \"p-pios\"", 0), 0u)
+      << r.err;
+  for (const char* known : {"a-pois", "n-pois", "p-pois", "pgpe", "ppo", "reinforce", "trpo"})
+    EXPECT_NE(r.err.find(known), std::string::npos) << known << "\n" << r.err;
+
+  const std::string wrong = replaced(text, "name = \"p-pios\"", "name = \"p-pois\"\nplugin = \"baselines\"");
+  const fs::path other = write("other.toml", wrong);
+  r = validate(other.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("plugin \"baselines\" has no algorithm \"p-pois\" (it has: pgpe, ppo, reinforce, trpo)"),
+            std::string::npos)
+      << r.err;
+
+  const std::string named = replaced(text, "name = \"p-pios\"", "name = \"p-pois\"\nplugin = \"pois\"");
+  EXPECT_EQ(validate(write("named.toml", named).string()).code, 0);
+  const std::string missing = replaced(text, "name = \"p-pios\"", "name = \"p-pois\"\nplugin = \"poiss\"");
+  r = validate(write("missing.toml", missing).string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("no plugin library \"poiss\""), std::string::npos) << r.err;
+}

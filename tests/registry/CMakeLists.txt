@@ -1,5 +1,11 @@
 pois_add_plugin(NAME testkit SOURCES testkit/testkit.cpp NO_INSTALL)
 set_target_properties(pois-plugin-testkit PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_PLUGIN_DIR}")
+# Test algorithms, one of them named p-pois: a directory of their own, so that only the
+# tests that ask for them search it.
+set(POIS_TEST_ALGORITHM_DIR "${POIS_TEST_PLUGIN_DIR}/algorithms")
+pois_add_plugin(NAME algokit SOURCES testkit/algorithms.cpp NO_INSTALL)
+set_target_properties(pois-plugin-algokit PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${POIS_TEST_ALGORITHM_DIR}")
+add_dependencies(pois-plugin-testkit pois-plugin-algokit)
 
 # A plugin of the previous SDK ABI (every other tag field the host's), which the host
 # must refuse; built with the testkit, on which every loader test depends.
@@ -42,6 +48,7 @@ pois_add_test(NAME registry_fuzz_tests SOURCES elf_fuzz_test.cpp LINK pois_frame
 foreach(t registry_tests registry_fuzz_tests)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${t} PRIVATE POIS_TEST_PLUGIN_DIR="${POIS_TEST_PLUGIN_DIR}"
+    POIS_TEST_ALGORITHM_DIR="${POIS_TEST_ALGORITHM_DIR}"
     POIS_SHIPPED_PLUGIN_FILE="$<TARGET_FILE:pois-plugin-linesearch>"
     POIS_EXECUTABLE="$<TARGET_FILE:pois>" POIS_MANIFEST_DIR="${PROJECT_SOURCE_DIR}/apps/manifests"
     POIS_STRIP="${CMAKE_STRIP}")

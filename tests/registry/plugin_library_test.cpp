@@ -1,4 +1,5 @@
 #include <dlfcn.h>
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +11,8 @@
 #include "registry/guarded.hpp"
 #include "registry/plugin_library.hpp"
 #include "registry/registry.hpp"
+#include "run/experiment.hpp"
+#include "run/run_loop.hpp"
 
 namespace fs = std::filesystem;
 using namespace pois;
@@ -231,4 +234,66 @@ TEST(Registry, DiscoversPluginFilesByName) {
   for (const auto& p : registry.discover()) names.push_back(plugin_name_from_path(p));
   EXPECT_NE(std::find(names.begin(), names.end(), "testkit"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "foreign"), names.end());
+}
+
+namespace {
+
+const fs::path algokit_dir = POIS_TEST_ALGORITHM_DIR;
+
+// A manifest of the lqg with a linear controller and algorithm `name` (and `plugin`).
+std::string algokit_manifest(const std::string& name, const std::string& plugin = "") {
+  std::string m = "[plugins]\npaths = [\"" + algokit_dir.string() + "\"]\n\n[run]\niterations = 2\nepisodes = 5\n"
+                  "horizon = 10\nthreads = 1\n\n[algorithm]\nname = \"" + name + "\"\n";
+  if (!plugin.empty()) m += "plugin = \"" + plugin + "\"\n";
+  return m + "\n[environment]\nplugin = \"analytic\"\ncomponent = \"lqg\"\n\n[policy]\nplugin = \"gaussian\"\n"
+             "component = \"linear-controller\"\n";
+}
+
+ResolvedManifest resolve_text(const std::string& text) {
+  const ManifestDocument doc = ManifestDocument::parse_string(text, "m.toml", {});
+  Registry registry(plugin_directories(doc));
+  return resolve_manifest(doc, registry);
+}
+
+}  // namespace
+
+TEST(AlgorithmRegistry, ANameServesFromTheFirstLibraryAndTheOthersAreShadowed) {
+  Registry registry({algokit_dir});
+  const auto libraries = registry.algorithm_libraries("p-pois");
+  ASSERT_EQ(libraries.size(), 2u);
+  EXPECT_EQ(libraries[0].filename(), "pois-algokit.so");
+  EXPECT_EQ(libraries[1].filename(), "pois-pois.so");
+  const auto shadowed = registry.shadowed_algorithms();
+  ASSERT_EQ(shadowed.size(), 1u);
+  EXPECT_EQ(shadowed[0].name, "p-pois");
+  EXPECT_EQ(shadowed[0].library.filename(), "pois-pois.so");
+
+  EXPECT_EQ(resolve_text(algokit_manifest("p-pois")).algorithm_plugin, "algokit");
+  const ResolvedManifest picked = resolve_text(algokit_manifest("p-pois", "pois"));
+  EXPECT_EQ(picked.algorithm_plugin, "pois");
+  EXPECT_EQ(picked.algorithm_library->name(), "pois");
+  // The manifest copy names the library; the fingerprint does not.
+  EXPECT_NE(to_toml(picked).find("[algorithm]\nname = \"p-pois\"\nplugin = \"pois\"\n"), std::string::npos);
+  EXPECT_EQ(results_toml(picked).find("plugin = \"pois\"\n"), results_toml(picked).find("[hyperpolicy]\nplugin = \"gaussian\""));
+}
+
+TEST(AlgorithmRegistry, AConstructorThatThrowsIsRefusedAtTheAlgorithmTable) {
+  const std::string text = algokit_manifest("throwing-start");
+  const std::string what = error_of([&] { Experiment e(resolve_text(text)); });
+  EXPECT_NE(what.find("m.toml:10:1: throwing-start: refuses to start"), std::string::npos) << what;
+  const std::string column = error_of([&] { Experiment e(resolve_text(algokit_manifest("repeated-column"))); });
+  EXPECT_NE(column.find("algokit/repeated-column"), std::string::npos) << column;
+  EXPECT_NE(column.find("column \"bound\" repeats a progress.csv column"), std::string::npos) << column;
+}
+
+TEST(AlgorithmRegistry, AThrowingUpdateNamesTheMethodTheIterationAndTheEpisode) {
+  Experiment experiment(resolve_text(algokit_manifest("throwing-update")));
+  const fs::path out = fs::temp_directory_path() / ("pois-throwing-update-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string what = error_of([&] { run_experiment(experiment, out, nullptr); });
+  fs::remove_all(out);
+  EXPECT_NE(what.find("component algokit/throwing-update, update() in iteration 1 (update), episode 3: its "
+                      "return is not usable"),
+            std::string::npos)
+      << what;
 }
