@@ -11,7 +11,7 @@ target_compile_definitions(pois_framework PRIVATE
 
 # One folder per module; each adds its sources with target_sources(pois_framework ...),
 # except conformance/, its own library (pois_conformance) for `pois check-plugin`.
-foreach(module core manifest registry parallel distributed sampling estimators algorithms checkpoint run conformance)
+foreach(module core manifest registry parallel distributed sampling estimators algorithms checkpoint run campaign conformance)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

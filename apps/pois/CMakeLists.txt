@@ -7,9 +7,8 @@ configure_file(default_manifest.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/de
 
 # The app's code, shared by pois and pois-mpi (compiled once).
 add_library(pois_app_core OBJECT exit_status.cpp run_command.cpp plugins_command.cpp console_progress.cpp
-  stop_signals.cpp eval_command.cpp episode_animation.cpp sweep_command.cpp plot_command.cpp statistics.cpp
-  csv_table.cpp child_runs.cpp learning_curve_figure.cpp study_file.cpp study_command.cpp command_flags.cpp
-  child_pool.cpp)
+  stop_signals.cpp eval_command.cpp episode_animation.cpp sweep_command.cpp plot_command.cpp
+  csv_table.cpp learning_curve_figure.cpp study_file.cpp study_command.cpp command_flags.cpp)
 target_include_directories(pois_app_core PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/generated" ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pois_app_core PUBLIC pois_framework CLI11::CLI11 Boost::headers PRIVATE pois_warnings)
 

@@ -44,4 +44,27 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& options, const std::str
   return c;
 }
 
+CLI::App* add_study_command(CLI::App& app, StudyOptions& options, const std::string& description) {
+  CLI::App* c = app.add_subcommand("study", description);
+  // Not required by CLI11: --status DIR needs neither (study_command says which is missing).
+  c->add_option("file", options.file, "Study file (.toml), e.g. apps/studies/paper-linear.toml");
+  c->add_option("--out,-o", options.out, "Study directory (FIGURE/CURVE/seed-<s>/, figures, final.csv)");
+  c->add_option("--seeds", options.seeds, "Seeds per curve, instead of the study file's")
+      ->check(integer_flag<std::int64_t>());
+  c->add_option("--iterations", options.iterations,
+                "Budget of every curve in iterations, instead of the file's")
+      ->check(integer_flag<std::int64_t>());
+  c->add_option("--figure", options.figures, "Only this figure (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+  c->add_option("--set", options.overrides, "Override a manifest value in every run: key.path=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  c->add_flag_function(
+      "--no-png", [&options](std::int64_t) { options.png = false; }, "Do not convert the figures to PNG");
+  c->add_option("--status", options.status,
+                "Report the progress of the study in DIR (running here or elsewhere) without touching it");
+  return c;
+}
+
 }  // namespace pois::app

@@ -55,6 +55,7 @@ struct StudyOptions {
   std::vector<std::string> overrides;             // --set for every run, after the file's
   std::vector<std::string> figures;               // only these (empty: all)
   bool png = true;
+  std::string status;  // --status DIR: report on the study in DIR instead of running one
 };
 
 struct PlotOptions {
@@ -89,6 +90,8 @@ int eval_command(const EvalOptions& options);
 int sweep_command(const SweepOptions& options);
 int plot_command(const PlotOptions& options);
 int study_command(const StudyOptions& options);
+// `pois study --status DIR`: the progress of the study in DIR, read without touching it.
+int study_status(const StudyOptions& options);
 // `pois plot STUDY_DIR -o FIGURE_DIR`: every figure of a finished study.
 int plot_study(const std::filesystem::path& study, const std::filesystem::path& figures, bool png);
 // Exit 0 when every check passes, 1 when one fails, 2 for a bad library, flag or component.

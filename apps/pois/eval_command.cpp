@@ -15,6 +15,7 @@
 #include <limits>
 #include <optional>
 
+#include "campaign/statistics.hpp"
 #include "checkpoint/atomic_file.hpp"
 #include "checkpoint/checkpoint.hpp"
 #include "commands.hpp"
@@ -23,9 +24,11 @@
 #include "loading.hpp"
 #include "run/run_lock.hpp"
 #include "run/run_loop.hpp"
-#include "statistics.hpp"
 
 namespace pois::app {
+
+using campaign::mean_interval;
+using campaign::MeanInterval;
 
 namespace fs = std::filesystem;
 

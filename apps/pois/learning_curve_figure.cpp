@@ -11,13 +11,15 @@
 #include <limits>
 #include <sstream>
 
+#include "campaign/statistics.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
-#include "statistics.hpp"
 
 extern char** environ;
 
 namespace pois::app {
+
+using campaign::student_t_quantile;
 
 namespace fs = std::filesystem;
 
@@ -134,6 +136,15 @@ Series read_series(const std::string& input, const std::string& x_axis) {
 
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
                                const std::string& title, const std::string& subtitle) {
+  FigureAxes axes;
+  axes.x_label = x_axis == "iterations"  ? "iterations"
+                 : x_axis == "timesteps" ? "environment steps"
+                                         : "trajectories";
+  return learning_curve_svg(series, axes, title, subtitle);
+}
+
+std::string learning_curve_svg(const std::vector<Series>& series, const FigureAxes& axes,
+                               const std::string& title, const std::string& subtitle) {
   const double width = 860, height = 540;
   const double left = 88, right = 28, top = title.empty() ? 24 : (subtitle.empty() ? 52 : 70), bottom = 66;
   const double pw = width - left - right, ph = height - top - bottom;
@@ -143,6 +154,7 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   for (const auto& s : series)
     for (std::size_t i = 0; i < s.y.size(); ++i) {
       xmax = std::max(xmax, s.x[i]);
+      if (!axes.x_from_zero) xmin = std::min(xmin, s.x[i]);
       for (double v : {s.y[i], s.low[i], s.high[i]})
         if (std::isfinite(v)) {
           ymin = std::min(ymin, v);
@@ -154,11 +166,11 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
       ymin = std::min(ymin, *s.reference);
       ymax = std::max(ymax, *s.reference);
     }
-  if (x_axis == "iterations") xmin = 0;
   if (!(xmax > xmin)) xmax = xmin + 1;
   if (!std::isfinite(ymin)) ymin = 0, ymax = 1;
   if (!(ymax > ymin)) ymin -= 1, ymax += 1;
   const double xstep = nice_step(xmax - xmin, 6), ystep = nice_step(ymax - ymin, 6);
+  xmin = std::floor(xmin / xstep + 1e-9) * xstep;
   xmax = std::ceil(xmax / xstep - 1e-9) * xstep;
   ymin = std::floor(ymin / ystep + 1e-9) * ystep;
   ymax = std::ceil(ymax / ystep - 1e-9) * ystep;
@@ -195,14 +207,11 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   }
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
     << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  const char* x_label = x_axis == "iterations"  ? "iterations"
-                        : x_axis == "timesteps" ? "environment steps"
-                                                : "trajectories";
   o << "<text x=\"" << left + pw / 2 << "\" y=\"" << height - 18
-    << "\" text-anchor=\"middle\" font-size=\"15\">" << x_label << "</text>\n"
+    << "\" text-anchor=\"middle\" font-size=\"15\">" << escape(axes.x_label) << "</text>\n"
     << "<text transform=\"translate(24 " << top + ph / 2
-    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">"
-    << "average return</text>\n</g>\n";
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">" << escape(axes.y_label)
+    << "</text>\n</g>\n";
 
   // Bands, then lines on top.
   for (std::size_t k = 0; k < series.size(); ++k) {

@@ -22,6 +22,14 @@ struct Series {
 // trajectories, iterations or timesteps. Throws InputError naming `input`.
 Series read_series(const std::string& input, const std::string& x_axis);
 
+// The axes' labels, and whether the x axis starts at 0 (learning curves) or at the data.
+struct FigureAxes {
+  std::string x_label = "trajectories", y_label = "average return";
+  bool x_from_zero = true;
+};
+std::string learning_curve_svg(const std::vector<Series>& series, const FigureAxes& axes,
+                               const std::string& title, const std::string& subtitle = "");
+
 // The whole SVG document; `subtitle` (may be empty) is a smaller line under the title.
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
                                const std::string& title, const std::string& subtitle = "");

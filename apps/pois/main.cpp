@@ -47,27 +47,10 @@ int main(int argc, char** argv) {
       ->check(int64_flag);
 
   StudyOptions study;
-  bool study_no_png = false;
-  auto* study_cmd = app.add_subcommand(
-      "study", "Run a study file (figures x curves x seeds) resumably on all cores, then draw its figures");
-  study_cmd->add_option("file", study.file, "Study file (.toml), e.g. apps/studies/paper-linear.toml")
-      ->required();
-  study_cmd->add_option("--out,-o", study.out, "Study directory (FIGURE/CURVE/seed-<s>/, figures, final.csv)")
-      ->required();
+  CLI::App* study_cmd = add_study_command(
+      app, study,
+      "Run a study file (figures x curves x seeds) resumably on all cores, then draw its figures");
   study_cmd->add_option("--jobs,-j", study.jobs, "Runs at once (default: one per core)")->check(int64_flag);
-  study_cmd->add_option("--seeds", study.seeds, "Seeds per curve, instead of the study file's")
-      ->check(int64_flag);
-  study_cmd
-      ->add_option("--iterations", study.iterations,
-                   "Budget of every curve in iterations, instead of the file's")
-      ->check(int64_flag);
-  study_cmd->add_option("--figure", study.figures, "Only this figure (repeatable)")
-      ->take_all()
-      ->allow_extra_args(false);
-  study_cmd->add_option("--set", study.overrides, "Override a manifest value in every run: key.path=value")
-      ->take_all()
-      ->allow_extra_args(false);
-  study_cmd->add_flag("--no-png", study_no_png, "Do not convert the figures to PNG");
 
   PlotOptions plot;
   bool no_png = false;
@@ -135,7 +118,6 @@ int main(int argc, char** argv) {
   if (*eval_cmd) return eval_command(eval);
   if (*sweep_cmd) return sweep_command(sweep);
   if (*study_cmd) {
-    study.png = !study_no_png;
     return study_command(study);
   }
   if (*plot_cmd) {

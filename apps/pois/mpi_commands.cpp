@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -14,8 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "campaign_execution.hpp"
 #include "checkpoint/checkpoint.hpp"
-#include "child_runs.hpp"
 #include "console_progress.hpp"
 #include "core/errors.hpp"
 #include "default_manifest.hpp"
@@ -23,6 +24,7 @@
 #include "loading.hpp"
 #include "manifest/document.hpp"
 #include "mpi_communicator.hpp"
+#include "mpi_executor.hpp"
 #include "run/run_loop.hpp"
 #include "stop_signals.hpp"
 
@@ -260,130 +262,65 @@ int mpi_resume_command(Communicator& c, const ResumeOptions& options) {
   return execute(c, *loaded, run_directory ? &*run_directory : nullptr, options.quiet, &checkpoint, latest);
 }
 
-int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
-  const fs::path out(o.out);
-  ManifestText m;
-  std::string unused;
-  std::optional<RunLock> lock;
-  std::uint64_t base_seed = 0;
-  std::size_t iterations = 0;
-  int code = 0;
-  if (c.rank() == 0) {
-    try {
-      refuse_output_override(o.overrides);
-      m = read_manifest(o.manifest);
-      const auto loaded = load(m, o.overrides);  // refuses a bad manifest before anything starts
-      base_seed = loaded->manifest.run.seed;
-      check_seed_range(base_seed, o.seeds);
-      lock.emplace(lock_output_directory(o.out, "sweep"));
-      std::printf("sweep %s: %lld seeds from %llu over %d rank%s -> %s\n", o.manifest.c_str(),
-                  static_cast<long long>(o.seeds), static_cast<unsigned long long>(base_seed), c.size(),
-                  c.size() == 1 ? "" : "s", out.string().c_str());
-      std::fflush(stdout);
-    } catch (...) {
-      code = report_error(std::current_exception());
-    }
-  }
-  if (const int rc = share(c, code, m, unused); rc != 0) return rc;
+namespace {
 
+// Rank 0 runs the command `body` with the ranks as its executor (a run each at a time,
+// itself included, longest expected first); the others run what it hands out. Every rank
+// exits with rank 0's code.
+int over_ranks(Communicator& c, const std::function<int(const MakeExecution&)>& body) {
   const std::atomic<bool>& stop = install_stop_signals();
-  // Seed k of the sweep runs on rank k mod K, one after another, in this process.
-  std::size_t failed = 0, interrupted = 0;
-  std::string report;
-  for (std::int64_t k = c.rank(); k < o.seeds; k += c.size()) {
-    std::vector<std::string> overrides = o.overrides;
-    std::unique_ptr<Loaded> loaded;
-    std::uint64_t seed = 0;
-    fs::path dir;
-    std::string line;
+  int code = exit_failure;
+  if (c.rank() == 0) {
+    // Made first, so that its destructor releases the other ranks however the command ends.
+    auto executor = std::make_unique<MpiExecutor>(c.size());
     try {
-      loaded = load(m, overrides);
-      seed = loaded->manifest.run.seed + static_cast<std::uint64_t>(k);
-      iterations = static_cast<std::size_t>(loaded->manifest.run.iterations);
-      dir = out / ("seed-" + std::to_string(seed));
-      if (stop.load()) {
-        ++interrupted;
-        continue;
-      }
-      if (is_complete(dir, iterations)) {
-        report += "seed " + std::to_string(seed) + ": already complete, kept\n";
-        continue;
-      }
-      fs::create_directories(dir);
-      std::FILE* log = std::fopen((dir / "pois.log").c_str(), "a");
-      if (!log) throw std::runtime_error("cannot write " + (dir / "pois.log").string());
-      ConsoleProgress progress(log, false);
-      RunControl control;
-      control.stop = &stop;
-      Checkpoint checkpoint;
-      const fs::path latest = fs::exists(dir / "progress.csv") ? latest_checkpoint(dir) : fs::path();
-      RunOutcome outcome;
-      try {
-        if (!latest.empty()) {
-          checkpoint = read_checkpoint(latest);
-          loaded = load({read_manifest((dir / "manifest.toml").string())},
-                        {"run.iterations=" + std::to_string(iterations)});
-          control.resume = &checkpoint;
-          control.resume_path = latest;
-        } else {
-          overrides.push_back("run.seed=" + std::to_string(seed));
-          loaded = load(m, overrides);
-          loaded->experiment->set_output_directory(dir.string());
-        }
-        RunDirectory run_directory(RunLock::acquire(dir, latest.empty() ? "run" : "resume"));
-        outcome = run_experiment(*loaded->experiment, run_directory, &progress, control);
-      } catch (const std::exception& e) {
-        outcome.status = "failed";
-        outcome.error = e.what();
-      }
-      progress.finish();
-      std::fprintf(log, "%s%s\n", outcome.status.c_str(),
-                   outcome.error.empty() ? "" : (": " + outcome.error).c_str());
-      std::fclose(log);
-      if (outcome.status == "complete")
-        line = "complete";
-      else if (outcome.status == "interrupted")
-        ++interrupted, line = "interrupted (checkpoint kept)";
-      else
-        ++failed, line = "failed: " + outcome.error + ", see " + (dir / "pois.log").string();
+      code = body([&](std::size_t, std::size_t) {
+        CampaignExecution e;
+        // Each run is an ordinary `pois` process (pois-mpi itself cannot be started inside an
+        // MPI job), with run.threads as the manifest or --set says.
+        e.executable = fs::read_symlink("/proc/self/exe").parent_path() / "pois";
+        std::error_code ec;
+        if (!fs::is_regular_file(e.executable, ec))
+          throw std::runtime_error("pois-mpi runs every run as " + e.executable.string() +
+                                   ", which is not there (install pois beside pois-mpi)");
+        e.executor = std::move(executor);
+        e.threads = 0;
+        e.longest_first = true;
+        e.command = "pois-mpi";
+        e.live_line = false;
+        return e;
+      });
     } catch (const std::exception& e) {
-      ++failed;
-      line = "failed: " + std::string(e.what());
+      std::cerr << "pois-mpi: " << e.what() << "\n";
+      code = exit_failure;
     }
-    report += "seed " + std::to_string(seed) + " (rank " + std::to_string(c.rank()) + "): " + line + "\n";
+    executor.reset();
+  } else {
+    try {
+      serve_campaign(stop);
+    } catch (const std::exception& e) {
+      std::cerr << "pois-mpi: rank " << c.rank() << " failed: " << e.what() << "\n";
+      MpiSession::abort(exit_failure);
+    }
   }
-  // Rank 0 prints every rank's seeds, then writes the aggregate over all of them.
-  const std::vector<std::string> all =
-      c.all_gather(pack({std::to_string(failed), std::to_string(interrupted), report}));
-  if (c.rank() != 0) return failed ? exit_failure : interrupted ? 128 + stop_signal() : exit_success;
-  std::size_t total_failed = 0, total_interrupted = 0;
-  for (const auto& a : all) {
-    const std::vector<std::string> f = unpack(a);
-    total_failed += std::stoull(f[0]);
-    total_interrupted += std::stoull(f[1]);
-    std::fputs(f[2].c_str(), stdout);
+  std::string bytes = std::to_string(code);
+  c.broadcast(bytes, 0);
+  return std::stoi(bytes);
+}
+
+}  // namespace
+
+int mpi_sweep_command(Communicator& c, const SweepOptions& o) {
+  return over_ranks(c, [&](const MakeExecution& execution) { return run_sweep(o, execution); });
+}
+
+int mpi_study_command(Communicator& c, const StudyOptions& o) {
+  if (!o.status.empty()) {
+    if (c.rank() == 0)
+      std::cerr << "--status: use pois study --status DIR (it reads the directory; no MPI job needed)\n";
+    return exit_bad_input;
   }
-  if (stop.load() || total_interrupted) {
-    std::printf("sweep interrupted; run the same pois-mpi sweep command again to continue it\n");
-    return 128 + (stop_signal() ? stop_signal() : 2);
-  }
-  if (total_failed) {
-    std::fprintf(stderr, "pois-mpi: %zu of %lld seeds failed; aggregate.csv not written\n", total_failed,
-                 static_cast<long long>(o.seeds));
-    return exit_failure;
-  }
-  try {
-    std::vector<fs::path> runs;
-    for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(o.seeds); ++k)
-      runs.push_back(seed_directory(out, base_seed + k));
-    write_aggregate(out / "aggregate.csv", runs, std::numeric_limits<std::size_t>::max());
-  } catch (const std::exception& e) {
-    std::cerr << "pois-mpi: " << e.what() << "\n";
-    return exit_failure;
-  }
-  std::printf("aggregate: %s (mean and 95%% Student-t interval over %lld seeds)\n",
-              (out / "aggregate.csv").string().c_str(), static_cast<long long>(o.seeds));
-  return exit_success;
+  return over_ranks(c, [&](const MakeExecution& execution) { return run_study(o, execution); });
 }
 
 }  // namespace pois::app

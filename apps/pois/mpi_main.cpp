@@ -1,5 +1,5 @@
-// pois-mpi: `mpirun -n K pois-mpi run|resume|sweep ...`, the batch's episodes (or a
-// sweep's seeds) split over K ranks, with results bit-identical to `pois`'s.
+// pois-mpi: `mpirun -n K pois-mpi run|resume|sweep|study ...`, the batch's episodes (or a
+// sweep's or study's runs) split over K ranks, with results bit-identical to `pois`'s.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   pois::MpiCommunicator mpi;
   pois::MeteredCommunicator communicator(mpi);
   CLI::App app{
-      "pois-mpi: pois run, resume and sweep over the ranks of an MPI job.\n"
+      "pois-mpi: pois run, resume, sweep and study over the ranks of an MPI job.\n"
       "Start with: mpirun -n K pois-mpi run MANIFEST",
       "pois-mpi"};
   app.set_version_flag("--version", pois::version_text());
@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   SweepOptions sweep;
   CLI::App* sweep_cmd =
       add_sweep_command(app, sweep, "Run a manifest over several seeds, the seeds spread over the ranks");
+  StudyOptions study;
+  CLI::App* study_cmd = add_study_command(
+      app, study, "Run a study file, its runs handed out over the ranks (longest expected first)");
 
   try {
     app.parse(argc, argv);
@@ -49,5 +52,6 @@ int main(int argc, char** argv) {
   if (*run_cmd) return mpi_run_command(communicator, run);
   if (*resume_cmd) return mpi_resume_command(communicator, resume);
   if (*sweep_cmd) return mpi_sweep_command(communicator, sweep);
+  if (*study_cmd) return mpi_study_command(communicator, study);
   return exit_bad_input;
 }

@@ -19,7 +19,6 @@
 #include "core/errors.hpp"
 #include "csv_table.hpp"
 #include "learning_curve_figure.hpp"
-#include "statistics.hpp"
 
 extern char** environ;
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "campaign/output_directory.hpp"
 #include "commands.hpp"
 #include "console_progress.hpp"
 #include "core/errors.hpp"
@@ -129,6 +130,12 @@ RunLock lock_new_run(const fs::path& directory, bool from_out_flag, bool force) 
   const std::string flag = from_out_flag ? "--out" : "run.output";
   if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
     throw InputError({flag, 0, 0}, directory.string() + " exists and is not a directory");
+  // A run among a sweep's or study's seeds would be kept or aggregated as one of them.
+  if (!force)
+    if (const auto c = campaign::enclosing_campaign(directory))
+      throw InputError({flag, 0, 0}, directory.string() + " is inside the " + c->kind + " directory " +
+                                         c->directory.string() +
+                                         "; choose another directory or pass --force");
   // Locked before anything is looked at or changed: --force never mixes two runs.
   RunLock lock = RunLock::acquire(directory, "run");
   if (fs::exists(directory / "progress.csv", ec) && !force)

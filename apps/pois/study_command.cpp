@@ -17,30 +17,37 @@
 #include <sstream>
 #include <thread>
 
+#include "campaign/aggregate.hpp"
+#include "campaign/campaign.hpp"
+#include "campaign/child_pool.hpp"
+#include "campaign/cost.hpp"
+#include "campaign/cost_model.hpp"
+#include "campaign/csv_cells.hpp"
+#include "campaign/output_directory.hpp"
+#include "campaign/progress.hpp"
+#include "campaign/statistics.hpp"
+#include "campaign/study_statistics.hpp"
+#include "campaign_execution.hpp"
 #include "checkpoint/atomic_file.hpp"
 #include "checkpoint/checkpoint.hpp"
-#include "child_pool.hpp"
-#include "child_runs.hpp"
 #include "commands.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
 #include "learning_curve_figure.hpp"
 #include "loading.hpp"
 #include "run/run_lock.hpp"
-#include "statistics.hpp"
 #include "stop_signals.hpp"
 #include "study_file.hpp"
 
 namespace pois::app {
 
 namespace fs = std::filesystem;
+using namespace campaign;
 
 namespace {
 
-constexpr const char* plan_file = "study.toml";
+constexpr const char* plan_file = study_marker;
 constexpr const char* identity_file = "curve.txt";
-constexpr const char* cost_file = "cost.csv";
-constexpr const char* cost_header = "command,wall_s,user_s,system_s,exit_code";
 
 fs::path curve_directory(const fs::path& out, const StudyFigure& f, const StudyCurve& c) {
   return out / f.name / c.directory;
@@ -70,9 +77,14 @@ std::string number_text(double v) {
 std::string plan_toml(const Study& s) {
   std::ostringstream o;
   o << "# The study as `pois study` ran it (" << s.file.string() << ", command-line changes applied).\n"
-    << "[study]\ndescription = " << toml_string(s.description) << "\n";
+    << "[study]\n";
+  // An empty description is no key at all: the study file reader refuses an empty string.
+  if (!s.description.empty()) o << "description = " << toml_string(s.description) << "\n";
+  o << "bootstrap_samples = " << s.bootstrap_samples << "\n";
   for (const auto& f : s.figures) {
     o << "\n[[figure]]\nname = " << toml_string(f.name) << "\ntitle = " << toml_string(f.title) << "\n";
+    if (f.random) o << "random = " << number_text(*f.random) << "\n";
+    if (f.reference) o << "reference = " << number_text(*f.reference) << "\n";
     for (const auto& c : f.curves) {
       o << "\n  [[figure.curve]]\n  label = " << toml_string(c.label)
         << "\n  manifest = " << toml_string(c.manifest.string()) << "\n  seeds = " << c.seeds
@@ -108,81 +120,7 @@ std::string curve_identity(const StudyCurve& c) {
 // A seed's run has its budget's rows whatever its status (a longer run of an earlier,
 // larger budget holds the shorter one's rows: a row depends only on the iterations before it).
 bool has_rows(const fs::path& run, std::size_t iterations) {
-  std::error_code ec;
-  if (!fs::exists(run / "progress.csv", ec)) return false;
-  if (is_complete(run, iterations)) return true;
-  try {
-    return CsvTable::read(run / "progress.csv").rows.size() >= iterations;
-  } catch (const InputError&) {
-    return false;  // a damaged tail: resume repairs it
-  }
-}
-
-struct Job {
-  std::size_t figure, curve;
-  std::uint64_t seed;
-};
-
-struct Cost {
-  double wall_s = 0, cpu_s = 0;
-};
-
-// One cell of cost.csv that must be a number: non-negative and finite (seconds, or an exit
-// code), written whole. Throws naming the cell.
-double cost_cell(const std::string& cell, const SourceLocation& where, const char* column) {
-  char* end = nullptr;
-  const double v = cell.empty() ? 0 : std::strtod(cell.c_str(), &end);
-  if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v) || v < 0)
-    throw InputError(where, std::string(column) + " '" + cell + "' is not a non-negative number");
-  return v;
-}
-
-// Sums the invocations of cost.csv (written by append_cost). A run without one has cost
-// nothing yet; a damaged one is refused, naming the line, since final.csv would otherwise
-// report a cost that is not the runs'.
-Cost read_cost(const fs::path& run) {
-  Cost c;
-  const fs::path file = run / cost_file;
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return c;
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  if (!std::getline(in, line) || line != cost_header)
-    throw InputError({file.string(), 1, 1},
-                     std::string("is not a study cost file (its first line is not '") + cost_header + "')");
-  static constexpr const char* columns[] = {"command", "wall_s", "user_s", "system_s", "exit_code"};
-  for (std::uint32_t number = 2; std::getline(in, line); ++number) {
-    std::vector<double> v;
-    std::size_t start = 0;
-    for (std::size_t k = 0; k < std::size(columns); ++k) {
-      const std::size_t comma = line.find(',', start);
-      const bool last = k + 1 == std::size(columns);
-      const SourceLocation where{file.string(), number, static_cast<std::uint32_t>(start + 1)};
-      if (last ? comma != std::string::npos : comma == std::string::npos)
-        throw InputError(where, "has " + std::string(last ? "more" : "fewer") +
-                                    " cells than the 5 of 'command,wall_s,user_s,system_s,exit_code'");
-      const std::string cell = line.substr(start, last ? std::string::npos : comma - start);
-      if (k == 0 && cell != "run" && cell != "resume")
-        throw InputError(where, "command '" + cell + "' is neither run nor resume");
-      if (k > 0) v.push_back(cost_cell(cell, where, columns[k]));
-      start = comma + 1;
-    }
-    c.wall_s += v[0], c.cpu_s += v[1] + v[2];
-  }
-  return c;
-}
-
-void append_cost(const fs::path& run, const std::string& command, double wall, const rusage& ru, int code) {
-  const fs::path file = run / cost_file;
-  std::error_code ec;
-  const bool fresh = !fs::exists(file, ec);
-  std::ofstream out(file, std::ios::binary | std::ios::app);
-  if (fresh) out << cost_header << "\n";
-  auto seconds = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
-  };
-  out << command << "," << csv_number(wall) << "," << csv_number(seconds(ru.ru_utime)) << ","
-      << csv_number(seconds(ru.ru_stime)) << "," << code << "\n";
+  return read_progress_rows(run) >= iterations;
 }
 
 std::string short_count(double v) {
@@ -220,6 +158,51 @@ CurveResult curve_result(const fs::path& dir) {
 }
 
 }  // namespace
+
+// statistics.csv, pairs.csv, power.csv and, with normalised scores, aggregate-scores.csv and
+// profiles.svg, over the curves of the study in `dir` whose seeds all reached the budget,
+// written to `into` (the study directory for `pois study`, the figure directory for `pois
+// plot`). Warnings (intervals from too few seeds) go to stderr.
+void write_study_statistics(const Study& study, const fs::path& dir, const fs::path& into, bool png) {
+  std::vector<CurveFinals> curves;
+  std::vector<FigureScale> scales;
+  for (const auto& f : study.figures) {
+    if (f.random && f.reference) scales.push_back({f.name, *f.random, *f.reference});
+    for (const auto& c : f.curves) {
+      CurveFinals finals{f.name, c.label, {}, 0};
+      const fs::path cdir = curve_directory(dir, f, c);
+      bool all = true;
+      for (std::int64_t k = 0; k < c.seeds && all; ++k) {
+        const auto v = value_at(seed_directory(cdir, c.first_seed + static_cast<std::uint64_t>(k)),
+                                static_cast<std::size_t>(c.iterations));
+        all = v.has_value();
+        if (v) finals.finals.push_back(v->return_mean), finals.trajectories = v->episodes;
+      }
+      if (all) curves.push_back(std::move(finals));
+    }
+  }
+  const StudyStatistics st = study_statistics(curves, scales, study.bootstrap_samples);
+  for (const auto& w : st.warnings) std::fprintf(stderr, "pois: warning: %s\n", w.c_str());
+  write_file_atomically(into / "statistics.csv", st.statistics_csv);
+  write_file_atomically(into / "pairs.csv", st.pairs_csv);
+  write_file_atomically(into / "power.csv", st.power_csv);
+  std::printf("statistics: %s, %s, %s (%zu bootstrap samples)\n", (into / "statistics.csv").c_str(),
+              (into / "pairs.csv").c_str(), (into / "power.csv").c_str(), study.bootstrap_samples);
+  if (st.aggregate_scores_csv.empty()) return;
+  write_file_atomically(into / "aggregate-scores.csv", st.aggregate_scores_csv);
+  std::vector<Series> series;
+  for (const auto& p : st.profiles)
+    series.push_back({p.curve, p.tau, p.fraction, p.lo, p.hi, std::nullopt, ""});
+  FigureAxes axes;
+  axes.x_label = "normalised score tau: (return - random) / (reference - random)";
+  axes.y_label = "fraction of runs with score > tau";
+  axes.x_from_zero = false;
+  const fs::path svg = into / "profiles.svg";
+  write_file_atomically(svg, learning_curve_svg(series, axes, "Performance profiles",
+                                                "over every figure's runs; 95% stratified-bootstrap bands"));
+  std::printf("aggregate: %s; figure: %s\n", (into / "aggregate-scores.csv").c_str(), svg.c_str());
+  if (png) convert_to_png(svg, fs::path(svg).replace_extension(".png"));
+}
 
 // Draws DIR/<figure>.svg (and .png) for every figure whose curves all have an aggregate;
 // returns the number drawn. Figures go to `figures` (DIR itself for `pois study`).
@@ -268,11 +251,97 @@ std::size_t draw_study_figures(const Study& study, const fs::path& dir, const fs
   return drawn;
 }
 
+namespace {
+
+// The printed line of each run's fate, and the progress line: rewritten in place on a
+// terminal, printed after every run that ends otherwise (a log, a cluster job's output).
+class StudyLines : public CampaignObserver {
+ public:
+  StudyLines(const Plan& plan, std::size_t slots, bool live)
+      : plan_(plan), tracker_(plan, slots), live_(live && ::isatty(::fileno(stdout)) != 0) {}
+  ~StudyLines() override { clear(); }
+  void started(const PlannedRun& r, bool resumed) override { say(r, resumed ? "resumed" : "started"); }
+  void busy(const PlannedRun& r, const LockHolder& h) override {
+    say(r, "not started: " + plan_.directory(r).string() + " is in use by pois process " +
+               std::to_string(h.pid) + (h.command.empty() ? "" : " (" + h.command + ")") +
+               "; wait for it to end or stop it");
+  }
+  void ended(const PlannedRun& r, const RunEnd& e) override {
+    tracker_.ended(r, e);
+    ended_ = true;
+    const std::string log = (plan_.directory(r) / "pois.log").string();
+    switch (e.kind) {
+      case EndKind::complete:
+        return say(r, "complete");
+      case EndKind::interrupted:
+        return say(r, "interrupted (checkpoint kept)");
+      case EndKind::killed:
+        return say(r, "killed by signal " + std::to_string(e.code - 128) + ", see " + log);
+      default:
+        say(r, "failed with exit code " + std::to_string(e.code) + ", see " + log);
+    }
+  }
+  void progress(const Tally& t) override {
+    const std::string line = progress_line(tracker_.counts(t));
+    if (live_) {
+      std::printf("\r\033[K%s", line.c_str());
+      shown_ = true;
+    } else if (ended_) {
+      std::printf("%s\n", line.c_str());
+    }
+    ended_ = false;
+    std::fflush(stdout);
+  }
+
+ private:
+  void clear() {
+    if (shown_) std::printf("\r\033[K");
+    shown_ = false;
+  }
+  void say(const PlannedRun& r, const std::string& what) {
+    clear();
+    std::printf("%s: %s\n", plan_.name(r).c_str(), what.c_str());
+    std::fflush(stdout);
+  }
+  const Plan& plan_;
+  ProgressTracker tracker_;
+  bool live_, shown_ = false, ended_ = false;
+};
+
+// The campaign's groups: one per curve of the figures this invocation runs.
+std::vector<RunGroup> study_groups(const Study& study, const fs::path& out) {
+  std::vector<RunGroup> groups;
+  for (const auto& f : study.figures)
+    for (const auto& c : f.curves) {
+      RunGroup g;
+      g.name = f.name + "/" + c.directory;
+      g.manifest = c.manifest;
+      g.overrides = Overrides(c.overrides);
+      g.directory = curve_directory(out, f, c);
+      g.first_seed = c.first_seed;
+      g.seeds = static_cast<std::uint64_t>(c.seeds);
+      g.iterations = static_cast<std::size_t>(c.iterations);
+      groups.push_back(std::move(g));
+    }
+  return groups;
+}
+
+}  // namespace
+
 int study_command(const StudyOptions& o) {
+  if (!o.status.empty()) return study_status(o);
+  return run_study(o, local_execution);
+}
+
+int run_study(const StudyOptions& o, const MakeExecution& execution) {
   Study study, plan;
   const fs::path out(o.out);
   std::optional<RunLock> lock;
+  Plan runs;
+  std::vector<double> work;  // per curve: steps per iteration
   try {
+    if (o.file.empty()) throw InputError({"FILE", 0, 0}, "a study file is needed (or --status DIR)");
+    if (o.out.empty()) throw InputError({"--out", 0, 0}, "the study directory is needed");
     if (o.jobs < 0) throw InputError({"--jobs", 0, 0}, "must be at least 1 (or 0: one per core)");
     // The same ranges as the study file's `seeds` and `iterations`.
     if (o.seeds && (*o.seeds < 1 || *o.seeds > study_most_seeds))
@@ -294,7 +363,9 @@ int study_command(const StudyOptions& o) {
         check.push_back("run.threads=1");
         check.push_back("run.iterations=" + std::to_string(c.iterations));
         try {
-          load_experiment(c.manifest.string(), check);
+          const auto loaded = load_experiment(c.manifest.string(), check);
+          work.push_back(static_cast<double>(loaded->manifest.run.episodes) *
+                         static_cast<double>(loaded->manifest.run.horizon));
         } catch (const InputError& e) {
           throw InputError(e.where(), e.message() + "\n  (in curve '" + c.label + "' of figure '" + f.name +
                                           "', " + c.where.str() + ")");
@@ -321,6 +392,12 @@ int study_command(const StudyOptions& o) {
         for (std::int64_t k = 0; k < c.seeds; ++k)
           read_cost(seed_directory(cdir, c.first_seed + static_cast<std::uint64_t>(k)));
       }
+    std::vector<RunGroup> groups = study_groups(study, out);
+    for (std::size_t g = 0; g < groups.size(); ++g) groups[g].steps_per_iteration = work[g];
+    runs = seed_major(std::move(groups));
+    // Every seed kept or resumed is the curve's experiment (a sweep into a curve's
+    // directory would otherwise slip another algorithm's seed into its row).
+    check_existing_runs(runs);
     // The plan covers every figure run in DIR so far: a --figure subset replaces only its
     // own figures, so `pois plot DIR` and final.csv still see the others.
     plan = study;
@@ -340,79 +417,37 @@ int study_command(const StudyOptions& o) {
     return report_error(std::current_exception());
   }
 
-  // Seed-major order: seed k of every curve before seed k + 1 of any.
-  std::vector<Job> jobs;
-  std::int64_t most_seeds = 0;
-  for (const auto& f : study.figures)
-    for (const auto& c : f.curves) most_seeds = std::max(most_seeds, c.seeds);
-  for (std::int64_t k = 0; k < most_seeds; ++k)
-    for (std::size_t fi = 0; fi < study.figures.size(); ++fi)
-      for (std::size_t ci = 0; ci < study.figures[fi].curves.size(); ++ci) {
-        const StudyCurve& c = study.figures[fi].curves[ci];
-        if (k < c.seeds) jobs.push_back({fi, ci, c.first_seed + static_cast<std::uint64_t>(k)});
-      }
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t parallel = std::max<std::size_t>(
-      1, std::min<std::size_t>(jobs.size(), o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores));
-  const std::size_t threads = std::max<std::size_t>(1, cores / parallel);
-  std::printf("study %s: %zu figures, %zu runs, %zu at a time -> %s\n", o.file.c_str(), study.figures.size(),
-              jobs.size(), parallel, out.string().c_str());
+  CampaignExecution exec = execution(static_cast<std::size_t>(runs.size), static_cast<std::size_t>(o.jobs));
+  try {
+    if (exec.longest_first) runs = longest_first(runs, CostModel(runs));
+  } catch (...) {
+    return report_error(std::current_exception());
+  }
+  std::printf("study %s: %zu figures, %llu runs, %zu at a time -> %s\n", o.file.c_str(), study.figures.size(),
+              static_cast<unsigned long long>(runs.size), exec.executor->slots(), out.string().c_str());
   std::fflush(stdout);
 
   const std::atomic<bool>& stop = install_stop_signals();
-  std::size_t next = 0, failed = 0, interrupted = 0, kept = 0;
-  auto name = [&](const Job& j) {
-    return study.figures[j.figure].name + "/" + study.figures[j.figure].curves[j.curve].directory + " seed " +
-           std::to_string(j.seed);
-  };
-  auto run_directory = [&](const Job& j) {
-    const StudyFigure& f = study.figures[j.figure];
-    return seed_directory(curve_directory(out, f, f.curves[j.curve]), j.seed);
-  };
+  Tally tally;
   try {
-    ChildPool pool(parallel);
-    while (next < jobs.size() || !pool.empty()) {
-      while (!stop.load() && pool.has_room() && next < jobs.size()) {
-        const std::size_t k = next++;
-        const StudyCurve& c = study.figures[jobs[k].figure].curves[jobs[k].curve];
-        const fs::path dir = run_directory(jobs[k]);
-        const auto budget = static_cast<std::size_t>(c.iterations);
-        if (has_rows(dir, budget)) {
-          ++kept;
-          continue;
-        }
-        fs::create_directories(dir);
-        const ChildRun run = child_run(dir, c.manifest.string(), c.overrides, jobs[k].seed, budget, threads);
-        pool.start(k, run, dir / "pois.log");
-        std::printf("%s: %s\n", name(jobs[k]).c_str(), run.resume ? "resumed" : "started");
-        std::fflush(stdout);
-      }
-      if (pool.empty()) break;
-      const ChildEnd end = pool.wait(stop);
-      const Job& j = jobs[end.job];
-      const fs::path dir = run_directory(j);
-      append_cost(dir, end.resumed ? "resume" : "run", end.wall_s, end.usage, end.code);
-      if (end.code == 0) {
-        std::printf("%s: complete\n", name(j).c_str());
-      } else if (end.code > 128) {
-        ++interrupted;
-        std::printf("%s: interrupted (checkpoint kept)\n", name(j).c_str());
-      } else {
-        ++failed;
-        std::printf("%s: failed with exit code %d, see %s\n", name(j).c_str(), end.code,
-                    (dir / "pois.log").string().c_str());
-      }
-      std::fflush(stdout);
-    }
+    CampaignSettings settings;
+    settings.executable = exec.executable.empty() ? fs::read_symlink("/proc/self/exe") : exec.executable;
+    settings.threads = exec.threads;
+    settings.record_cost = true;
+    StudyLines lines(runs, exec.executor->slots(), exec.live_line);
+    tally = run_campaign(runs, *exec.executor, settings, stop, lines);
   } catch (const std::exception& e) {
-    std::cerr << "pois: study failed: " << e.what() << "\n";
+    std::cerr << exec.command << ": study failed: " << e.what() << "\n";
     return exit_failure;
   }
-  if (kept) std::printf("%zu runs already had their budget, kept\n", kept);
-  if (stop.load() || interrupted) {
-    std::printf("study interrupted; run the same pois study command again to continue it\n");
+  if (tally.kept)
+    std::printf("%llu runs already had their budget, kept\n", static_cast<unsigned long long>(tally.kept));
+  if (stop.load() || tally.interrupted) {
+    std::printf("study interrupted; run the same %s study command again to continue it\n",
+                exec.command.c_str());
     return 128 + (stop_signal() ? stop_signal() : SIGINT);
   }
+  const std::uint64_t failed = tally.failed + tally.busy;
 
   try {
     // Aggregates of the curves whose seeds all reached the budget.
@@ -457,14 +492,38 @@ int study_command(const StudyOptions& o) {
     if (failed || unfinished) {
       std::error_code ec;
       fs::remove(out / "final.csv", ec);
-      std::fprintf(stderr, "pois: %zu runs failed; %zu curves unfinished; final.csv not written\n", failed,
-                   unfinished);
+      std::fprintf(stderr, "pois: %llu runs failed; %zu curves unfinished; final.csv not written\n",
+                   static_cast<unsigned long long>(failed), unfinished);
       draw_study_figures(plan, out, out, o.png);
       return exit_failure;
     }
     write_file_atomically(out / "final.csv", table.str());
     draw_study_figures(plan, out, out, o.png);
+    write_study_statistics(plan, out, out, o.png);
     std::printf("final values: %s\n", (out / "final.csv").string().c_str());
+  } catch (...) {
+    return report_error(std::current_exception());
+  }
+  return exit_success;
+}
+
+int study_status(const StudyOptions& o) {
+  try {
+    if (!o.file.empty() || !o.out.empty())
+      throw InputError({"--status", 0, 0}, "reports on a study directory alone: give no study file or --out");
+    const fs::path dir(o.status);
+    std::error_code ec;
+    if (!fs::is_regular_file(dir / plan_file, ec))
+      throw InputError({"--status", 0, 0}, dir.string() + " is not a study directory (no study.toml)");
+    const Study study = read_study(dir / plan_file, {}, false);
+    const Plan plan = seed_major(study_groups(study, dir));
+    const LockHolder holder = lock_holder(dir, false);
+    std::printf(
+        "study %s: %s\n", dir.string().c_str(),
+        holder.pid
+            ? ("written by pois process " + std::to_string(holder.pid) + " (" + holder.command + ")").c_str()
+            : "no study process holds it");
+    std::printf("%s\n", progress_line(read_progress(plan)).c_str());
   } catch (...) {
     return report_error(std::current_exception());
   }
@@ -486,6 +545,7 @@ int plot_study(const fs::path& dir, const fs::path& figures, bool png) {
   }
   try {
     const std::size_t drawn = draw_study_figures(study, dir, figures, png);
+    write_study_statistics(study, dir, figures, png);
     if (drawn != study.figures.size()) {
       std::fprintf(stderr, "pois: %zu of %zu figures drawn; run the study to the end first\n", drawn,
                    study.figures.size());

@@ -14,9 +14,9 @@ namespace fs = std::filesystem;
 namespace {
 
 // The study file's keys, so a misspelt one is refused rather than ignored.
-const std::set<std::string, std::less<>> study_keys{"description", "seeds", "first_seed", "iterations",
-                                                    "set"};
-const std::set<std::string, std::less<>> figure_keys{"name", "title", "curve"};
+const std::set<std::string, std::less<>> study_keys{"description", "seeds", "first_seed",
+                                                    "iterations",  "set",   "bootstrap_samples"};
+const std::set<std::string, std::less<>> figure_keys{"name", "title", "curve", "random", "reference"};
 const std::set<std::string, std::less<>> curve_keys{"label",      "manifest",   "paper", "seeds",
                                                     "first_seed", "iterations", "set"};
 
@@ -148,12 +148,15 @@ Study read_study(const fs::path& file, const StudyOverrides& overrides, bool man
     first_seed = r.integer(*t, "first_seed", "study.", 0, largest_seed).value_or(1);
     study_iterations = r.integer(*t, "iterations", "study.", 1, most_iterations);
     study_set = r.strings(*t, "set", "study.");
+    if (const auto b = r.integer(*t, "bootstrap_samples", "study.", 1, 10000000))
+      study.bootstrap_samples = static_cast<std::size_t>(*b);
   }
   const toml::node* figures = root.get("figure");
   const auto* list = figures ? figures->as_array() : nullptr;
   if (!list || list->empty()) throw InputError(doc.start(), "a study needs at least one [[figure]]");
 
   std::set<std::string> figure_names;
+  std::vector<SourceLocation> where_figure;
   for (std::size_t f = 0; f < list->size(); ++f) {
     const std::string fpath = "figure." + std::to_string(f) + ".";
     const auto* ft = (*list)[f].as_table();
@@ -168,6 +171,21 @@ Study read_study(const fs::path& file, const StudyOverrides& overrides, bool man
       throw InputError(r.at(*ft->get("name"), fpath + "name"), "figure '" + fig.name + "' is named twice");
     fig.title = r.text(*ft, "title", fpath, false);
     if (fig.title.empty()) fig.title = fig.name;
+    for (const char* key : {"random", "reference"})
+      if (const toml::node* p = ft->get(key)) {
+        const auto v = p->value<double>();
+        if (!v || !std::isfinite(*v))
+          throw InputError(r.at(*p, fpath + key),
+                           "'" + std::string(key) +
+                               "' must be a finite number (the figure's score of 0 or 1 "
+                               "for normalised scores)");
+        (std::string(key) == "random" ? fig.random : fig.reference) = *v;
+      }
+    if (fig.random && fig.reference && *fig.random == *fig.reference)
+      throw InputError(
+          r.at(*ft->get("reference"), fpath + "reference"),
+          "'reference' must differ from 'random' (scores are (x - random) / (reference - random))");
+    where_figure.push_back(r.at(*ft, fpath));
     const toml::node* curves = ft->get("curve");
     const auto* cl = curves ? curves->as_array() : nullptr;
     if (!cl || cl->empty())
@@ -224,6 +242,22 @@ Study read_study(const fs::path& file, const StudyOverrides& overrides, bool man
     }
     study.figures.push_back(std::move(fig));
   }
+  // Normalised scores are asked for as soon as one figure gives a scale: then every figure
+  // needs both values, or the aggregate would silently leave it out.
+  const StudyFigure* scaled = nullptr;
+  for (const auto& f : study.figures)
+    if (f.random || f.reference) scaled = scaled ? scaled : &f;
+  if (scaled)
+    for (std::size_t i = 0; i < study.figures.size(); ++i) {
+      const StudyFigure& f = study.figures[i];
+      for (const auto& [has, key] :
+           {std::pair{f.random.has_value(), "random"}, {f.reference.has_value(), "reference"}})
+        if (!has)
+          throw InputError(where_figure[i],
+                           "figure '" + f.name + "' has no '" + key + "': normalised scores (figure '" +
+                               scaled->name +
+                               "' gives a scale) need 'random' and 'reference' in every figure");
+    }
   if (!overrides.figures.empty()) {
     std::vector<StudyFigure> kept;
     for (const auto& name : overrides.figures) {

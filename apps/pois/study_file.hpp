@@ -28,11 +28,15 @@ struct StudyFigure {
   std::string name;  // directory and file name
   std::string title;
   std::vector<StudyCurve> curves;
+  // Normalised scores, (x - random) / (reference - random): e.g. a random policy's return
+  // and the paper's best. Either every figure of a study gives both or none does.
+  std::optional<double> random, reference;
 };
 
 struct Study {
   std::filesystem::path file;
   std::string description;
+  std::size_t bootstrap_samples = 50000;  // resamples of every bootstrap interval
   std::vector<StudyFigure> figures;
 };
 

@@ -32,8 +32,9 @@ std::string read_all(int fd) {
   return text;
 }
 
-// "<pid> <command>\n"
-void parse_holder(const std::string& text, long& pid, std::string& command) {
+}  // namespace
+
+void RunLock::parse_holder(const std::string& text, long& pid, std::string& command) {
   pid = 0;
   command.clear();
   std::size_t i = 0;
@@ -41,8 +42,6 @@ void parse_holder(const std::string& text, long& pid, std::string& command) {
     pid = pid * 10 + (text[i++] - '0');
   if (i < text.size() && text[i] == ' ') command = text.substr(i + 1, text.find('\n', i) - i - 1);
 }
-
-}  // namespace
 
 RunLock RunLock::acquire(const fs::path& directory, const std::string& command) {
   std::error_code ec;

@@ -30,6 +30,8 @@ class RunLock {
   const std::string& stale_command() const { return stale_command_; }
 
   static constexpr const char* file_name = "pois.lock";
+  // Reads the file's text, "<pid> <command>\n" (pid 0 and "" when empty or foreign).
+  static void parse_holder(const std::string& text, long& pid, std::string& command);
 
  private:
   RunLock() = default;
