@@ -1,7 +1,7 @@
 # The experiment workflow: checkpoints, resume, signals, eval, sweep, plot, and the run
 # directory under faults (locks, damaged files, a full disk).
 pois_add_test(NAME workflow_tests
-  SOURCES checkpoint_test.cpp run_directory_test.cpp workflow_test.cpp hardening_test.cpp study_test.cpp
+  SOURCES checkpoint_test.cpp run_directory_test.cpp workflow_test.cpp hardening_test.cpp study_test.cpp campaign_test.cpp
     batch_files_test.cpp
   LINK pois_framework)
 target_compile_definitions(workflow_tests PRIVATE

@@ -1,0 +1,209 @@
+// The campaign module (framework/campaign/) under the faults of issue 28, items 1 and 4:
+// sweeps and studies that would mix experiments, runs inside a campaign's directory, and a
+// study killed with SIGKILL. Also the readers it decides with (run/run_record.hpp).
+#include <signal.h>
+
+#include "campaign/run_state.hpp"
+#include "run/run_record.hpp"
+#include "workflow_support.hpp"
+
+namespace workflow {
+
+namespace {
+
+const std::vector<std::string> q = {"--set", "run.episodes=10", "--set", "run.horizon=50"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+bool alive(long pid) {
+  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+}
+
+// The pid a run directory's lock names (0: none).
+long lock_pid(const fs::path& run) {
+  return pois::lock_holder(run, false).pid;
+}
+
+// A two-curve study of the classic cart-pole, `iterations` each.
+fs::path write_study(const fs::path& dir, int iterations, int seeds = 2) {
+  const fs::path file = dir / "study.toml.in";
+  std::ofstream(file) << "[study]\nseeds = " << seeds << "\niterations = " << iterations
+                      << "\nset = [\"run.episodes=10\", \"run.horizon=50\", \"run.threads=1\"]\n\n"
+                      << "[[figure]]\nname = \"cartpole\"\n"
+                      << "  [[figure.curve]]\n  label = \"P-POIS\"\n  manifest = \"" << ppois_manifest
+                      << "\"\n"
+                      << "  [[figure.curve]]\n  label = \"A-POIS\"\n  manifest = \"" << apois_manifest
+                      << "\"\n";
+  return file;
+}
+
+}  // namespace
+
+class Campaign : public Workflow {};
+
+// Issue 28, 1: a second sweep of another manifest into the same directory kept seeds 1 and
+// 2 of the first and averaged them with its own seed 3.
+TEST_F(Campaign, SweepRefusesKeptSeedsOfAnotherManifest) {
+  const std::string s = (dir_ / "S").string();
+  Result r = run(with({"sweep", ppois_manifest, "--seeds", "2", "--out", s, "--set", "run.iterations=3"}, q));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const std::string before = slurp(dir_ / "S" / "aggregate.csv");
+  r = run(with({"sweep", apois_manifest, "--seeds", "3", "--out", s, "--set", "run.iterations=3"}, q));
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("seed 1 ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("another experiment"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a-pois"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "S" / "seed-3")) << "refused before anything ran";
+  EXPECT_EQ(slurp(dir_ / "S" / "aggregate.csv"), before);
+}
+
+// Issue 28, 1: a rerun with other --set values (episodes 20, horizon 100) kept the old seeds.
+TEST_F(Campaign, SweepRefusesKeptSeedsOfOtherSetValues) {
+  const std::string s = (dir_ / "S").string();
+  ASSERT_EQ(
+      run(with({"sweep", ppois_manifest, "--seeds", "2", "--out", s, "--set", "run.iterations=3"}, q)).code,
+      0);
+  const Result r = run({"sweep", ppois_manifest, "--seeds", "2", "--out", s, "--set", "run.iterations=3",
+                        "--set", "run.episodes=20", "--set", "run.horizon=100"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("seed 1 ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("episodes = 10' in the run, 'episodes = 20' in the plan"), std::string::npos) << r.err;
+  // What does not change the numbers may change: more iterations and other threads extend it.
+  const Result longer = run(with({"sweep", ppois_manifest, "--seeds", "3", "--out", s, "--set",
+                                  "run.iterations=4", "--set", "run.threads=2"},
+                                 q));
+  EXPECT_EQ(longer.code, 0) << longer.out << longer.err;
+  EXPECT_EQ(lines(slurp(dir_ / "S" / "aggregate.csv")).size(), 5u);
+}
+
+// Issue 28, 1: a sweep into a study's curve was accepted, even while the study ran, and a
+// study rerun then kept its foreign seed in the curve's row of final.csv.
+TEST_F(Campaign, NoSweepInsideAStudyAndNoForeignSeedKeptByAStudy) {
+  const fs::path st = dir_ / "ST";
+  Result r = run({"study", write_study(dir_, 3).string(), "--out", st.string(), "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  r = run(with({"sweep", apois_manifest, "--seeds", "4", "--out", (st / "cartpole" / "p-pois").string(),
+                "--set", "run.iterations=3"},
+               q));
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("inside the study directory"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(st / "cartpole" / "p-pois" / "seed-3"));
+
+  // A seed of another algorithm put there by hand (--force) is found when the study grows to it.
+  r = run(with({"run", apois_manifest, "--out", (st / "cartpole" / "p-pois" / "seed-3").string(), "--force",
+                "--quiet", "--set", "run.iterations=3", "--set", "run.seed=3"},
+               q));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const std::string final_before = slurp(st / "final.csv");
+  r = run({"study", write_study(dir_, 3).string(), "--out", st.string(), "--seeds", "3", "--no-png"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("cartpole/p-pois seed 3 ("), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(st / "final.csv"), final_before);
+}
+
+// Issue 28, 1: a single run inside a sweep's or a study's directory needs --force.
+TEST_F(Campaign, RunInsideASweepOrStudyNeedsForce) {
+  const std::string s = (dir_ / "S").string();
+  ASSERT_EQ(
+      run(with({"sweep", ppois_manifest, "--seeds", "1", "--out", s, "--set", "run.iterations=2"}, q)).code,
+      0);
+  Result r =
+      run(with({"run", ppois_manifest, "--out", s + "/seed-7", "--quiet", "--set", "run.iterations=2"}, q));
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("inside the sweep directory"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "S" / "seed-7"));
+  r = run(with(
+      {"run", ppois_manifest, "--out", s + "/seed-7", "--quiet", "--force", "--set", "run.iterations=2"}, q));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+
+  const fs::path st = dir_ / "ST";
+  ASSERT_EQ(run({"study", write_study(dir_, 2, 1).string(), "--out", st.string(), "--no-png"}).code, 0);
+  r = run(with({"run", ppois_manifest, "--out", (st / "cartpole" / "x").string(), "--quiet"}, q));
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("inside the study directory"), std::string::npos) << r.err;
+}
+
+// Issue 28, 4: a SIGKILLed study left its children running (parent pid 1); a rerun then
+// failed ("seed 1: failed with exit code 2") on the orphans' locks, and the refused child
+// truncated the orphan's pois.log.
+TEST_F(Campaign, KilledStudyTakesItsChildrenWithIt) {
+  const fs::path st = dir_ / "ST";
+  const fs::path file = write_study(dir_, 100000);
+  const pid_t study = spawn({pois, "study", file.string(), "--out", st.string(), "--jobs", "2", "--no-png"},
+                            dir_ / "study.out", dir_ / "study.err");
+  const fs::path a = st / "cartpole" / "p-pois" / "seed-1", b = st / "cartpole" / "a-pois" / "seed-1";
+  ASSERT_TRUE(wait_until([&] { return rows(a) >= 2 && rows(b) >= 1 && lock_pid(a) && lock_pid(b); }))
+      << slurp(dir_ / "study.out") << slurp(dir_ / "study.err");
+  const long child_a = lock_pid(a), child_b = lock_pid(b);
+  ::kill(study, SIGKILL);
+  EXPECT_EQ(wait_exit(study), 128 + SIGKILL);
+  // Each child got SIGTERM when its parent died: it checkpoints and ends.
+  EXPECT_TRUE(wait_until([&] { return !alive(child_a) && !alive(child_b); }, 30)) << "orphans still running";
+  const std::string log_a = slurp(a / "pois.log");
+  EXPECT_NE(log_a.find("interrupted by signal 15"), std::string::npos) << log_a;
+
+  // The rerun resumes both (a shorter budget than the rows some already have is kept).
+  const Result r = run({"study", file.string(), "--out", st.string(), "--iterations", "3", "--no-png"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  // Logs are appended to: the first child's lines are still there.
+  EXPECT_EQ(slurp(a / "pois.log").rfind(log_a, 0), 0u);
+}
+
+// Issue 28, 4: a rerun names the process that holds a seed.
+TEST_F(Campaign, StudyNamesTheProcessHoldingASeed) {
+  const fs::path st = dir_ / "ST";
+  const fs::path file = write_study(dir_, 2, 1);
+  const fs::path seed = st / "cartpole" / "p-pois" / "seed-1";
+  // Another process runs into the seed's directory (--force: it is inside the study).
+  fs::create_directories(st / "cartpole" / "p-pois");
+  const pid_t other = spawn(with({pois, "run", ppois_manifest, "--out", seed.string(), "--force", "--quiet",
+                                  "--set", "run.iterations=100000", "--set", "run.seed=1"},
+                                 q),
+                            dir_ / "other.out", dir_ / "other.err");
+  ASSERT_TRUE(wait_until([&] { return rows(seed) >= 1; }));
+  const Result r = run({"study", file.string(), "--out", st.string(), "--no-png"});
+  ::kill(other, SIGTERM);
+  wait_exit(other);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("cartpole/p-pois seed 1: not started: " + seed.string() +
+                       " is in use by pois process " + std::to_string(other) + " (run)"),
+            std::string::npos)
+      << r.out;
+}
+
+// The readers decide by the files' structure, not their text: a summary whose error
+// message quotes a complete status is still failed, and a lock naming a pid that no
+// process holds is an interrupted run (its process died without writing its summary).
+TEST_F(Campaign, ReadersAndTheInterruptedState) {
+  const fs::path run_dir = small_run("run", 3);
+  EXPECT_EQ(pois::read_run_status(run_dir), pois::RunStatus::complete);
+  EXPECT_EQ(pois::read_progress_rows(run_dir), 3u);
+  EXPECT_EQ(pois::campaign::inspect_run(run_dir, 3).state, pois::campaign::RunState::complete);
+  EXPECT_EQ(pois::campaign::inspect_run(run_dir, 4).state, pois::campaign::RunState::stopped);
+
+  std::ofstream(run_dir / "summary.json") << "{\n  \"error\": \"\\\"status\\\": \\\"complete\\\"\",\n"
+                                             "  \"parameters\": [1, 2],\n  \"status\": \"failed\"\n}\n";
+  EXPECT_EQ(pois::read_run_status(run_dir), pois::RunStatus::failed);
+  EXPECT_EQ(pois::campaign::inspect_run(run_dir, 4).state, pois::campaign::RunState::failed);
+
+  // What a SIGKILLed run leaves: summary.json "running", its pid in pois.lock, the lock free.
+  std::ofstream(run_dir / "summary.json") << "{\n  \"status\": \"running\"\n}\n";
+  std::ofstream(run_dir / "pois.lock") << "999999999 run\n";
+  const auto found = pois::campaign::inspect_run(run_dir, 4);
+  EXPECT_EQ(found.state, pois::campaign::RunState::interrupted);
+  EXPECT_EQ(found.holder.pid, 999999999);
+  EXPECT_FALSE(found.holder.held);
+  EXPECT_EQ(pois::campaign::decide(found), pois::campaign::Decision::resume);
+
+  // A damaged tail ends the whole rows.
+  std::string csv = slurp(run_dir / "progress.csv");
+  csv.resize(csv.size() - 5);
+  std::ofstream(run_dir / "progress.csv") << csv;
+  EXPECT_EQ(pois::read_progress_rows(run_dir), 2u);
+}
+
+}  // namespace workflow
