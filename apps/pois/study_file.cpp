@@ -254,9 +254,11 @@ Study read_study(const fs::path& file, const StudyOverrides& overrides, bool man
            {std::pair{f.random.has_value(), "random"}, {f.reference.has_value(), "reference"}})
         if (!has)
           throw InputError(where_figure[i],
-                           "figure '" + f.name + "' has no '" + key + "': normalised scores (figure '" +
-                               scaled->name +
-                               "' gives a scale) need 'random' and 'reference' in every figure");
+                           "figure '" + f.name + "' has no '" + key +
+                               "': normalised scores need 'random' and 'reference' in every figure (" +
+                               (scaled == &f ? std::string("it gives the other")
+                                             : "figure '" + scaled->name + "' gives them") +
+                               ")");
     }
   if (!overrides.figures.empty()) {
     std::vector<StudyFigure> kept;

@@ -27,14 +27,16 @@ long lock_pid(const fs::path& run) {
   return pois::lock_holder(run, false).pid;
 }
 
-// A two-curve study of the classic cart-pole, `iterations` each.
-fs::path write_study(const fs::path& dir, int iterations, int seeds = 2) {
+// A two-curve study of the classic cart-pole, `iterations` each; `extra` is appended to
+// [study], `figure` to its [[figure]].
+fs::path write_study(const fs::path& dir, int iterations, int seeds = 2, const std::string& extra = "",
+                     const std::string& figure = "") {
   const fs::path file = dir / "study.toml.in";
   std::ofstream(file) << "[study]\nseeds = " << seeds << "\niterations = " << iterations
-                      << "\nset = [\"run.episodes=10\", \"run.horizon=50\", \"run.threads=1\"]\n\n"
-                      << "[[figure]]\nname = \"cartpole\"\n"
-                      << "  [[figure.curve]]\n  label = \"P-POIS\"\n  manifest = \"" << ppois_manifest
-                      << "\"\n"
+                      << "\nset = [\"run.episodes=10\", \"run.horizon=50\", \"run.threads=1\"]\n"
+                      << extra << "\n[[figure]]\nname = \"cartpole\"\n"
+                      << figure << "  [[figure.curve]]\n  label = \"P-POIS\"\n  manifest = \""
+                      << ppois_manifest << "\"\n"
                       << "  [[figure.curve]]\n  label = \"A-POIS\"\n  manifest = \"" << apois_manifest
                       << "\"\n";
   return file;
@@ -204,6 +206,74 @@ TEST_F(Campaign, ReadersAndTheInterruptedState) {
   csv.resize(csv.size() - 5);
   std::ofstream(run_dir / "progress.csv") << csv;
   EXPECT_EQ(pois::read_progress_rows(run_dir), 2u);
+}
+
+// Issue 25, 3: every study writes its statistics; a study of 2 seeds warns instead of
+// printing intervals; normalised scores give aggregate-scores.csv and profiles.svg, which
+// `pois plot` redraws; --status reads the directory.
+TEST_F(Campaign, StudyStatisticsFilesWarningsAndStatus) {
+  const fs::path st = dir_ / "ST";
+  const fs::path file = write_study(dir_, 3, 2, "bootstrap_samples = 500\n", "random = 0\nreference = 500\n");
+  Result r = run({"study", file.string(), "--out", st.string(), "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("cartpole/P-POIS: intervals from 2 seeds are not meaningful"), std::string::npos)
+      << r.err;
+  const auto stats = lines(slurp(st / "statistics.csv"));
+  ASSERT_EQ(stats.size(), 3u);
+  EXPECT_EQ(stats[0], "figure,curve,seeds,trajectories,mean,mean_lo,mean_hi,median,iqm,iqm_lo,iqm_hi");
+  const auto c = cells(stats[1]);
+  EXPECT_EQ(c[2], "2");
+  EXPECT_TRUE(c[5].empty() && c[6].empty() && c[9].empty() && c[10].empty()) << stats[1];
+  // The final value of each seed, as final.csv takes it: the mean here is final.csv's.
+  EXPECT_EQ(c[4], cells(lines(slurp(st / "final.csv"))[1])[5]);
+  EXPECT_EQ(lines(slurp(st / "pairs.csv"))[0],
+            "figure,curve_a,curve_b,welch_t,welch_df,welch_p,probability_of_improvement,poi_lo,poi_hi");
+  EXPECT_EQ(lines(slurp(st / "power.csv")).size(), 2u);
+  EXPECT_EQ(lines(slurp(st / "aggregate-scores.csv")).size(), 3u);
+  std::map<std::string, int> classes;
+  EXPECT_EQ(check_xml(slurp(st / "profiles.svg"), classes), "svg");
+  EXPECT_EQ(classes["series"], 2);
+
+  // Three seeds: intervals, the same numbers from `pois plot` into another directory.
+  r = run({"study", file.string(), "--out", st.string(), "--seeds", "3", "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(r.err.find("not meaningful"), std::string::npos) << r.err;
+  const auto three = cells(lines(slurp(st / "statistics.csv"))[1]);
+  EXPECT_FALSE(three[9].empty());
+  EXPECT_LE(std::stod(three[9]), std::stod(three[8]));
+  EXPECT_GE(std::stod(three[10]), std::stod(three[8]));
+  r = run({"plot", st.string(), "-o", (dir_ / "figures").string(), "--no-png"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  for (const char* f : {"statistics.csv", "pairs.csv", "power.csv", "aggregate-scores.csv", "profiles.svg"})
+    EXPECT_EQ(slurp(dir_ / "figures" / f), slurp(st / f)) << f;
+
+  r = run({"study", "--status", st.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("runs 6 done, 0 running, 0 failed, 0 left of 6; CPU "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no study process holds it"), std::string::npos) << r.out;
+}
+
+// Issue 25, must hold: a missing `random` or `reference` and a `bootstrap_samples` of 0 are
+// refused at FILE:LINE:COL.
+TEST_F(Campaign, StudyRefusesIncompleteNormalisationAndNoBootstrapSamples) {
+  const fs::path st = dir_ / "ST";
+  fs::path file = write_study(dir_, 2, 3, "bootstrap_samples = 0\n");
+  Result r = run({"study", file.string(), "--out", st.string(), "--no-png"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(file.string() + ":5:21: 'bootstrap_samples' must be an integer in [1, 10000000]"),
+            std::string::npos)
+      << r.err;
+  file = write_study(dir_, 2, 3, "", "reference = 500\n");
+  r = run({"study", file.string(), "--out", st.string(), "--no-png"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(file.string() + ":6:1: figure 'cartpole' has no 'random'"), std::string::npos)
+      << r.err;
+  file = write_study(dir_, 2, 3, "", "random = 5\nreference = 5\n");
+  r = run({"study", file.string(), "--out", st.string(), "--no-png"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(file.string() + ":9:13: 'reference' must differ from 'random'"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(st / "cartpole")) << "refused before anything ran";
 }
 
 }  // namespace workflow
