@@ -39,6 +39,10 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
     int error = 0;
     if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent)
       ::_exit(127);  // parent already gone
+    // A process group of its own: a signal to the parent's group (Ctrl-C at the terminal,
+    // mpirun ending a job) reaches the child once, through the parent, not twice (a second
+    // SIGINT or SIGTERM ends a run at once, without its checkpoint).
+    ::setpgid(0, 0);
     const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd < 0 || ::dup2(fd, 1) < 0 || ::dup2(fd, 2) < 0) {
       error = errno;
@@ -92,7 +96,7 @@ std::optional<RunEnd> ChildPool::wait(const std::atomic<bool>& stop, std::chrono
   const auto until = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     if (stop.load() && !forwarded_) {
-      // Children in our terminal's process group have the signal already; others need it.
+      // Each child has its own process group: this is the one signal it gets.
       for (const auto& [pid, r] : running_) ::kill(pid, SIGTERM);
       forwarded_ = true;
     }

@@ -1,8 +1,8 @@
 // The campaign's local executor: `pois run` / `pois resume` child processes, one per run
 // directory, at most `parallel` at once, each writing its own log (appended to: a refused
-// or resumed child never truncates what an earlier one wrote). A stop request (SIGINT,
-// SIGTERM) reaches every child once, as SIGTERM, also those outside the terminal's process
-// group; each then checkpoints and ends. Each child also gets SIGTERM when this process
+// or resumed child never truncates what an earlier one wrote). Each child has a process
+// group of its own; a stop request (SIGINT, SIGTERM) reaches it once, forwarded as
+// SIGTERM, and it checkpoints and ends. Each child also gets SIGTERM when this process
 // dies (PR_SET_PDEATHSIG), so a killed parent leaves no child running on.
 #pragma once
 

@@ -62,5 +62,6 @@ pois_distributed_test(resume_other_ranks resume ${bin} ${work}/resume ${CMAKE_CU
 pois_distributed_test(failing_rank failure ${bin} ${work}/failure ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
 pois_distributed_test(failing_rank_in_update update-failure ${bin} ${work}/update-failure
   ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppo.toml)
+pois_distributed_test(study study ${bin} ${work}/study ${CMAKE_CURRENT_SOURCE_DIR}/walk-ppois.toml)
 pois_distributed_test(sweep sweep ${bin} ${work}/sweep ${manifests}/cartpole-classic-ppois.toml
   --set run.iterations=4 --set run.episodes=20 --set run.horizon=200)

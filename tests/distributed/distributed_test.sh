@@ -10,6 +10,10 @@
 #                                                  in iteration 3 (time-limited), exit 1, rank 1 and the error
 #                                                  named, summary.json "failed", checkpoints whole
 #   sweep    BIN WORK MANIFEST                     pois sweep vs mpirun -n 2 pois-mpi sweep: same aggregate.csv
+#   study    BIN WORK MANIFEST                     pois study vs mpirun -n 2 pois-mpi study: the same files but
+#                                                  time columns; a failing run recorded while the others go on;
+#                                                  SIGKILL to rank 1 mid-study loses no finished run, and
+#                                                  -n 3 continues it
 # mpirun as root (CI) needs OMPI_ALLOW_RUN_AS_ROOT*; --oversubscribe lets 3 ranks share 2 cores.
 set -euo pipefail
 mode=$1 bin=$2 work=$3 manifest=$4
@@ -129,6 +133,72 @@ case $mode in
     cmp "$work/processes/aggregate.csv" "$work/ranks/aggregate.csv" || fail "aggregate.csv differs"
     for s in 1 2 3; do same_run "$work/processes/seed-$s" "$work/ranks/seed-$s"; done
     echo "ok: pois-mpi sweep = pois sweep"
+    ;;
+  study)
+    # Two curves of the walk (MANIFEST), 3 seeds each, slow enough (sleep_ms) to be killed mid-run.
+    printf '%s\n' '[study]' 'seeds = 3' 'iterations = 6' 'bootstrap_samples = 2000' \
+      'set = ["run.threads=1", "environment.sleep_ms=15"]' '' '[[figure]]' 'name = "walk"' 'random = -50' \
+      'reference = 0' '  [[figure.curve]]' '  label = "delta 0.4"' "  manifest = \"$manifest\"" \
+      '  [[figure.curve]]' '  label = "delta 0.2"' "  manifest = \"$manifest\"" '  set = ["algorithm.delta=0.2"]' \
+      > "$work/study.toml"
+    # Everything but the time columns of final.csv (wall_s, cpu_s: the last two).
+    same_study() {
+      cmp <(cut -d, -f1-9 "$1/final.csv") <(cut -d, -f1-9 "$2/final.csv") || fail "$2/final.csv differs from $1's"
+      local f c s
+      for f in statistics.csv pairs.csv power.csv aggregate-scores.csv walk/delta-0-4/aggregate.csv \
+        walk/delta-0-2/aggregate.csv; do
+        cmp "$1/$f" "$2/$f" || fail "$2/$f differs from $1's"
+      done
+      for c in delta-0-4 delta-0-2; do for s in 1 2 3; do same_run "$1/walk/$c/seed-$s" "$2/walk/$c/seed-$s"; done; done
+    }
+    "$bin/pois" study "$work/study.toml" --out "$work/processes" --jobs 2 --no-png > /dev/null
+    "${mpirun[@]}" -n 2 "$bin/pois-mpi" study "$work/study.toml" --out "$work/ranks" --no-png > "$work/ranks.log"
+    grep -q "6 runs, 2 at a time" "$work/ranks.log" || fail "pois-mpi study did not run 6 runs over 2 ranks"
+    same_study "$work/processes" "$work/ranks"
+    echo "ok: pois-mpi study = pois study"
+
+    # A run that cannot resume (a checkpoint without its manifest) fails; the other five go on.
+    bad="$work/failing/walk/delta-0-2/seed-2"
+    mkdir -p "$bad/checkpoints"
+    echo iteration > "$bad/progress.csv"
+    echo damaged > "$bad/checkpoints/iteration-000001.ckpt"
+    code=0
+    "${mpirun[@]}" -n 2 "$bin/pois-mpi" study "$work/study.toml" --out "$work/failing" --no-png \
+      > "$work/failing.log" 2>&1 || code=$?
+    [[ $code == 1 ]] || fail "a failing run: exit $code, not 1"
+    grep -q "walk/delta-0-2 seed 2: failed with exit code 2" "$work/failing.log" || fail "the failing run is not named"
+    [[ $(grep -c ": complete$" "$work/failing.log") == 5 ]] || fail "the other five runs did not complete"
+    [[ ! -e "$work/failing/final.csv" ]] || fail "final.csv written with a run missing"
+    cmp "$work/processes/walk/delta-0-4/aggregate.csv" "$work/failing/walk/delta-0-4/aggregate.csv" ||
+      fail "the finished curve's aggregate differs"
+    echo "ok: a failing run is recorded, the others go on"
+
+    # SIGKILL to rank 1 once a run has finished and others run: every finished run stays.
+    "${mpirun[@]}" -n 2 "$bin/pois-mpi" study "$work/study.toml" --out "$work/killed" --no-png \
+      > "$work/killed.log" 2>&1 &
+    job=$!
+    for _ in $(seq 600); do grep -q ": complete$" "$work/killed.log" 2> /dev/null && break; sleep 0.05; done
+    rank1=""
+    for p in $(pgrep -f "pois-mpi study $work/study.toml"); do
+      tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1' && rank1=$p
+    done
+    [[ -n $rank1 ]] || fail "no rank 1 to kill"
+    kill -KILL "$rank1"
+    wait "$job" || true
+    finished=0
+    for f in "$work"/killed/walk/*/seed-*/summary.json; do
+      grep -q '"status": "complete"' "$f" || continue
+      run=$(dirname "$f")
+      same_run "$work/processes/${run#"$work"/killed/}" "$run"
+      finished=$((finished + 1))
+    done
+    ((finished >= 1)) || fail "no run had finished before the kill"
+    # No run outlives the job (PR_SET_PDEATHSIG).
+    for _ in $(seq 200); do pgrep -f "pois (run|resume) .*$work/killed" > /dev/null || break; sleep 0.05; done
+    ! pgrep -f "pois (run|resume) .*$work/killed" > /dev/null || fail "runs outlived the killed job"
+    "${mpirun[@]}" -n 3 "$bin/pois-mpi" study "$work/study.toml" --out "$work/killed" --no-png > "$work/killed-2.log"
+    same_study "$work/processes" "$work/killed"
+    echo "ok: killing rank 1 lost none of the $finished finished runs; -n 3 continued it"
     ;;
   *) fail "unknown mode $mode" ;;
 esac
