@@ -266,6 +266,9 @@ class StudyLines : public CampaignObserver {
                std::to_string(h.pid) + (h.command.empty() ? "" : " (" + h.command + ")") +
                "; wait for it to end or stop it");
   }
+  void not_started(const PlannedRun& r, const std::string& why) override {
+    say(r, "failed to start: " + why);
+  }
   void ended(const PlannedRun& r, const RunEnd& e) override {
     tracker_.ended(r, e);
     ended_ = true;

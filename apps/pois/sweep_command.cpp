@@ -42,6 +42,9 @@ class SweepLines : public CampaignObserver {
     say(r, "not started: " + plan_.directory(r).string() + " is in use by pois process " +
                std::to_string(h.pid) + (h.command.empty() ? "" : " (" + h.command + ")"));
   }
+  void not_started(const PlannedRun& r, const std::string& why) override {
+    say(r, "failed to start: " + why);
+  }
   void ended(const PlannedRun& r, const RunEnd& e) override {
     switch (e.kind) {
       case EndKind::complete:

@@ -118,9 +118,17 @@ Tally run_campaign(const Plan& plan, Executor& executor, const CampaignSettings&
         case Decision::start:
           break;
       }
-      fs::create_directories(dir);
       const ChildRun child = child_run(plan, run, found, settings);
-      executor.start(k, child, dir / "pois.log");
+      try {
+        fs::create_directories(dir);
+        executor.start(k, child, dir / "pois.log");
+      } catch (const std::exception& e) {
+        // This run could not start (its directory, the process table): the others go on.
+        ++t.failed;
+        observer.not_started(run, e.what());
+        changed();
+        continue;
+      }
       running[k] = run;
       ++t.started;
       observer.started(run, child.resume);

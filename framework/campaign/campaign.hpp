@@ -86,6 +86,8 @@ class CampaignObserver {
   virtual void ended(const PlannedRun&, const RunEnd&) {}
   // Another process holds the run's lock: not started.
   virtual void busy(const PlannedRun&, const LockHolder&) {}
+  // The run could not be started (counted as failed): why.
+  virtual void not_started(const PlannedRun&, const std::string& /*why*/) {}
   // About once a second while runs go on, and after every change.
   virtual void progress(const Tally&) {}
 };

@@ -141,8 +141,11 @@ void serve_campaign(const std::atomic<bool>& stop) {
   std::atomic<bool> asked{false};  // rank 0 asked this rank's run to stop
   for (;;) {
     if (pool.empty()) {
-      MPI_Status probed;
-      MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &probed);
+      // Polled with sleeps, not MPI_Probe: Open MPI's blocking probe spins, and an idle rank
+      // would take a core from the runs of the other ranks on its node.
+      std::optional<MPI_Status> waiting;
+      while (!(waiting = pending(0, MPI_ANY_TAG))) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      const MPI_Status probed = *waiting;
       const std::string bytes = receive(probed);
       if (probed.MPI_TAG == tag_quit) return;
       if (probed.MPI_TAG != tag_run) continue;  // a stop for a run that has ended
