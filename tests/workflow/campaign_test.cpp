@@ -3,6 +3,8 @@
 // study killed with SIGKILL. Also the readers it decides with (run/run_record.hpp).
 #include <signal.h>
 
+#include "campaign/cost.hpp"
+#include "campaign/cost_model.hpp"
 #include "campaign/run_state.hpp"
 #include "run/run_record.hpp"
 #include "workflow_support.hpp"
@@ -141,6 +143,14 @@ TEST_F(Campaign, KilledStudyTakesItsChildrenWithIt) {
   ASSERT_TRUE(wait_until([&] { return rows(a) >= 2 && rows(b) >= 1 && lock_pid(a) && lock_pid(b); }))
       << slurp(dir_ / "study.out") << slurp(dir_ / "study.err");
   const long child_a = lock_pid(a), child_b = lock_pid(b);
+  // Issue 25, 4: the progress of the running study, read from another process.
+  const Result status = run({"study", "--status", st.string()});
+  EXPECT_EQ(status.code, 0) << status.err;
+  EXPECT_NE(status.out.find("written by pois process " + std::to_string(study) + " (study)"),
+            std::string::npos)
+      << status.out;
+  EXPECT_NE(status.out.find("runs 0 done, 2 running, 0 failed, 2 left of 4; CPU "), std::string::npos)
+      << status.out;
   ::kill(study, SIGKILL);
   EXPECT_EQ(wait_exit(study), 128 + SIGKILL);
   // Each child got SIGTERM when its parent died: it checkpoints and ends.
@@ -218,6 +228,8 @@ TEST_F(Campaign, StudyStatisticsFilesWarningsAndStatus) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("cartpole/P-POIS: intervals from 2 seeds are not meaningful"), std::string::npos)
       << r.err;
+  // Not a terminal: the progress line after every run that ends, the last with all done.
+  EXPECT_NE(r.out.find("\nruns 4 done, 0 running, 0 failed, 0 left of 4; CPU "), std::string::npos) << r.out;
   const auto stats = lines(slurp(st / "statistics.csv"));
   ASSERT_EQ(stats.size(), 3u);
   EXPECT_EQ(stats[0], "figure,curve,seeds,trajectories,mean,mean_lo,mean_hi,median,iqm,iqm_lo,iqm_hi");
@@ -274,6 +286,42 @@ TEST_F(Campaign, StudyRefusesIncompleteNormalisationAndNoBootstrapSamples) {
   EXPECT_NE(r.err.find(file.string() + ":9:13: 'reference' must differ from 'random'"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(st / "cartpole")) << "refused before anything ran";
+}
+
+// The cost model: a curve's CPU seconds per iteration from its runs' cost.csv over their
+// rows; a curve with nothing measured at the others' rate per step times its own steps.
+TEST_F(Campaign, CostModelFromCostFilesAndLongestFirst) {
+  namespace c = pois::campaign;
+  std::vector<c::RunGroup> groups(2);
+  for (std::size_t g = 0; g < 2; ++g) {
+    groups[g].name = g ? "b" : "a";
+    groups[g].directory = dir_ / (g ? "b" : "a");
+    groups[g].first_seed = 1;
+    groups[g].seeds = 2;
+    groups[g].iterations = 10;
+  }
+  groups[0].steps_per_iteration = 100;
+  groups[1].steps_per_iteration = 400;
+  // Curve a, seed 1: 4 rows for 2 + 0.5 CPU s (two processes).
+  const fs::path a1 = dir_ / "a" / "seed-1";
+  fs::create_directories(a1.parent_path());
+  fs::copy(small_run("tmp", 4), a1, fs::copy_options::recursive);
+  std::ofstream(a1 / "cost.csv") << c::cost_header << "\nrun,3,1.5,0.5,143\nresume,1,0.5,0,0\n";
+  const c::Plan plan = c::seed_major(groups);
+  const c::CostModel model(plan);
+  EXPECT_EQ(model.measured_runs(), 1u);
+  EXPECT_DOUBLE_EQ(model.spent(), 2.5);
+  EXPECT_DOUBLE_EQ(model.per_iteration(0), 2.5 / 4);
+  EXPECT_DOUBLE_EQ(model.per_iteration(1), 2.5 / (4 * 100) * 400);
+  EXPECT_DOUBLE_EQ(model.remaining({0, 1}, 4), 2.5 / 4 * 6);
+  // Longest first: b's runs (4 times the steps), then a's seed 2 (10 rows left), then seed 1.
+  const c::Plan order = c::longest_first(plan, model);
+  ASSERT_EQ(order.size, 4u);
+  EXPECT_EQ(order.run(0).group, 1u);
+  EXPECT_EQ(order.run(1).group, 1u);
+  EXPECT_EQ(order.run(2).group, 0u);
+  EXPECT_EQ(order.run(2).seed, 2u);
+  EXPECT_EQ(order.run(3).seed, 1u);
 }
 
 }  // namespace workflow
