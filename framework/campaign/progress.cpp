@@ -22,18 +22,6 @@ double seconds(const timeval& t) {
   return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
 }
 
-// Expected CPU seconds of the runs not done, from their rows so far.
-double expected_left(const Plan& plan, const CostModel& model, std::vector<double>* each) {
-  double sum = 0;
-  for (std::uint64_t k = 0; k < plan.size; ++k) {
-    const PlannedRun r = plan.run(k);
-    const double c = model.remaining(r, read_progress_rows(plan.directory(r)));
-    if (each) each->push_back(c);
-    sum += c;
-  }
-  return sum;
-}
-
 }  // namespace
 
 std::string progress_line(const ProgressCounts& p) {
@@ -50,12 +38,21 @@ std::string progress_line(const ProgressCounts& p) {
 ProgressTracker::ProgressTracker(const Plan& plan, std::size_t slots)
     : plan_(plan), model_(plan), slots_(slots) {
   // A sweep of millions of seeds is not costed run by run.
-  if (plan.size <= 100000) expected_s_ = expected_left(plan, model_, &remaining_);
+  if (plan.size > 100000) return;
+  for (std::uint64_t k = 0; k < plan.size; ++k)
+    rows_.push_back(read_progress_rows(plan.directory(plan.run(k))));
+  completed_.assign(rows_.size(), false);
 }
 
-void ProgressTracker::ended(const PlannedRun&, const RunEnd& end) {
-  ended_s_ += seconds(end.usage.ru_utime) + seconds(end.usage.ru_stime);
-  if (end.job < remaining_.size() && end.kind == EndKind::complete) ended_expected_s_ += remaining_[end.job];
+void ProgressTracker::ended(const PlannedRun& run, const RunEnd& end) {
+  const std::size_t rows = read_progress_rows(plan_.directory(run));
+  const std::size_t before = end.job < rows_.size() ? rows_[end.job] : 0;
+  model_.add(run.group, rows > before ? rows - before : 0,
+             seconds(end.usage.ru_utime) + seconds(end.usage.ru_stime));
+  if (end.job < rows_.size()) {
+    rows_[end.job] = rows;
+    completed_[end.job] = completed_[end.job] || end.kind == EndKind::complete;
+  }
 }
 
 ProgressCounts ProgressTracker::counts(const Tally& t) const {
@@ -64,14 +61,16 @@ ProgressCounts ProgressTracker::counts(const Tally& t) const {
   p.done = t.kept + t.complete;
   p.running = t.running;
   p.failed = t.failed + t.busy;
-  p.cpu_s = model_.spent() + ended_s_;
+  p.cpu_s = model_.spent();
   p.measured = model_.measured_runs();
-  if (remaining_.empty()) {
+  if (rows_.empty()) {
     p.eta_s = std::numeric_limits<double>::quiet_NaN();
     return p;
   }
-  // The expected cost of the runs that have not ended, spread over the slots.
-  const double left = std::max(0.0, expected_s_ - ended_expected_s_);
+  // The expected cost of the runs not completed, spread over the slots.
+  double left = 0;
+  for (std::size_t k = 0; k < rows_.size(); ++k)
+    if (!completed_[k]) left += model_.remaining(plan_.run(k), rows_[k]);
   p.eta_s = left / static_cast<double>(std::max<std::size_t>(1, slots_));
   return p;
 }

@@ -30,6 +30,7 @@ class ProgressTracker {
  public:
   // `slots`: runs at once (the ETA divides the expected CPU time left by it).
   ProgressTracker(const Plan& plan, std::size_t slots);
+  // A run's process ended: its cost joins the model (so later estimates use it).
   void ended(const PlannedRun& run, const RunEnd& end);
   ProgressCounts counts(const Tally& t) const;
 
@@ -37,10 +38,10 @@ class ProgressTracker {
   const Plan& plan_;
   CostModel model_;
   std::size_t slots_;
-  double expected_s_ = 0;          // CPU seconds the plan's runs were expected to need at the start
-  double ended_s_ = 0;             // CPU seconds of the processes ended since
-  std::vector<double> remaining_;  // per run of the plan: expected at the start (study plans only)
-  double ended_expected_s_ = 0;    // the expected cost of the runs that ended since
+  // Per run of the plan (plans of at most 100 000 runs): its rows at the start, and whether
+  // it has completed since.
+  std::vector<std::size_t> rows_;
+  std::vector<bool> completed_;
 };
 
 // The counts of the study planned in `plan` read from its directories alone (nothing is
