@@ -7,12 +7,14 @@
 #include <limits>
 #include <sstream>
 
+#include "campaign/statistics.hpp"
 #include "core/count.hpp"
 #include "core/errors.hpp"
 #include "csv_table.hpp"
-#include "statistics.hpp"
 
 namespace pois::app {
+
+using campaign::student_t_quantile;
 
 namespace fs = std::filesystem;
 
@@ -75,8 +77,9 @@ Series read_series(const std::string& input, const std::string& x_axis, const st
   if (y_column != "return_mean") {
     const fs::path p = dir / "progress.csv";
     if (!fs::exists(p, ec))
-      throw InputError({"--y", 0, 0}, y_column + ": " + input +
-                                          " is not a run directory (only a run's progress.csv has every column)");
+      throw InputError(
+          {"--y", 0, 0},
+          y_column + ": " + input + " is not a run directory (only a run's progress.csv has every column)");
     const CsvTable t = CsvTable::read(p);
     if (std::find(t.columns.begin(), t.columns.end(), y_column) == t.columns.end())
       throw InputError({"--y", 0, 0}, p.string() + " has no column \"" + y_column + "\"");
@@ -133,6 +136,16 @@ Series read_series(const std::string& input, const std::string& x_axis, const st
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
                                const std::string& title, const std::string& subtitle,
                                const std::string& y_label) {
+  FigureAxes axes;
+  axes.x_label = x_axis == "iterations"  ? "iterations"
+                 : x_axis == "timesteps" ? "environment steps"
+                                         : "trajectories";
+  axes.y_label = y_label;
+  return learning_curve_svg(series, axes, title, subtitle);
+}
+
+std::string learning_curve_svg(const std::vector<Series>& series, const FigureAxes& axes,
+                               const std::string& title, const std::string& subtitle) {
   // The caption: per distinct band, the series whose band it is (named when there are several).
   std::vector<std::pair<std::string, std::vector<std::string>>> bands;
   for (const auto& s : series) {
@@ -165,6 +178,7 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
     for (std::size_t i = 0; i < s.y.size(); ++i) {
       if (!std::isfinite(s.x[i])) continue;  // not drawn
       xmax = std::max(xmax, s.x[i]);
+      if (!axes.x_from_zero) xmin = std::min(xmin, s.x[i]);
       for (double v : {s.y[i], s.low[i], s.high[i]})
         if (std::isfinite(v)) {
           ymin = std::min(ymin, v);
@@ -176,7 +190,6 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
       ymin = std::min(ymin, *s.reference);
       ymax = std::max(ymax, *s.reference);
     }
-  if (x_axis == "iterations") xmin = 0;
   if (!(xmax > xmin)) xmax = xmin + 1;
   if (!std::isfinite(ymin)) ymin = 0, ymax = 1;
   if (!(ymax > ymin)) ymin -= 1, ymax += 1;
@@ -190,6 +203,7 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   const double xstep = step_of(xmin, xmax), ystep = step_of(ymin, ymax);
   // Out to whole steps, unless that passes the largest double.
   auto outward = [](double v, double rounded) { return std::isfinite(rounded) ? rounded : v; };
+  xmin = outward(xmin, std::floor(xmin / xstep + 1e-9) * xstep);
   xmax = outward(xmax, std::ceil(xmax / xstep - 1e-9) * xstep);
   ymin = outward(ymin, std::floor(ymin / ystep + 1e-9) * ystep);
   ymax = outward(ymax, std::ceil(ymax / ystep - 1e-9) * ystep);
@@ -232,14 +246,11 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   }
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
     << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  const char* x_label = x_axis == "iterations"  ? "iterations"
-                        : x_axis == "timesteps" ? "environment steps"
-                                                : "trajectories";
   o << "<text x=\"" << left + pw / 2 << "\" y=\"" << axes_height - 18
-    << "\" text-anchor=\"middle\" font-size=\"15\">" << x_label << "</text>\n"
+    << "\" text-anchor=\"middle\" font-size=\"15\">" << escape(axes.x_label) << "</text>\n"
     << "<text transform=\"translate(24 " << top + ph / 2
-    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">"
-    << y_label << "</text>\n</g>\n";
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">" << escape(axes.y_label)
+    << "</text>\n</g>\n";
 
   // Bands, then lines on top.
   for (std::size_t k = 0; k < series.size(); ++k) {

@@ -30,8 +30,18 @@ struct Series {
 Series read_series(const std::string& input, const std::string& x_axis,
                    const std::string& y_column = "return_mean");
 
+// The axes' labels, and whether the x axis starts at 0 (learning curves) or at the data.
+struct FigureAxes {
+  std::string x_label = "trajectories", y_label = "average return";
+  bool x_from_zero = true;
+};
 // The whole SVG document; `subtitle` (may be empty) is a smaller line under the title. A
 // caption under the axes says what each band is over (Series::band), one line per kind.
+std::string learning_curve_svg(const std::vector<Series>& series, const FigureAxes& axes,
+                               const std::string& title, const std::string& subtitle = "");
+
+// A learning curve over `x_axis` (trajectories, iterations, timesteps) of `y_label`
+// (pois plot --y): the FigureAxes overload with x from 0.
 std::string learning_curve_svg(const std::vector<Series>& series, const std::string& x_axis,
                                const std::string& title, const std::string& subtitle = "",
                                const std::string& y_label = "average return");
