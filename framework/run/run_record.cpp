@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <fstream>
 #include <sstream>
@@ -142,15 +143,32 @@ std::size_t read_progress_rows(const fs::path& run,
                                const std::function<bool(const IterationRecord&)>& visit) {
   const std::string text = read_regular(run / "progress.csv");
   const std::size_t header_end = text.find('\n');
-  if (header_end == std::string::npos || text.compare(0, header_end, progress_header()) != 0) return 0;
+  const std::string common = progress_header();
+  if (header_end == std::string::npos || text.compare(0, common.size(), common) != 0) return 0;
+  // The algorithm's own columns (ExtraColumns) follow the common ones; this reader does not
+  // know the algorithm, so it takes their names from the header and their cells as numbers.
+  ExtraColumns extra;
+  if (header_end > common.size()) {
+    if (text[common.size()] != ',') return 0;
+    std::size_t at = common.size() + 1;
+    for (;;) {
+      const std::size_t comma = std::min(text.find(',', at), header_end);
+      extra.push_back({text.substr(at, comma - at), "", false});
+      if (comma == header_end) break;
+      at = comma + 1;
+    }
+    if (!check_extra_columns(extra).empty()) return 0;
+  } else if (header_end != common.size()) {
+    return 0;
+  }
   std::size_t rows = 0, episodes = 0, timesteps = 0;
   for (std::size_t at = header_end + 1; at < text.size();) {
     const std::size_t end = text.find('\n', at);
     if (end == std::string::npos) break;
     IterationRecord r;
     std::string why;
-    if (!parse_progress_row(std::string_view(text).substr(at, end - at), r, why) || r.iteration != rows + 1 ||
-        r.episodes < episodes || r.timesteps < timesteps)
+    if (!parse_progress_row(std::string_view(text).substr(at, end - at), r, why, extra) ||
+        r.iteration != rows + 1 || r.episodes < episodes || r.timesteps < timesteps)
       break;
     ++rows;
     episodes = r.episodes, timesteps = r.timesteps;

@@ -24,8 +24,10 @@ std::optional<RunStatus> read_run_status(const std::filesystem::path& run);
 // Calls `visit` for each whole row of progress.csv, in order, and returns their number:
 // rows that end with a line end, parse (parse_progress_row), number themselves 1, 2, ...
 // and count episodes and timesteps up. Reading stops at the first row that is not whole
-// (a damaged tail `pois resume` repairs); `visit` returning false stops it too. A missing
-// file or a header that is not pois's has no rows.
+// (a damaged tail `pois resume` repairs); `visit` returning false stops it too. An
+// algorithm's own columns after the common ones (progress_table.hpp) are read as numbers
+// into IterationRecord::report.columns. A missing file or a header that is not pois's has
+// no rows.
 std::size_t read_progress_rows(const std::filesystem::path& run,
                                const std::function<bool(const IterationRecord&)>& visit = {});
 
