@@ -78,6 +78,7 @@ MlpValueFunction::MlpValueFunction(const Params& params, const Context& context)
   gradient_.setZero(p);
   input_moments_ = RunningMoments(obs_dim_, prior_count);
   target_moments_ = RunningMoments(1, prior_count);
+  moments_partial_.resize(moments_size());
   chunk_inputs_.resize(input_dim_, predict_chunk);
   outputs_.resize(1, predict_chunk);
 }
@@ -290,16 +291,22 @@ void MlpValueFunction::add_partial(const Eigen::Ref<const Eigen::MatrixXd>& obse
   if (!in_round_) throw std::logic_error("mlp: add_partial() outside a round");
   const Eigen::Index n = observations.cols();
   switch (stage_) {
+    // The moments are summed into this critic's own vector, then added to `out` entry by
+    // entry: Eigen vectorises a row sum from the destination's first aligned entry (packets
+    // add in a tree, the other entries in order), and the host's `out` lies wherever the
+    // heap put it (16-byte aligned), so summing into it would round by its address.
     case Stage::means:
       check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, moments_size());
-      out.head(obs_dim_) += observations.rowwise().sum();
-      out(obs_dim_) += targets.sum();
+      moments_partial_.head(obs_dim_).noalias() = observations.rowwise().sum();
+      moments_partial_(obs_dim_) = targets.sum();
+      out += moments_partial_;
       return;
     case Stage::squares:
       check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, moments_size());
-      out.head(obs_dim_) +=
+      moments_partial_.head(obs_dim_).noalias() =
           (observations.colwise() - batch_mean_.head(obs_dim_)).array().square().rowwise().sum().matrix();
-      out(obs_dim_) += (targets.array() - batch_mean_(obs_dim_)).square().sum();
+      moments_partial_(obs_dim_) = (targets.array() - batch_mean_(obs_dim_)).square().sum();
+      out += moments_partial_;
       return;
     case Stage::minibatches: {
       check_partial_inputs("mlp", obs_dim_, observations, time_steps, targets, out, theta_.size());

@@ -101,6 +101,9 @@ class MlpValueFunction final : public ValueFunction {
   Eigen::VectorXd batch_mean_;  // observations' then targets' means of the batch
   std::vector<Eigen::Index> order_;
 
+  // A moment round's partial (Eigen's storage: aligned to EIGEN_MAX_ALIGN_BYTES wherever
+  // the heap puts it, so its row sums round the same way every run).
+  Eigen::VectorXd moments_partial_;
   // Scratch, grow-only: a block's inputs and normalised targets, a predict chunk.
   Eigen::MatrixXd block_inputs_, chunk_inputs_;
   Eigen::VectorXd block_z_;

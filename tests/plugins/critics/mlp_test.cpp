@@ -224,3 +224,66 @@ TEST(MlpCritic, EachEpochTakesFloorOfTOverMinibatchStepsAndAtLeastOne) {
   pois::fit_in_one_block(v, b.x, b.t, b.y, rng);
   EXPECT_EQ(v.state()(1), 30.0);
 }
+
+TEST(MlpCritic, FitDoesNotDependOnWhereTheHostsPartialLies) {
+  // The host's partial buffer lies wherever the heap put it (a std::vector: 16-byte
+  // aligned). Each round's partial here starts 0 to 7 doubles into a 64-byte aligned
+  // buffer; the fit must come out the same bits at every offset. 11 observations, so that
+  // the moment rounds' row sums span a full AVX-512 packet and a remainder.
+  constexpr Eigen::Index dim = 11, t = 300;
+  pois::Rng data(21);
+  Eigen::MatrixXd x(dim, t);
+  Eigen::VectorXd steps(t), y(t);
+  for (Eigen::Index k = 0; k < t; ++k) {
+    for (Eigen::Index i = 0; i < dim; ++i) x(i, k) = 3.0 * data.normal() + static_cast<double>(i);
+    steps(k) = static_cast<double>(k % 100);
+    y(k) = 10.0 * data.normal() + 50.0;
+  }
+  const std::vector<Eigen::Index> blocks{0, 37, 150, 151, 233};
+  Eigen::VectorXd reference;
+  for (Eigen::Index offset = 0; offset < 8; ++offset) {
+    auto v = make(static_cast<std::size_t>(dim), params({{"epochs", std::int64_t{2}}}));
+    pois::Rng rng(22);
+    for (int fit = 0; fit < 2; ++fit) {  // the second fit moves the running moments
+      v.begin_fit(t, rng);
+      pois::FitRound round;
+      while (v.next_round(round)) {
+        const Eigen::VectorXd sum = pois::round_sum_in_blocks(v, round, x, steps, y, blocks);
+        // round_sum_in_blocks' partials are Eigen's (aligned); redo them at `offset`.
+        Eigen::VectorXd buffer = Eigen::VectorXd::Zero(round.sum_size + 8),
+                        total = Eigen::VectorXd::Zero(round.sum_size);
+        auto out = buffer.segment(offset, round.sum_size);
+        for (std::size_t b = 0; b < blocks.size(); ++b) {
+          const Eigen::Index first = blocks[b], end = b + 1 < blocks.size() ? blocks[b + 1] : t;
+          std::vector<Eigen::Index> members;
+          for (const Eigen::Index c : round.columns)
+            if (c >= first && c < end) members.push_back(c);
+          if (round.all_columns) {
+            v.add_partial(x.middleCols(first, end - first), steps.segment(first, end - first),
+                          y.segment(first, end - first), out);
+          } else {
+            if (members.empty()) continue;
+            Eigen::MatrixXd gx(dim, static_cast<Eigen::Index>(members.size()));
+            Eigen::VectorXd gs(gx.cols()), gy(gx.cols());
+            for (Eigen::Index k = 0; k < gx.cols(); ++k) {
+              const Eigen::Index c = members[static_cast<std::size_t>(k)];
+              gx.col(k) = x.col(c);
+              gs(k) = steps(c);
+              gy(k) = y(c);
+            }
+            v.add_partial(gx, gs, gy, out);
+          }
+          total += out;
+          out.setZero();
+        }
+        // The aligned driver and this one add the same partials in the same order.
+        ASSERT_EQ(total, sum) << "offset " << offset;
+        v.finish_round(total);
+      }
+    }
+    if (offset == 0)
+      reference = v.state();
+    else
+      EXPECT_EQ(v.state(), reference) << "offset " << offset << " doubles";
+  }
+}
