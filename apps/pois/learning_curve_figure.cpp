@@ -75,8 +75,9 @@ Series read_series(const std::string& input, const std::string& x_axis, const st
   if (y_column != "return_mean") {
     const fs::path p = dir / "progress.csv";
     if (!fs::exists(p, ec))
-      throw InputError({"--y", 0, 0}, y_column + ": " + input +
-                                          " is not a run directory (only a run's progress.csv has every column)");
+      throw InputError(
+          {"--y", 0, 0},
+          y_column + ": " + input + " is not a run directory (only a run's progress.csv has every column)");
     const CsvTable t = CsvTable::read(p);
     if (std::find(t.columns.begin(), t.columns.end(), y_column) == t.columns.end())
       throw InputError({"--y", 0, 0}, p.string() + " has no column \"" + y_column + "\"");
@@ -238,8 +239,7 @@ std::string learning_curve_svg(const std::vector<Series>& series, const std::str
   o << "<text x=\"" << left + pw / 2 << "\" y=\"" << axes_height - 18
     << "\" text-anchor=\"middle\" font-size=\"15\">" << x_label << "</text>\n"
     << "<text transform=\"translate(24 " << top + ph / 2
-    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">"
-    << y_label << "</text>\n</g>\n";
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"15\">" << y_label << "</text>\n</g>\n";
 
   // Bands, then lines on top.
   for (std::size_t k = 0; k < series.size(); ++k) {

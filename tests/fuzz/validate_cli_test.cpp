@@ -246,9 +246,10 @@ TEST_F(ValidateCli, MutantsExitZeroOrTwoWithTheirPlace) {
 TEST_F(ValidateCli, RefusesIntegerSettingsBeyondTheirTypeAndLimits) {
   const std::string ppo = manifests + "/baselines/cartpole-classic-ppo.toml";
   const std::string trpo = manifests + "/baselines/cartpole-classic-trpo.toml";
-  for (const char* o : {"algorithm.epochs=2147483648", "algorithm.epochs=4294967326", "algorithm.epochs=-2147483648",
-                        "algorithm.minibatch=4294967297", "algorithm.minibatch=4294967296",
-                        "algorithm.minibatch=2147483648", "algorithm.minibatch=1000000000000"})
+  for (const char* o :
+       {"algorithm.epochs=2147483648", "algorithm.epochs=4294967326", "algorithm.epochs=-2147483648",
+        "algorithm.minibatch=4294967297", "algorithm.minibatch=4294967296", "algorithm.minibatch=2147483648",
+        "algorithm.minibatch=1000000000000"})
     expect_refused_at_flag(validate(ppo, {o}), o, "must be in [1, ");
   for (const char* o : {"algorithm.cg_iterations=4294967297", "algorithm.max_backtracks=2147483648"})
     expect_refused_at_flag(validate(trpo, {o}), o, "must be in [1, 10000]");
@@ -260,13 +261,16 @@ TEST_F(ValidateCli, RefusesIntegerSettingsBeyondTheirTypeAndLimits) {
 // Algorithms are found by name over every plugin library; an unknown name lists the known
 // ones, a plugin that lacks the algorithm lists what it has.
 TEST_F(ValidateCli, AlgorithmNamesAndPluginsAreRefusedAtTheirKeys) {
-  const std::string text = "[algorithm]\nname = \"p-pios\"\n\n[policy]\nplugin = \"gaussian\"\n"
-                           "component = \"linear-controller\"\n\n[environment]\nplugin = \"analytic\"\n"
-                           "component = \"lqg\"\n";
+  const std::string text =
+      "[algorithm]\nname = \"p-pios\"\n\n[policy]\nplugin = \"gaussian\"\n"
+      "component = \"linear-controller\"\n\n[environment]\nplugin = \"analytic\"\n"
+      "component = \"lqg\"\n";
   const fs::path bad = write("bad.toml", text);
   Result r = validate(bad.string());
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(r.err.rfind(bad.string() + ":" + position_of(text, "\"p-pios\"") + ": unknown algorithm \"p-pios\"", 0), 0u)
+  EXPECT_EQ(
+      r.err.rfind(bad.string() + ":" + position_of(text, "\"p-pios\"") + ": unknown algorithm \"p-pios\"", 0),
+      0u)
       << r.err;
   for (const char* known : {"a-pois", "n-pois", "p-pois", "pgpe", "ppo", "reinforce", "trpo"})
     EXPECT_NE(r.err.find(known), std::string::npos) << known << "\n" << r.err;
@@ -275,8 +279,9 @@ TEST_F(ValidateCli, AlgorithmNamesAndPluginsAreRefusedAtTheirKeys) {
   const fs::path other = write("other.toml", wrong);
   r = validate(other.string());
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("plugin \"baselines\" has no algorithm \"p-pois\" (it has: pgpe, ppo, reinforce, trpo)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("plugin \"baselines\" has no algorithm \"p-pois\" (it has: pgpe, ppo, reinforce, trpo)"),
+      std::string::npos)
       << r.err;
 
   const std::string named = replaced(text, "name = \"p-pios\"", "name = \"p-pois\"\nplugin = \"pois\"");

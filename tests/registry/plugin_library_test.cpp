@@ -1,6 +1,6 @@
 #include <dlfcn.h>
-#include <unistd.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <pois/version.hpp>
@@ -242,11 +242,14 @@ const fs::path algokit_dir = POIS_TEST_ALGORITHM_DIR;
 
 // A manifest of the lqg with a linear controller and algorithm `name` (and `plugin`).
 std::string algokit_manifest(const std::string& name, const std::string& plugin = "") {
-  std::string m = "[plugins]\npaths = [\"" + algokit_dir.string() + "\"]\n\n[run]\niterations = 2\nepisodes = 5\n"
-                  "horizon = 10\nthreads = 1\n\n[algorithm]\nname = \"" + name + "\"\n";
+  std::string m = "[plugins]\npaths = [\"" + algokit_dir.string() +
+                  "\"]\n\n[run]\niterations = 2\nepisodes = 5\n"
+                  "horizon = 10\nthreads = 1\n\n[algorithm]\nname = \"" +
+                  name + "\"\n";
   if (!plugin.empty()) m += "plugin = \"" + plugin + "\"\n";
-  return m + "\n[environment]\nplugin = \"analytic\"\ncomponent = \"lqg\"\n\n[policy]\nplugin = \"gaussian\"\n"
-             "component = \"linear-controller\"\n";
+  return m +
+         "\n[environment]\nplugin = \"analytic\"\ncomponent = \"lqg\"\n\n[policy]\nplugin = \"gaussian\"\n"
+         "component = \"linear-controller\"\n";
 }
 
 ResolvedManifest resolve_text(const std::string& text) {
@@ -274,14 +277,15 @@ TEST(AlgorithmRegistry, ANameServesFromTheFirstLibraryAndTheOthersAreShadowed) {
   EXPECT_EQ(picked.algorithm_library->name(), "pois");
   // The manifest copy names the library; the fingerprint does not.
   EXPECT_NE(to_toml(picked).find("[algorithm]\nname = \"p-pois\"\nplugin = \"pois\"\n"), std::string::npos);
-  EXPECT_EQ(results_toml(picked).find("plugin = \"pois\"\n"), results_toml(picked).find("[hyperpolicy]\nplugin = \"gaussian\""));
+  EXPECT_EQ(results_toml(picked).find("plugin = \"pois\""), std::string::npos) << results_toml(picked);
 }
 
 TEST(AlgorithmRegistry, AConstructorThatThrowsIsRefusedAtTheAlgorithmTable) {
   const std::string text = algokit_manifest("throwing-start");
   const std::string what = error_of([&] { Experiment e(resolve_text(text)); });
   EXPECT_NE(what.find("m.toml:10:1: throwing-start: refuses to start"), std::string::npos) << what;
-  const std::string column = error_of([&] { Experiment e(resolve_text(algokit_manifest("repeated-column"))); });
+  const std::string column =
+      error_of([&] { Experiment e(resolve_text(algokit_manifest("repeated-column"))); });
   EXPECT_NE(column.find("algokit/repeated-column"), std::string::npos) << column;
   EXPECT_NE(column.find("column \"bound\" repeats a progress.csv column"), std::string::npos) << column;
 }
