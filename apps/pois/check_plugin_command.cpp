@@ -1,4 +1,5 @@
-// pois check-plugin LIBRARY [--component NAME]: conformance checks of a plugin's components.
+// pois check-plugin LIBRARY [--component NAME]: conformance checks of a plugin's components
+// and algorithms.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -7,11 +8,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
 #include "conformance/allocation_hook.hpp"
+#include "conformance/check_algorithm.hpp"
 #include "conformance/check_component.hpp"
 #include "core/errors.hpp"
 #include "registry/registry.hpp"
@@ -80,18 +83,20 @@ ParamValue parse_param(const ParamSpec& spec, const std::string& flag, const std
   throw bad("unknown parameter type");
 }
 
-Params given_params(const ComponentInfo& info, const std::vector<std::string>& assignments) {
+// The --param values for the component or algorithm `name` with settings `schema`.
+Params given_params(const std::string& owner, const ParamSchema& schema,
+                    const std::vector<std::string>& assignments) {
   Params out;
   for (const auto& a : assignments) {
     const std::string flag = "--param " + a;
     const auto eq = a.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError({flag, 0, 0}, "expected NAME=VALUE");
     const std::string name = a.substr(0, eq);
-    const ParamSpec* spec = info.schema.find(name);
+    const ParamSpec* spec = schema.find(name);
     if (!spec) {
       std::string names;
-      for (const auto& s : info.schema.specs()) names += (names.empty() ? "" : ", ") + s.name;
-      throw InputError({flag, 0, 0}, info.name + " has no parameter \"" + name + "\"" +
+      for (const auto& s : schema.specs()) names += (names.empty() ? "" : ", ") + s.name;
+      throw InputError({flag, 0, 0}, owner + " has no parameter \"" + name + "\"" +
                                          (names.empty() ? " (it has none)" : " (it has " + names + ")"));
     }
     ParamValue v = parse_param(*spec, flag, a.substr(eq + 1));
@@ -101,11 +106,10 @@ Params given_params(const ComponentInfo& info, const std::vector<std::string>& a
   return out;
 }
 
-// Runs the checks of one component in a child process, so that a component that crashes
-// (an assertion, a segfault) fails its checks instead of ending the command. The child
-// sends each result as three tab-separated fields per line.
-conformance::CheckResults run_isolated(const PluginLibrary& library, const ComponentInfo& component,
-                                       const Params& given, const conformance::CheckOptions& options) {
+// Runs the checks of one component or algorithm in a child process, so that one that
+// crashes (an assertion, a segfault) fails its checks instead of ending the command. The
+// child sends each result as three tab-separated fields per line.
+conformance::CheckResults run_isolated(const std::function<conformance::CheckResults()>& checks) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe() failed");
   std::fflush(stdout);
@@ -116,7 +120,7 @@ conformance::CheckResults run_isolated(const PluginLibrary& library, const Compo
     close(fds[0]);
     conformance::CheckResults results;
     try {
-      results = conformance::check_component(library, component, given, options);
+      results = checks();
     } catch (const std::exception& e) {
       results.push_back(conformance::failed("checks ran", std::string("threw: ") + e.what()));
     }
@@ -193,7 +197,7 @@ int check_plugin_command(const CheckPluginOptions& options) {
     return exit_bad_input;
   }
   if (!options.params.empty() && options.component.empty()) {
-    std::cerr << "--param needs --component: parameters belong to one component\n";
+    std::cerr << "--param needs --component: parameters belong to one component or algorithm\n";
     return exit_bad_input;
   }
   Registry registry;
@@ -208,19 +212,30 @@ int check_plugin_command(const CheckPluginOptions& options) {
     return exit_bad_input;
   }
 
-  if (library->components().empty()) {
+  if (library->components().empty() && library->algorithms().empty()) {
     std::printf("pois check-plugin: %s (%s) registers no components: nothing to check\n",
                 library->name().c_str(), library->path().string().c_str());
     return exit_success;
   }
-  std::vector<const ComponentInfo*> selected;
+  std::vector<const ComponentInfo*> components;
   for (const auto& c : library->components())
-    if (options.component.empty() || c.name == options.component) selected.push_back(&c);
-  if (selected.empty()) {
+    if (options.component.empty() || c.name == options.component) components.push_back(&c);
+  std::vector<const AlgorithmInfo*> algorithms;
+  for (const auto& a : library->algorithms())
+    if (options.component.empty() || a.name == options.component) algorithms.push_back(&a);
+  if (components.empty() && algorithms.empty()) {
     std::string names;
     for (const auto& c : library->components()) names += (names.empty() ? "" : ", ") + c.name;
+    for (const auto& a : library->algorithms()) names += (names.empty() ? "" : ", ") + a.name;
     std::cerr << "--component " << options.component << ": " << library->path().string()
-              << " has no such component" << (names.empty() ? " (it has none)" : " (it has " + names + ")")
+              << " has no such component or algorithm"
+              << " (it has " + names + ")\n";
+    return exit_bad_input;
+  }
+  if (!options.manifest.empty() && algorithms.empty()) {
+    std::cerr << "--manifest " << options.manifest << ": gives the experiment of an algorithm; "
+              << (options.component.empty() ? library->path().string() + " registers none"
+                                            : options.component + " is not one")
               << "\n";
     return exit_bad_input;
   }
@@ -230,22 +245,32 @@ int check_plugin_command(const CheckPluginOptions& options) {
   check_options.lanes = static_cast<std::size_t>(options.lanes);
   check_options.seed = options.seed;
   check_options.allocations = conformance::interposed_allocation_counter();
+  check_options.manifest = options.manifest;
+
+  // Every selected one's --param values and experiment are checked before any check runs:
+  // bad input is refused (exit 2), not reported as a failed check.
+  std::vector<Params> component_params, algorithm_params;
+  try {
+    for (const ComponentInfo* c : components)
+      component_params.push_back(given_params(c->name, c->schema, options.params));
+    for (const AlgorithmInfo* a : algorithms) {
+      algorithm_params.push_back(given_params(a->name, a->schema, options.params));
+      if (!options.manifest.empty())
+        (void)conformance::algorithm_experiment(*library, *a, options.manifest, options.seed);
+    }
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";  // names the flag, or the manifest's file and line
+    return exit_bad_input;
+  }
 
   std::printf("pois check-plugin: %s (%s)\n", library->name().c_str(), library->path().string().c_str());
   std::size_t passes = 0, failures = 0, skips = 0;
-  for (const ComponentInfo* c : selected) {
-    Params given;
-    try {
-      given = given_params(*c, options.params);
-    } catch (const InputError& e) {
-      std::cerr << e.what() << "\n";
-      return exit_bad_input;
-    }
-    std::printf("\n%s (%s)\n", c->name.c_str(), std::string(kind_name(c->kind)).c_str());
+  auto report = [&](const std::string& title, const std::function<conformance::CheckResults()>& checks) {
+    std::printf("\n%s\n", title.c_str());
     std::fflush(stdout);
     conformance::CheckResults results;
     try {
-      results = run_isolated(*library, *c, given, check_options);
+      results = run_isolated(checks);
     } catch (const std::exception& e) {
       results.push_back(conformance::failed("checks ran", std::string("could not start: ") + e.what()));
     }
@@ -256,6 +281,16 @@ int check_plugin_command(const CheckPluginOptions& options) {
                                                  : skips)++;
     }
     std::fflush(stdout);
+  };
+  for (std::size_t i = 0; i < components.size(); ++i) {
+    const ComponentInfo& c = *components[i];
+    report(c.name + " (" + std::string(kind_name(c.kind)) + ")",
+           [&] { return conformance::check_component(*library, c, component_params[i], check_options); });
+  }
+  for (std::size_t i = 0; i < algorithms.size(); ++i) {
+    const AlgorithmInfo& a = *algorithms[i];
+    report(a.name + " (algorithm)",
+           [&] { return conformance::check_algorithm(*library, a, algorithm_params[i], check_options); });
   }
   std::printf("\n%zu checks: %zu passed, %zu failed, %zu skipped\n", passes + failures + skips, passes,
               failures, skips);

@@ -68,11 +68,12 @@ struct PlotOptions {
 
 struct CheckPluginOptions {
   std::string library;              // a path to pois-NAME.so, or NAME on the plugin search path
-  std::string component;            // empty: every component of the library
+  std::string component;            // empty: every component and algorithm of the library
   std::vector<std::string> params;  // NAME=VALUE for the selected component
   std::int64_t steps = 100;         // environment episodes end after this many steps
   std::int64_t lanes = 3;           // lanes of the lane-independence check
   std::uint64_t seed = 1;
+  std::string manifest;  // the experiment algorithms are checked in; empty: a small default
 };
 
 // Prints an exception that stopped a command before it ran and returns the exit code:

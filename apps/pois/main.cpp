@@ -102,12 +102,14 @@ int main(int argc, char** argv) {
   plugins_cmd->add_option("--path", paths, "Also search this directory first (repeatable)");
 
   CheckPluginOptions check;
-  auto* check_cmd =
-      app.add_subcommand("check-plugin", "Run conformance checks on a plugin library's components");
+  auto* check_cmd = app.add_subcommand(
+      "check-plugin", "Run conformance checks on a plugin library's components and algorithms");
   check_cmd->add_option("library", check.library, "pois-NAME.so file, or NAME on the plugin search path")
       ->required();
-  check_cmd->add_option("--component", check.component, "Check only this component");
-  check_cmd->add_option("--param", check.params, "Parameter of the --component: NAME=VALUE (repeatable)")
+  check_cmd->add_option("--component", check.component, "Check only this component or algorithm");
+  check_cmd
+      ->add_option("--param", check.params,
+                   "Parameter (or algorithm setting) of the --component: NAME=VALUE (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
   check_cmd->add_option("--steps", check.steps, "Steps per environment episode at most (default 100)")
@@ -115,6 +117,8 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--lanes", check.lanes, "Lanes of the lane-independence check (default 3)")
       ->check(int64_flag);
   check_cmd->add_option("--seed", check.seed, "Seed of every random input (default 1)")->check(uint64_flag);
+  check_cmd->add_option("--manifest", check.manifest,
+                        "Check algorithms in this experiment (default: a small cartpole-classic one)");
 
   try {
     app.parse(argc, argv);

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 
 namespace pois::conformance {
 
@@ -20,6 +21,8 @@ struct CheckOptions {
   std::size_t lanes = 3;    // lanes of the lane-independence check
   std::uint64_t seed = 1;
   AllocationCounter allocations;
+  // Algorithms: the experiment they are checked in (check_algorithm.hpp); empty: a small default.
+  std::filesystem::path manifest;
 };
 
 }  // namespace pois::conformance

@@ -1,6 +1,7 @@
 // The checks of each kind, called by check_component(). Internal to framework/conformance.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -47,8 +48,16 @@ struct ComponentMaker {
 // The context a component of `kind` is made with: small spaces, one lane.
 Context test_context(Kind kind);
 
+// Empty when the object constructs with the parameters given; otherwise why not (the
+// factory's own message, so that a ParamError naming another parameter is recognised).
+using ConstructProblem = std::function<std::string(const Params&)>;
+
 // Defaults construct; each declared range and choice list is refused just outside and
 // accepted (and constructs) at its edges. `usable` is false when nothing else can run.
+// `params`: the defaults with `given` over them; `name` is what --component selects.
+CheckResults check_construction(const std::string& name, const ParamSchema& schema, const Params& params,
+                                const Params& given, const ConstructProblem& construct_problem, bool& usable);
+// The same for a component made in test_context() of its kind.
 CheckResults check_construction(const ComponentMaker& maker, const Params& given, bool& usable);
 
 CheckResults check_environment(const ComponentMaker& maker, const CheckOptions& options);

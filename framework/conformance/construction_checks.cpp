@@ -16,19 +16,6 @@ const char* const defaults_check = "defaults construct";
 const char* const ranges_check = "declared ranges refused just outside";
 const char* const edges_check = "declared ranges construct at their edges";
 
-// Empty when the component constructs with `params`; otherwise why not.
-std::string construct_problem(const ComponentMaker& maker, const Params& params) {
-  try {
-    ComponentMaker m{maker.library, maker.info, params};
-    m.make(test_context(maker.info.kind));
-    return {};
-  } catch (const ComponentError& e) {
-    return e.message();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-}
-
 // A factory may refuse a value inside its declared range only because of another
 // parameter (a combination the schema cannot express); it says so with a ParamError
 // naming that other parameter.
@@ -41,6 +28,14 @@ struct Probe {
   ParamValue value;
   std::string text;
 };
+
+// The real just inside an exclusive lower bound m: the next double, except above 0, where
+// it is the smallest normal double: a subnormal has lost its precision and 1/x of it
+// overflows, so "x > 0" never means one.
+double just_above(double m) {
+  return m == 0.0 ? std::numeric_limits<double>::min()
+                  : std::nextafter(m, std::numeric_limits<double>::infinity());
+}
 
 // The values just outside and at the edges (inside) of a bounded parameter.
 void bound_probes(const ParamSpec& s, std::vector<Probe>& outside, std::vector<Probe>& edges) {
@@ -66,7 +61,7 @@ void bound_probes(const ParamSpec& s, std::vector<Probe>& outside, std::vector<P
       edges.push_back(as_value(s.min_exclusive ? std::floor(m) + 1 : std::ceil(m)));
     } else {
       outside.push_back(as_value(s.min_exclusive ? m : std::nextafter(m, -inf)));
-      edges.push_back(as_value(s.min_exclusive ? std::nextafter(m, inf) : m));
+      edges.push_back(as_value(s.min_exclusive ? just_above(m) : m));
     }
   }
   if (s.max && std::isfinite(*s.max) && std::abs(*s.max) < int_limit) {
@@ -76,7 +71,7 @@ void bound_probes(const ParamSpec& s, std::vector<Probe>& outside, std::vector<P
       edges.push_back(as_value(s.max_exclusive ? std::ceil(m) - 1 : std::floor(m)));
     } else {
       outside.push_back(as_value(s.max_exclusive ? m : std::nextafter(m, inf)));
-      edges.push_back(as_value(s.max_exclusive ? std::nextafter(m, -inf) : m));
+      edges.push_back(as_value(s.max_exclusive ? -just_above(-m) : m));
     }
   }
 }
@@ -98,9 +93,27 @@ std::string undeclared_choice(const ParamSpec& s) {
 }  // namespace
 
 CheckResults check_construction(const ComponentMaker& maker, const Params& given, bool& usable) {
+  // Empty when the component constructs with `params`; otherwise why not.
+  auto construct_problem = [&maker](const Params& params) -> std::string {
+    try {
+      ComponentMaker m{maker.library, maker.info, params};
+      m.make(test_context(maker.info.kind));
+      return {};
+    } catch (const ComponentError& e) {
+      return e.message();
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+  };
+  return check_construction(maker.info.name, maker.info.schema, maker.params, given, construct_problem,
+                            usable);
+}
+
+CheckResults check_construction(const std::string& name, const ParamSchema& schema, const Params& params,
+                                const Params& given, const ConstructProblem& construct_problem,
+                                bool& usable) {
   CheckResults out;
   usable = false;
-  const ParamSchema& schema = maker.info.schema;
 
   // Defaults: each within its own declaration, and all together constructible.
   std::vector<std::string> missing;
@@ -120,11 +133,11 @@ CheckResults check_construction(const ComponentMaker& maker, const Params& given
     for (const auto& n : missing) names += (names.empty() ? "'" : ", '") + n + "'";
     out.push_back({defaults_check, Outcome::skip,
                    "required " + names +
-                       " (no default): give a value with --param NAME=VALUE and --component " +
-                       maker.info.name + "; the other checks are skipped"});
+                       " (no default): give a value with --param NAME=VALUE and --component " + name +
+                       "; the other checks are skipped"});
     return out;
   }
-  if (std::string p = construct_problem(maker, maker.params); !p.empty()) {
+  if (std::string p = construct_problem(params); !p.empty()) {
     out.push_back(failed(defaults_check, "the factory refused the defaults: " + p));
     return out;
   }
@@ -174,9 +187,9 @@ CheckResults check_construction(const ComponentMaker& maker, const Params& given
                                 " is refused by its own declaration: " + e);
         continue;
       }
-      Params p = maker.params;
+      Params p = params;
       p.set(s.name, probe.value);
-      const std::string problem = construct_problem(maker, p);
+      const std::string problem = construct_problem(p);
       if (!problem.empty() && !refused_for_another_parameter(problem, s.name))
         edge_problems.push_back("'" + s.name + "' = " + probe.text + " (inside " + s.range_text() +
                                 ") is refused by the factory: " + problem);

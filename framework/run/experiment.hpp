@@ -28,6 +28,8 @@ class Experiment {
   Algorithm& algorithm() { return *algorithm_; }
   const Algorithm& algorithm() const { return *algorithm_; }
   Sampler& sampler() { return *sampler_; }
+  // What the algorithm was made with (`pois check-plugin` makes more instances over them).
+  const AlgorithmComponents& components() const { return parts_; }
   // The ranks of a distributed run (null: one process); must outlive the experiment.
   void set_communicator(Communicator* communicator) {
     const bool keeps_steps = algorithm_->distribute(communicator);

@@ -93,6 +93,14 @@ IterationReport update_agreed(Experiment& experiment, Communicator* communicator
 
 }  // namespace
 
+IterationReport update_iteration(Experiment& experiment, Communicator* communicator, std::size_t iteration) {
+  try {
+    return update_agreed(experiment, communicator);
+  } catch (const ComponentError& e) {
+    throw e.within("iteration " + std::to_string(iteration) + " (update)");
+  }
+}
+
 RunOutcome follow_experiment(Experiment& experiment, const RunControl& control) {
   const auto n_iterations = static_cast<std::size_t>(experiment.manifest().run.iterations);
   RunOutcome outcome;
@@ -252,11 +260,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       // The last batch is only measured: its update would have no batch to show it.
       const bool update = finite && it + 1 < n_iterations;
       const auto t0 = Clock::now();
-      try {
-        if (update) rec.report = update_agreed(experiment, control.communicator);
-      } catch (const ComponentError& e) {
-        throw e.within("iteration " + std::to_string(current) + " (update)");
-      }
+      if (update) rec.report = update_iteration(experiment, control.communicator, current);
       rec.optimize_s = seconds_since(t0);
       rec.wall_s = wall();
       // Before its row: a row in progress.csv always has its batch file.

@@ -64,6 +64,11 @@ std::uint64_t manifest_fingerprint(const ResolvedManifest& manifest);
 void check_resumable(const Experiment& experiment, const std::filesystem::path& directory,
                      const Checkpoint& checkpoint);
 
+// The update of 1-based `iteration` on the experiment's batch, as the run loop makes it: a
+// component's or the algorithm's error is placed "in iteration N (update)"; with ranks, a
+// failure on any rank stops every rank. `pois check-plugin` checks algorithms through it.
+IterationReport update_iteration(Experiment& experiment, Communicator* communicator, std::size_t iteration);
+
 // Ranks 1..K-1 of a distributed run: the same iterations as rank 0's run_experiment in
 // lockstep (sampling their episodes, the same updates), writing nothing. `control.resume`
 // is rank 0's checkpoint (the app broadcasts it); `control.stop` this rank's flag. Throws
