@@ -27,8 +27,8 @@ function(pois_check_plugin_test name library expect_exit)
     ENVIRONMENT "POIS_PLUGIN_PATH=${POIS_PLUGIN_BUILD_DIR}")
 endfunction()
 
-# The shipped plugins.
-foreach(plugin analytic gaussian critics linesearch nlopt mujoco box2d)
+# The shipped plugins; pois and baselines hold the seven algorithms.
+foreach(plugin analytic gaussian critics linesearch nlopt mujoco box2d pois baselines)
   if(TARGET pois-plugin-${plugin})
     pois_check_plugin_test(shipped.${plugin} ${plugin} 0 ONLY ARGS --steps 50)
   endif()
@@ -36,6 +36,11 @@ endforeach()
 if(TARGET pois-plugin-mujoco)
   pois_check_plugin_test(shipped.mujoco.model mujoco 0 ONLY ARGS --component model --param model=swimmer.xml)
 endif()
+# An algorithm checked in the experiment of a shipped manifest instead of the default one.
+pois_check_plugin_test(shipped.baselines.manifest baselines 0 ONLY
+  ARGS --component pgpe --manifest ${PROJECT_SOURCE_DIR}/apps/manifests/baselines/lqg-pgpe.toml)
+# The SDK's algorithm example, as tests/examples builds it in the tree.
+pois_check_plugin_test(example.cross_entropy ${POIS_TEST_PLUGIN_DIR}/examples/pois-example-cross-entropy.so 0 ONLY)
 
 # Each planted defect fails the matching check.
 pois_check_plugin_test(defect.none ${defects} 0 ONLY ARGS --component point-mass)
@@ -63,6 +68,21 @@ pois_check_plugin_test(defect.endless_optimizer ${defects} 1 ONLY FAIL "keeps to
   ARGS --component endless)
 pois_check_plugin_test(defect.block_mean ${defects} 1 ONLY FAIL "fit rounds additive over blocks and repeatable"
   ARGS --component block-mean)
+pois_check_plugin_test(defect.algorithm_none ${defects} 0 ONLY ARGS --component defective-algorithm)
+pois_check_plugin_test(defect.algorithm_nondeterministic ${defects} 1 FAIL "same batch, same update (twice)"
+  ARGS --component defective-algorithm --param defect=nondeterministic)
+pois_check_plugin_test(defect.algorithm_thread_dependent ${defects} 1 ONLY
+  FAIL "the same update on 1, 2 and 3 threads" ARGS --component defective-algorithm --param defect=thread-dependent)
+pois_check_plugin_test(defect.algorithm_forgetful ${defects} 1 ONLY FAIL "state() and restore() round-trip"
+  ARGS --component defective-algorithm --param defect=forgetful)
+pois_check_plugin_test(defect.algorithm_infinite_report ${defects} 1 ONLY FAIL "finite reports and parameters"
+  ARGS --component defective-algorithm --param defect=infinite-report)
+pois_check_plugin_test(defect.algorithm_swallows_nan ${defects} 1 ONLY
+  FAIL "a non-finite episode survived or reported" ARGS --component defective-algorithm --param defect=swallows-nan)
+pois_check_plugin_test(defect.algorithm_wrong_episode ${defects} 1 ONLY
+  FAIL "a non-finite episode survived or reported" ARGS --component defective-algorithm --param defect=wrong-episode)
+pois_check_plugin_test(defect.algorithm_refuses_defaults ${defects} 1 ONLY FAIL "defaults construct"
+  ARGS --component defective-algorithm --param defect=unknown)
 
 # Bad input: exit 2 with a message naming the flag or file.
 pois_check_plugin_test(input.missing_library /nonexistent/pois-none.so 2 ERROR "/nonexistent/pois-none.so")
@@ -76,6 +96,14 @@ pois_check_plugin_test(input.unknown_param ${defects} 2 ERROR "--param speed=1"
 pois_check_plugin_test(input.param_out_of_range ${defects} 2 ERROR "--param dt=5"
   ARGS --component point-mass --param dt=5)
 pois_check_plugin_test(input.steps ${defects} 2 ERROR "--steps 0" ARGS --steps 0)
+pois_check_plugin_test(input.unknown_algorithm_setting ${defects} 2 ERROR "--param nope=1"
+  ARGS --component defective-algorithm --param nope=1)
+pois_check_plugin_test(input.missing_manifest ${defects} 2 ERROR "/nonexistent/experiment.toml"
+  ARGS --component defective-algorithm --manifest /nonexistent/experiment.toml)
+pois_check_plugin_test(input.manifest_without_algorithm ${defects} 2 ERROR "--manifest"
+  ARGS --component point-mass --manifest ${PROJECT_SOURCE_DIR}/apps/manifests/lqg-ppois.toml)
+pois_check_plugin_test(input.bad_manifest ${defects} 2 ERROR "lqg-ppois.toml"
+  ARGS --component defective-algorithm --manifest ${PROJECT_SOURCE_DIR}/apps/manifests/lqg-ppois.toml)
 
 # The checker's instruments (finite differences, the test surrogate).
 pois_add_test(NAME conformance_tests SOURCES conformance_test.cpp LINK pois_conformance)

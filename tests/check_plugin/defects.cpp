@@ -2,9 +2,14 @@
 // component is correct except for the defect its name says, which one check must catch.
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include <pois/algorithm.hpp>
+#include <pois/algorithms/packed_state.hpp>
 #include <pois/pois.hpp>
+#include <pois/settings.hpp>
+#include <pois/worker_pool.hpp>
 
 namespace pois::defects_plugin {
 
@@ -288,6 +293,75 @@ class BlockMeanValue final : public ValueFunction {
   int rounds_left_ = 0;
 };
 
+// An action-based algorithm, correct with defect = "none": each update moves every
+// parameter by 1e-3 mean(R) times the number of updates so far (its state), and throws an
+// EpisodeError for an episode whose return is not finite. Each other `defect` plants one
+// fault that one algorithm check must catch.
+struct DefectSettings {
+  std::string defect = "none";
+};
+
+class DefectiveAlgorithm final : public Algorithm {
+ public:
+  static const SettingsSchema<DefectSettings>& settings_schema() {
+    static const SettingsSchema<DefectSettings> schema = [] {
+      SettingsSchema<DefectSettings> s;
+      s.string("defect", &DefectSettings::defect, "the fault planted");
+      return s;
+    }();
+    return schema;
+  }
+  static AlgorithmSpec spec() {
+    AlgorithmSpec a;
+    a.settings = settings_schema().params();
+    a.slots = {{"policy", {Kind::action_policy}, "", "", "the policy"}};
+    a.columns = {{"mean_return", "the batch's mean return"}};
+    return a;
+  }
+  DefectiveAlgorithm(const Params& p, const AlgorithmComponents& c)
+      : defect_(settings_schema().read(p).defect), theta_(c.initial_parameters), pool_(c.pool) {
+    static const std::vector<std::string> known = {"none",         "nondeterministic", "thread-dependent",
+                                                   "forgetful",    "infinite-report",  "swallows-nan",
+                                                   "wrong-episode"};
+    if (std::find(known.begin(), known.end(), defect_) == known.end())
+      throw ParamError("defect", "unknown defect \"" + defect_ + "\"");
+  }
+  Behaviour behaviour() const override { return Behaviour::action_based; }
+  const Eigen::VectorXd& parameters() const override { return theta_; }
+  void set_parameters(const Eigen::VectorXd& x) override { theta_ = x; }
+  IterationReport update(const Batch& batch) override {
+    for (std::size_t i = 0; i < batch.episodes(); ++i)
+      if (!std::isfinite(batch.returns(static_cast<Eigen::Index>(i))) && defect_ != "swallows-nan")
+        throw EpisodeError(defect_ == "wrong-episode" ? 0 : i, "the return is not finite");
+    ++updates_;
+    double step = 1e-3 * batch.returns.mean() * static_cast<double>(updates_);
+    static int calls = 0;  // process-wide: leaks from one instance into the next
+    if (defect_ == "nondeterministic") step += 1e-9 * ++calls;
+    if (defect_ == "thread-dependent") step += 1e-12 * static_cast<double>(pool_ ? pool_->size() : 1);
+    theta_.array() += step;
+    IterationReport r;
+    r.columns = {batch.returns.mean()};
+    if (defect_ == "infinite-report") r.bound = INFINITY;
+    return r;
+  }
+  Eigen::VectorXd state() const override {
+    if (defect_ == "forgetful") return {};
+    return StateWriter().value(static_cast<double>(updates_)).done();
+  }
+  void restore(const Eigen::VectorXd& state) override {
+    if (defect_ == "forgetful") return Algorithm::restore(state);
+    StateReader r(state, "defective-algorithm");
+    updates_ = static_cast<long>(r.value());
+    r.finish();
+  }
+
+ private:
+  std::string defect_;
+  Eigen::VectorXd theta_;
+  WorkerPool* pool_;
+  long updates_ = 0;
+};
+
 }  // namespace pois::defects_plugin
 
 POIS_ENVIRONMENT(nondeterministic, pois::defects_plugin::Nondeterministic, "defect: non-determinism")
@@ -305,3 +379,5 @@ POIS_STEP_RULE(unlimited_step, pois::defects_plugin::UnlimitedStep, "defect: ign
 POIS_VALUE_FUNCTION(block_mean, pois::defects_plugin::BlockMeanValue,
                     "defect: fit round not additive over blocks")
 POIS_OPTIMIZER(endless, pois::defects_plugin::EndlessOptimizer, "defect: ignores the phase's max_iterations")
+POIS_ALGORITHM(defective_algorithm, pois::defects_plugin::DefectiveAlgorithm,
+               "an algorithm with the defect its setting names")
