@@ -1,8 +1,11 @@
 # Installs pois to a temporary prefix, builds sdk/examples/point-mass and every other
 # example (a step rule, an action policy, a controller, a hyperpolicy with its divergence,
-# an optimizer, a value function) against the installed package only, without a build
-# type (pois_add_plugin's Release default), installs each there, and runs its manifest
-# with the installed pois: complete, finite returns, and learning where it says so. Also checks that the installed app links neither Box2D, NLopt, MuJoCo nor MPI, that the
+# an optimizer, a value function, an algorithm) against the installed package only,
+# without a build type (pois_add_plugin's Release default), installs each there, and runs its manifest
+# with the installed pois: complete, finite returns, and learning where it says so; the
+# algorithm (cross-entropy) passes `pois check-plugin`. Also checks that the installed app
+# links neither Box2D, NLopt, MuJoCo nor MPI and contains none of the seven algorithms
+# (`pois plugins` lists them under pois-pois.so and pois-baselines.so), that the
 # installed mujoco plugin runs a Swimmer manifest from the models installed beside it, and
 # that an out-of-tree build of the loader tests' testkit (a value function among its
 # components) is listed by the installed pois.

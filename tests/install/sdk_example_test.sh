@@ -12,7 +12,7 @@ test -x "$prefix/bin/pois"
 test -f "$prefix/lib/cmake/pois/poisConfig.cmake" || test -n "$(find "$prefix" -name poisConfig.cmake)"
 test -f "$prefix/include/pois/pois.hpp"
 test -f "$prefix/include/pois/value_function.hpp"
-for plugin in analytic box2d critics gaussian linesearch mujoco nlopt; do
+for plugin in analytic box2d critics gaussian linesearch mujoco nlopt pois baselines; do
   test -f "$prefix/lib/pois/pois-$plugin.so" || { echo "FAIL: plugin $plugin not installed" >&2; exit 1; }
 done
 
@@ -34,6 +34,23 @@ if [[ -x $prefix/bin/pois-mpi ]] && ! grep -q 'libmpi' <<<"$(ldd "$prefix/bin/po
   echo "FAIL: pois-mpi does not link MPI" >&2
   exit 1
 fi
+
+echo "== the installed pois contains none of the seven algorithms: they are plugins"
+app_symbols=$(nm -C --defined-only "$prefix/bin/pois")
+if grep -E 'APois|PPois|NPois|Reinforce|Pgpe|Trpo|Ppo' <<<"$app_symbols"; then
+  echo "FAIL: pois defines an algorithm's symbols" >&2
+  exit 1
+fi
+"$prefix/bin/pois" plugins >"$work/algorithms.txt"
+# Each algorithm on a line of its own under its library's heading.
+awk '/^[^ ]/ { library = $0 } /^ +(a-pois|n-pois|p-pois|pgpe|ppo|reinforce|trpo) / { print $1 " " library }' \
+  "$work/algorithms.txt" | sort >"$work/algorithm-libraries.txt"
+for entry in a-pois:pois-pois.so n-pois:pois-pois.so p-pois:pois-pois.so pgpe:pois-baselines.so \
+  ppo:pois-baselines.so reinforce:pois-baselines.so trpo:pois-baselines.so; do
+  IFS=: read -r name library <<<"$entry"
+  grep -Eq "^$name .*$library" "$work/algorithm-libraries.txt" ||
+    { echo "FAIL: pois plugins does not list $name under $library" >&2; cat "$work/algorithms.txt" >&2; exit 1; }
+done
 
 echo "== build the example against the installed package only (no build type: Release by default)"
 cmake -S "$example" -B "$work/example-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >"$work/configure.log"
@@ -67,7 +84,8 @@ echo "== every other example: a project of its own, built without a build type, 
 # name:manifest:learns (learns = the last batch's mean return beats the first's).
 for entry in armijo-step:lqg-ppois-armijo.toml:learns tanh-policy:lqg-apois-tanh.toml:learns \
   rbf-controller:mountain-car-ppois-rbf.toml:finite full-gaussian:lqg-ppois-full-gaussian.toml:learns \
-  projected-adam:lqg-ppois-projected-adam.toml:learns time-baseline:lqg-reinforce-time-baseline.toml:learns; do
+  projected-adam:lqg-ppois-projected-adam.toml:learns time-baseline:lqg-reinforce-time-baseline.toml:learns \
+  cross-entropy:lqg-cem.toml:learns; do
   IFS=: read -r name manifest check <<<"$entry"
   source_dir=$(dirname "$example")/$name
   build_dir=$work/$name-build
@@ -94,6 +112,12 @@ for entry in armijo-step:lqg-ppois-armijo.toml:learns tanh-policy:lqg-apois-tanh
           if (check == "learns" && !(last > first)) { print "FAIL: " name ": no improvement " first " -> " last; exit 1 }
           print name ": mean return " first " -> " last }' "$work/$name-run/progress.csv"
 done
+
+echo "== the out-of-tree algorithm passes pois check-plugin with the installed pois"
+"$prefix/bin/pois" check-plugin cross-entropy >"$work/cross-entropy-check.txt" ||
+  { echo "FAIL: pois check-plugin cross-entropy" >&2; cat "$work/cross-entropy-check.txt" >&2; exit 1; }
+grep -q "cross-entropy (algorithm)" "$work/cross-entropy-check.txt"
+grep -q "pass  the same update on 1, 2 and 3 threads" "$work/cross-entropy-check.txt"
 
 echo "== an out-of-tree plugin registers a value function"
 mkdir -p "$work/testkit"
