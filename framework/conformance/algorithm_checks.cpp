@@ -262,9 +262,10 @@ CheckResults check_algorithm(const PluginLibrary& library, const AlgorithmInfo& 
     }
   };
   bool usable = false;
-  const CheckResults construction =
-      check_construction(algorithm.name, algorithm.schema, base.algorithm_settings, explicit_settings,
-                         construct_problem, usable);
+  const CheckResults construction = check_construction(
+      algorithm.name, algorithm.schema, base.algorithm_settings, explicit_settings, construct_problem, usable,
+      options.manifest.empty() ? "the given --param values"
+                               : "the settings of " + options.manifest.string() + " and --param");
   out.insert(out.end(), construction.begin(), construction.end());
   if (!usable) return out;
   probe.reset();

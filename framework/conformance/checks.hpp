@@ -54,9 +54,11 @@ using ConstructProblem = std::function<std::string(const Params&)>;
 
 // Defaults construct; each declared range and choice list is refused just outside and
 // accepted (and constructs) at its edges. `usable` is false when nothing else can run.
-// `params`: the defaults with `given` over them; `name` is what --component selects.
+// `params`: the defaults with `given` over them; `name` is what --component selects;
+// `given_source` says where `given` came from.
 CheckResults check_construction(const std::string& name, const ParamSchema& schema, const Params& params,
-                                const Params& given, const ConstructProblem& construct_problem, bool& usable);
+                                const Params& given, const ConstructProblem& construct_problem, bool& usable,
+                                const std::string& given_source = "the given --param values");
 // The same for a component made in test_context() of its kind.
 CheckResults check_construction(const ComponentMaker& maker, const Params& given, bool& usable);
 

@@ -110,8 +110,8 @@ CheckResults check_construction(const ComponentMaker& maker, const Params& given
 }
 
 CheckResults check_construction(const std::string& name, const ParamSchema& schema, const Params& params,
-                                const Params& given, const ConstructProblem& construct_problem,
-                                bool& usable) {
+                                const Params& given, const ConstructProblem& construct_problem, bool& usable,
+                                const std::string& given_source) {
   CheckResults out;
   usable = false;
 
@@ -143,7 +143,7 @@ CheckResults check_construction(const std::string& name, const ParamSchema& sche
   }
   out.push_back(passed(defaults_check, given.values().empty()
                                            ? "with the schema's defaults"
-                                           : "with the given --param values over the defaults"));
+                                           : "with " + given_source + " over the defaults"));
   usable = true;
 
   // Ranges: what the host's validation (ParamSpec::check, as for a manifest) refuses, and
