@@ -174,6 +174,12 @@ ResumePoint RunDirectory::resume(const Checkpoint& latest, const fs::path& lates
   const fs::path csv = path() / "progress.csv";
   const std::string text = read_regular_file(csv, Links::refuse);
   const std::size_t header_end = text.find('\n');
+  // A run written before its algorithm declared columns of its own (before algorithms were
+  // plugins) has the common header only: it goes on without them, so that its rows stay
+  // of one shape.
+  if (header_end != std::string::npos && !extra_.empty() &&
+      text.compare(0, header_end, progress_header()) == 0)
+    extra_.clear();
   if (header_end == std::string::npos || text.compare(0, header_end, progress_header(extra_)) != 0)
     throw InputError({csv.string(), 1, 1},
                      "the first line is not the progress.csv header of this pois; "

@@ -107,6 +107,39 @@ TEST_F(Workflow, BaselinesResumeEqualsUninterruptedRun) {
   }
 }
 
+// A run written before algorithms were plugins has progress.csv's common columns only
+// (no ppo clip_fraction or approx_kl): it resumes, and goes on without them.
+TEST_F(Workflow, ARunOfCommonColumnsOnlyResumesWithoutTheAlgorithmsOwn) {
+  const std::string manifest = std::string(POIS_MANIFEST_DIR) + "/baselines/cartpole-classic-ppo.toml";
+  const fs::path whole = small_run("whole", 5, manifest);
+  const fs::path part = small_run("part", 2, manifest);
+  const std::vector<std::string> header = cells(lines(slurp(part / "progress.csv"))[0]);
+  ASSERT_GE(header.size(), 2u);
+  ASSERT_EQ(header[header.size() - 2], "clip_fraction");
+  ASSERT_EQ(header.back(), "approx_kl");
+  // Cut the last two cells of every line, as the file was written before.
+  std::string older;
+  for (const auto& line : lines(slurp(part / "progress.csv"))) {
+    const std::size_t cut = line.rfind(',', line.rfind(',') - 1);
+    older += line.substr(0, cut) + "\n";
+  }
+  std::ofstream(part / "progress.csv", std::ios::trunc) << older;
+  Result r = run({"resume", part.string(), "--quiet", "--set", "run.iterations=5"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto resumed = lines(slurp(part / "progress.csv"));
+  ASSERT_EQ(resumed.size(), 6u);
+  for (const auto& line : resumed) EXPECT_EQ(cells(line).size(), header.size() - 2) << line;
+  // The common columns are those of the uninterrupted run.
+  const auto expected = lines(slurp(whole / "progress.csv"));
+  for (std::size_t i = 1; i < resumed.size(); ++i) {
+    const auto got = cells(resumed[i]), want = cells(expected[i]);
+    for (std::size_t c = 0; c + 2 < header.size(); ++c) {
+      if (header[c] == "wall_s" || header[c] == "sample_s" || header[c] == "optimize_s") continue;
+      EXPECT_EQ(got[c], want[c]) << header[c] << " in row " << i;
+    }
+  }
+}
+
 TEST_F(Workflow, InterruptCheckpointsAndResumes) {
   const fs::path d = dir_ / "interrupted";
   std::vector<std::string> args = {pois,
