@@ -199,6 +199,41 @@ std::shared_ptr<PluginLibrary> PluginLibrary::load(const std::filesystem::path& 
   return lib;
 }
 
+namespace {
+
+// What the host needs of an algorithm's slots to build and sample its runs, or empty: slots
+// of component kinds under distinct names that are not the manifest's other tables, the
+// behavioural distribution's slot, and for a parameter-based algorithm the controller
+// before the hyperpolicy over it.
+std::string spec_problem(const AlgorithmInfo& a) {
+  std::vector<std::string> names;
+  int controller = -1, hyperpolicy = -1, policy = -1;
+  for (std::size_t i = 0; i < a.slots.size(); ++i) {
+    const SlotInfo& s = a.slots[i];
+    if (s.name.empty() || s.name == "run" || s.name == "plugins" || s.name == "algorithm" ||
+        s.name == "environment" || std::find(names.begin(), names.end(), s.name) != names.end())
+      return "declares a slot named \"" + s.name + "\" (empty, repeated, or a table every manifest has)";
+    names.push_back(s.name);
+    if (s.kinds.empty()) return "declares slot [" + s.name + "] of no kind";
+    for (Kind k : s.kinds) {
+      if (k == Kind::environment || k == Kind::algorithm)
+        return "declares slot [" + s.name + "] of kind " + std::string(kind_name(k));
+      if (k == Kind::controller && controller < 0) controller = static_cast<int>(i);
+      if (k == Kind::parameter_distribution && hyperpolicy < 0) hyperpolicy = static_cast<int>(i);
+      if (k == Kind::action_policy && policy < 0) policy = static_cast<int>(i);
+    }
+  }
+  if (a.behaviour == Behaviour::action_based && policy < 0)
+    return "is action-based but declares no action-policy slot (the sampler acts with it)";
+  if (a.behaviour == Behaviour::parameter_based &&
+      (controller < 0 || hyperpolicy < 0 || hyperpolicy < controller))
+    return "is parameter-based but declares no controller slot followed by a parameter-distribution slot "
+           "(the sampler draws the controller's parameters from the hyperpolicy)";
+  return {};
+}
+
+}  // namespace
+
 void PluginLibrary::read_algorithm_record(const std::string& symbol) {
   const plugin::AlgorithmRecord* record = nullptr;
   try {
@@ -226,6 +261,8 @@ void PluginLibrary::read_algorithm_record(const std::string& symbol) {
   } catch (const std::exception& e) {
     throw ComponentError(name_ + "/" + info.name, std::string("spec() threw: ") + e.what());
   }
+  if (const std::string why = spec_problem(info); !why.empty())
+    throw PluginLoadError(path_, "algorithm " + info.name + ": spec() " + why);
   algorithms_.push_back(std::move(info));
   impl_->algorithm_records.push_back(record);
 }

@@ -62,8 +62,8 @@ double memory_limit_bytes() {
   return limit;
 }
 
-void check_batch_budget(const ResolvedManifest& m, const Context& policy_context, const Component& policy) {
-  const ComponentChoice& choice = *m.find("policy");
+void check_batch_budget(const ResolvedManifest& m, const Context& policy_context,
+                        const ComponentChoice& choice, const Component& policy) {
   BatchShape shape;
   shape.episodes = static_cast<std::size_t>(m.run.episodes);
   shape.horizon = static_cast<std::size_t>(m.run.horizon);
@@ -81,8 +81,8 @@ void check_batch_budget(const ResolvedManifest& m, const Context& policy_context
   BatchShape without_parameters = shape;
   without_parameters.parameters = 0;
   if (estimate_batch_bytes(without_parameters) <= limit)
-    throw InputError(choice.where, "[policy] " + choice.plugin + "/" + choice.component + " has " +
-                                       std::to_string(shape.parameters) +
+    throw InputError(choice.where, "[" + choice.slot + "] " + choice.plugin + "/" + choice.component +
+                                       " has " + std::to_string(shape.parameters) +
                                        " parameters; with run.episodes = " + std::to_string(m.run.episodes) +
                                        " a batch would need about " + bytes_text(need) + have +
                                        " (make the policy smaller)");

@@ -26,10 +26,11 @@ double estimate_batch_bytes(const BatchShape& shape);
 // Physical memory, or the address-space limit (ulimit -v) when that is lower.
 double memory_limit_bytes();
 
-// Throws InputError at run.episodes (or run.horizon, or the [policy] table when the
+// Throws InputError at run.episodes (or run.horizon, or the policy's table when the
 // parameters alone are too many) naming the keys, when the estimate exceeds
-// memory_limit_bytes(). `policy` is the run's policy or controller, just created.
+// memory_limit_bytes(). `policy` is the run's policy or controller, just created from
+// `choice`.
 void check_batch_budget(const ResolvedManifest& manifest, const Context& policy_context,
-                        const Component& policy);
+                        const ComponentChoice& choice, const Component& policy);
 
 }  // namespace pois

@@ -74,7 +74,7 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
     std::shared_ptr<Component> component = create(*choice, context);
     // Before anything of batch size is allocated: the estimate needs the policy's size.
     if (kind == Kind::action_policy || kind == Kind::controller)
-      check_batch_budget(m, policy_context, *component);
+      check_batch_budget(m, policy_context, *choice, *component);
     components_.push_back(component);
     Component* c = component.get();
     switch (kind) {
@@ -204,9 +204,10 @@ ParameterDistribution* Experiment::hyperpolicy() {
 
 std::string Experiment::description() const {
   const auto* env = manifest_.find("environment");
-  const auto* policy = manifest_.find("policy");
-  return manifest_.algorithm->name + " on " + env->library->name() + "/" + env->component + " with " +
-         policy->library->name() + "/" + policy->component;
+  const auto* policy = manifest_.find("policy");  // an algorithm of a plugin may have no such slot
+  std::string text = manifest_.algorithm->name + " on " + env->library->name() + "/" + env->component;
+  if (policy) text += " with " + policy->library->name() + "/" + policy->component;
+  return text;
 }
 
 }  // namespace pois
