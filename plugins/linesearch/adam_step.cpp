@@ -6,21 +6,26 @@
 
 namespace pois::linesearch_plugin {
 
-ParamSchema AdamStep::schema() {
-  return ParamSchema()
-      .real("learning_rate", 0.01, "Adam step size")
-      .greater_than(0.0)
-      .real("beta1", 0.9, "decay of the first-moment estimate")
-      .range(0.0, 1.0, false, true)
-      .real("beta2", 0.999, "decay of the second-moment estimate")
-      .range(0.0, 1.0, false, true)
-      .real("epsilon", 1e-8, "added to the root of the second moment")
-      .greater_than(0.0);
+const SettingsSchema<AdamStepSettings>& AdamStep::settings() {
+  using S = AdamStepSettings;
+  static const SettingsSchema<S> schema = [] {
+    SettingsSchema<S> s;
+    s.real("learning_rate", &S::learning_rate, "Adam step size")
+        .greater_than(0.0)
+        .real("beta1", &S::beta1, "decay of the first-moment estimate")
+        .range(0.0, 1.0, false, true)
+        .real("beta2", &S::beta2, "decay of the second-moment estimate")
+        .range(0.0, 1.0, false, true)
+        .real("epsilon", &S::epsilon, "added to the root of the second moment")
+        .greater_than(0.0);
+    return s;
+  }();
+  return schema;
 }
 
-AdamStep::AdamStep(const Params& params, const Context& /*context*/)
-    : AdamStep(params.real("learning_rate"), params.real("beta1"), params.real("beta2"),
-               params.real("epsilon")) {}
+AdamStep::AdamStep(const Params& params, const Context& /*context*/) : AdamStep(settings().read(params)) {}
+
+AdamStep::AdamStep(const AdamStepSettings& s) : AdamStep(s.learning_rate, s.beta1, s.beta2, s.epsilon) {}
 
 AdamStep::AdamStep(double learning_rate, double beta1, double beta2, double epsilon)
     : learning_rate_(learning_rate), beta1_(beta1), beta2_(beta2), epsilon_(epsilon) {}

@@ -3,6 +3,7 @@
 
 #include <pois/optimization.hpp>
 #include <pois/params.hpp>
+#include <pois/settings.hpp>
 
 namespace pois::linesearch_plugin {
 
@@ -11,11 +12,20 @@ namespace pois::linesearch_plugin {
 // never calls it between batches keeps them across batches and checkpoints state()). One evaluation per
 // step; a candidate worse than x0 (or not finite) is refused and x0 returned (the moments
 // keep the update, so the next step differs). step_size reports |x - x0| / |n|.
+struct AdamStepSettings {
+  double learning_rate = 0.01;
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double epsilon = 1e-8;
+};
+
 class AdamStep final : public StepRule {
  public:
   AdamStep(const Params& params, const Context& context);
+  explicit AdamStep(const AdamStepSettings& settings);
   AdamStep(double learning_rate, double beta1, double beta2, double epsilon);
-  static ParamSchema schema();
+  static const SettingsSchema<AdamStepSettings>& settings();
+  static ParamSchema schema() { return settings().params(); }
 
   void begin_phase(std::size_t dimension) override;
   StepResult step(Surrogate& f, const StepRequest& request) override;

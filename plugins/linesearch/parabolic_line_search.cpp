@@ -6,19 +6,26 @@
 
 namespace pois::linesearch_plugin {
 
-ParamSchema ParabolicLineSearch::schema() {
-  return ParamSchema()
-      .real("eta", 2.0, "expansion factor of the predicted gain (> 1)")
-      .greater_than(1.0)
-      .real("tolerance", 1e-4, "stop when the gain improves by at most this")
-      .at_least(0.0)
-      .integer("max_iterations", 30, "surrogate evaluations per step at most")
-      .range(1, 1e6);
+const SettingsSchema<ParabolicSettings>& ParabolicLineSearch::settings() {
+  using S = ParabolicSettings;
+  static const SettingsSchema<S> schema = [] {
+    SettingsSchema<S> s;
+    s.real("eta", &S::eta, "expansion factor of the predicted gain (> 1)")
+        .greater_than(1.0)
+        .real("tolerance", &S::tolerance, "stop when the gain improves by at most this")
+        .at_least(0.0)
+        .integer("max_iterations", &S::max_iterations, "surrogate evaluations per step at most")
+        .range(1, 1e6);
+    return s;
+  }();
+  return schema;
 }
 
 ParabolicLineSearch::ParabolicLineSearch(const Params& params, const Context& /*context*/)
-    : ParabolicLineSearch(params.real("eta"), params.real("tolerance"),
-                          static_cast<int>(params.integer("max_iterations"))) {}
+    : ParabolicLineSearch(settings().read(params)) {}
+
+ParabolicLineSearch::ParabolicLineSearch(const ParabolicSettings& s)
+    : ParabolicLineSearch(s.eta, s.tolerance, s.max_iterations) {}
 
 ParabolicLineSearch::ParabolicLineSearch(double eta, double tolerance, int max_iterations)
     : eta_(eta), tolerance_(tolerance), max_iterations_(max_iterations) {

@@ -3,8 +3,15 @@
 
 #include <pois/optimization.hpp>
 #include <pois/params.hpp>
+#include <pois/settings.hpp>
 
 namespace pois::linesearch_plugin {
+
+struct ParabolicSettings {
+  double eta = 2.0;
+  double tolerance = 1e-4;
+  int max_iterations = 30;
+};
 
 // Models L(x0 + alpha n) as a concave parabola with slope b = g^T n at 0; a step
 // alpha = eps / b has first-order predicted gain eps. Starting from eps = 1: expand by
@@ -14,8 +21,10 @@ namespace pois::linesearch_plugin {
 class ParabolicLineSearch final : public StepRule {
  public:
   ParabolicLineSearch(const Params& params, const Context& context);
+  explicit ParabolicLineSearch(const ParabolicSettings& settings);
   ParabolicLineSearch(double eta, double tolerance, int max_iterations);
-  static ParamSchema schema();
+  static const SettingsSchema<ParabolicSettings>& settings();
+  static ParamSchema schema() { return settings().params(); }
 
   StepResult step(Surrogate& f, const StepRequest& request) override;
 
