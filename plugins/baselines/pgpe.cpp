@@ -6,6 +6,7 @@
 
 #include "pois/algorithms/gradient_step.hpp"
 #include "pois/algorithms/packed_state.hpp"
+#include "pois/algorithms/slots.hpp"
 #include "pois/algorithms/validate_components.hpp"
 
 namespace pois {
@@ -28,15 +29,8 @@ AlgorithmSpec Pgpe::spec() {
   AlgorithmSpec a;
   a.behaviour = Behaviour::parameter_based;
   a.settings = settings_schema().params();
-  a.slots = {
-      {"policy", {Kind::controller}, "", "", "deterministic controller a = u_theta(s)", "", true},
-      {"hyperpolicy",
-       {Kind::parameter_distribution},
-       "gaussian",
-       "diagonal-gaussian",
-       "distribution nu_rho over the controller's parameters"},
-      {"step", {Kind::step_rule}, "linesearch", "adam", "step rule along the gradient, once per batch"},
-  };
+  a.slots = {slots::controller(), slots::hyperpolicy(),
+             slots::step({Kind::step_rule}, "adam", "step rule along the gradient, once per batch")};
   return a;
 }
 

@@ -9,6 +9,7 @@
 
 #include "pois/algorithms/packed_state.hpp"
 #include "pois/algorithms/random_streams.hpp"
+#include "pois/algorithms/slots.hpp"
 #include "pois/algorithms/validate_components.hpp"
 
 namespace pois {
@@ -44,19 +45,8 @@ AlgorithmSpec Ppo::spec() {
   AlgorithmSpec a;
   a.behaviour = Behaviour::action_based;
   a.settings = settings_schema().params();
-  a.slots = {
-      {"policy",
-       {Kind::action_policy},
-       "",
-       "",
-       "stochastic differentiable policy pi_theta(a|s)",
-       std::string(diagonal_gaussian)},
-      {"value_function",
-       {Kind::value_function},
-       "critics",
-       "mlp",
-       "critic V(s, t) for the advantages (GAE), fitted each batch"},
-  };
+  a.slots = {slots::gaussian_policy(),
+             slots::critic("mlp", "critic V(s, t) for the advantages (GAE), fitted each batch")};
   a.columns = {
       {"clip_fraction", "share of the batch's steps whose ratio at the accepted policy is clipped"},
       {"approx_kl", "mean of log pi_old - log pi_new over the batch's steps at the accepted policy"}};

@@ -11,6 +11,7 @@
 #include "pois/algorithms/gradient_step.hpp"
 #include "pois/algorithms/packed_state.hpp"
 #include "pois/algorithms/random_streams.hpp"
+#include "pois/algorithms/slots.hpp"
 #include "pois/algorithms/validate_components.hpp"
 #include "pois/algorithms/value_fit.hpp"
 
@@ -40,21 +41,9 @@ AlgorithmSpec Reinforce::spec() {
   a.behaviour = Behaviour::action_based;
   a.settings = settings_schema().params();
   a.slots = {
-      {"policy",
-       {Kind::action_policy},
-       "",
-       "",
-       "stochastic differentiable policy pi_theta(a|s)",
-       std::string(diagonal_gaussian)},
-      {"step", {Kind::step_rule}, "linesearch", "adam", "step rule along the gradient, once per batch"},
-      {"value_function",
-       {Kind::value_function},
-       "critics",
-       "linear-feature",
-       "critic V(s, t) for baseline = \"value\" (unused otherwise)",
-       "",
-       true},
-  };
+      slots::gaussian_policy(),
+      slots::step({Kind::step_rule}, "adam", "step rule along the gradient, once per batch"),
+      slots::critic("linear-feature", "critic V(s, t) for baseline = \"value\" (unused otherwise)", true)};
   return a;
 }
 

@@ -8,6 +8,7 @@
 
 #include "pois/algorithms/conjugate_gradient.hpp"
 #include "pois/algorithms/packed_state.hpp"
+#include "pois/algorithms/slots.hpp"
 #include "pois/algorithms/validate_components.hpp"
 
 namespace pois {
@@ -40,24 +41,9 @@ AlgorithmSpec Trpo::spec() {
   AlgorithmSpec a;
   a.behaviour = Behaviour::action_based;
   a.settings = settings_schema().params();
-  a.slots = {
-      {"policy",
-       {Kind::action_policy},
-       "",
-       "",
-       "stochastic differentiable policy pi_theta(a|s)",
-       std::string(diagonal_gaussian)},
-      {"divergence",
-       {Kind::divergence},
-       "gaussian",
-       "kl",
-       "the trust region's KL (order 1) of the policy's family"},
-      {"value_function",
-       {Kind::value_function},
-       "critics",
-       "linear-feature",
-       "critic V(s, t) for the advantages (GAE)"},
-  };
+  a.slots = {slots::gaussian_policy(),
+             slots::divergence("kl", "the trust region's KL (order 1) of the policy's family"),
+             slots::critic("linear-feature", "critic V(s, t) for the advantages (GAE)")};
   a.columns = {{"backtracks", "line-search candidates rejected (all of them when no step was taken)", true},
                {"cg_residual", "|F x - g|^2 where the conjugate gradient stopped"}};
   return a;

@@ -9,6 +9,7 @@
 
 #include "pois/algorithms/importance_sampling.hpp"
 #include "pois/algorithms/log_sum_exp.hpp"
+#include "pois/algorithms/slots.hpp"
 
 namespace pois {
 
@@ -21,20 +22,8 @@ AlgorithmSpec APois::spec() {
   AlgorithmSpec a;
   a.behaviour = Behaviour::action_based;
   a.settings = settings_schema().params();
-  a.slots = {
-      {"policy",
-       {Kind::action_policy},
-       "",
-       "",
-       "stochastic differentiable policy pi_theta(a|s)",
-       std::string(diagonal_gaussian)},
-      {"divergence", {Kind::divergence}, "gaussian", "renyi", "exact divergence of the policy's family"},
-      {"step",
-       {Kind::step_rule, Kind::optimizer},
-       "linesearch",
-       "parabolic",
-       "offline step rule or optimizer"},
-  };
+  a.slots = {slots::gaussian_policy(), slots::divergence("renyi", "exact divergence of the policy's family"),
+             slots::step({Kind::step_rule, Kind::optimizer}, "parabolic", "offline step rule or optimizer")};
   return a;
 }
 

@@ -1,4 +1,5 @@
 #include "n_pois.hpp"
+#include "pois/algorithms/slots.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,23 +32,11 @@ AlgorithmSpec NPois::spec() {
   a.behaviour = Behaviour::parameter_based;
   a.settings = settings_schema().params();
   a.slots = {
-      {"policy",
-       {Kind::controller},
-       "",
-       "",
-       "deterministic controller a = u_theta(s) declaring parameter groups"},
-      {"hyperpolicy",
-       {Kind::parameter_distribution},
-       "gaussian",
-       "diagonal-gaussian",
-       "distribution nu_rho over the controller's parameters, factorising over the groups"},
-      {"divergence", {Kind::divergence}, "gaussian", "renyi", "exact divergence of the hyperpolicy's family"},
-      {"step",
-       {Kind::step_rule, Kind::optimizer},
-       "linesearch",
-       "parabolic",
-       "offline step rule or optimizer (one phase per group)"},
-  };
+      slots::controller("deterministic controller a = u_theta(s) declaring parameter groups", false),
+      slots::hyperpolicy("distribution nu_rho over the controller's parameters, factorising over the groups"),
+      slots::divergence("renyi", "exact divergence of the hyperpolicy's family"),
+      slots::step({Kind::step_rule, Kind::optimizer}, "parabolic",
+                  "offline step rule or optimizer (one phase per group)")};
   return a;
 }
 

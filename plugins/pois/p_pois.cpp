@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pois/algorithms/importance_sampling.hpp"
+#include "pois/algorithms/slots.hpp"
 
 namespace pois {
 
@@ -18,20 +19,9 @@ AlgorithmSpec PPois::spec() {
   AlgorithmSpec a;
   a.behaviour = Behaviour::parameter_based;
   a.settings = settings_schema().params();
-  a.slots = {
-      {"policy", {Kind::controller}, "", "", "deterministic controller a = u_theta(s)", "", true},
-      {"hyperpolicy",
-       {Kind::parameter_distribution},
-       "gaussian",
-       "diagonal-gaussian",
-       "distribution nu_rho over the controller's parameters"},
-      {"divergence", {Kind::divergence}, "gaussian", "renyi", "exact divergence of the hyperpolicy's family"},
-      {"step",
-       {Kind::step_rule, Kind::optimizer},
-       "linesearch",
-       "parabolic",
-       "offline step rule or optimizer"},
-  };
+  a.slots = {slots::controller(), slots::hyperpolicy(),
+             slots::divergence("renyi", "exact divergence of the hyperpolicy's family"),
+             slots::step({Kind::step_rule, Kind::optimizer}, "parabolic", "offline step rule or optimizer")};
   return a;
 }
 
