@@ -61,7 +61,7 @@ void ConsoleProgress::on_start(const Experiment& experiment) {
                static_cast<long long>(run.horizon), count(experiment.threads(), "thread").c_str(),
                ranks_text().c_str());
   std::fflush(out_);
-  columns_ = experiment.manifest().algorithm->columns;
+  columns_ = experiment.progress_columns();
   session_start_ = Clock::now();
 }
 
@@ -103,9 +103,9 @@ std::string ConsoleProgress::ranks_text() const {
 }
 
 void ConsoleProgress::on_event(const RunEvent& e) {
-  if (e.kind != "repaired" && e.kind != "lock") return;
+  if (e.kind != "repaired" && e.kind != "lock" && e.kind != "collapse") return;
   finish();
-  std::fprintf(out_, "%s: %s\n", e.kind.c_str(), e.message.c_str());
+  std::fprintf(out_, "%s: %s\n", e.kind == "collapse" ? "warning" : e.kind.c_str(), e.message.c_str());
   std::fflush(out_);
 }
 

@@ -326,6 +326,11 @@ const SettingsSchema<RunSettings>& run_settings_schema() {
         .boolean("save_batches", &R::save_batches,
                  "write batches/iteration-NNNNNN.csv per iteration: each episode's return, sampled "
                  "parameters and importance weight at the accepted target")
+        .results_neutral()
+        .real("collapse_warning", &R::collapse_warning,
+              "warn (console, events.jsonl) once every deviation of the behavioural distribution is below "
+              "this: exploration has stopped (0: never)")
+        .at_least(0.0)
         .results_neutral();
     return s;
   }();

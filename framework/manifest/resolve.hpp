@@ -31,6 +31,7 @@ struct RunSettings {
   std::int64_t checkpoint_every = 10;  // iterations between checkpoints; 0: only final/interrupted
   std::string output;                  // run directory ("" : chosen by the app)
   bool save_batches = false;           // batches/iteration-<k>.csv per iteration (run/batch_file.hpp)
+  double collapse_warning = 1e-6;      // warn once when every behavioural deviation is below this
 };
 
 // The [run] table, each key bound to its RunSettings field: validation, defaults, the

@@ -1,5 +1,6 @@
 #include "run/experiment.hpp"
 
+#include <algorithm>
 #include <thread>
 
 #include "core/errors.hpp"
@@ -180,6 +181,43 @@ Experiment::Experiment(const ResolvedManifest& manifest) : manifest_(manifest) {
                                              lanes);
   };
   sampler_ = std::make_unique<Sampler>(s, make_environment, make_actor, *pool_);
+
+  const bool action_based = algorithm.behaviour == Behaviour::action_based;
+  reports_deviations_ =
+      (action_based ? parts.policy->family() : parts.hyperpolicy->family()) == diagonal_gaussian;
+  if (reports_deviations_) {
+    const std::string of = action_based
+                               ? "the policy's deviations (per action, at the first state of episode 0)"
+                               : "the hyperpolicy's deviations (per controller parameter)";
+    progress_columns_ = {{"sigma_min", "smallest of " + of},
+                         {"sigma_median", "median of " + of},
+                         {"sigma_max", "largest of " + of}};
+    if (action_based) deviation_policy_ = as<ActionPolicy>(create(*policy_choice, policy_context));
+  }
+  progress_columns_.insert(progress_columns_.end(), algorithm.columns.begin(), algorithm.columns.end());
+}
+
+std::vector<double> Experiment::deviations(const Eigen::VectorXd& parameters, const Batch& batch) {
+  if (!reports_deviations_) return {};
+  Eigen::VectorXd sigma;
+  if (deviation_policy_) {
+    if (batch.timesteps() == 0) return {};
+    const Eigen::Index a = batch.actions.rows();
+    deviation_state_ = batch.observations.col(0);
+    deviation_distribution_.resize(2 * a, 1);
+    deviation_policy_->forward(parameters, deviation_state_, deviation_distribution_);
+    sigma = deviation_distribution_.col(0).tail(a).array().exp();
+  } else {
+    Eigen::VectorXd dist(static_cast<Eigen::Index>(parts_.hyperpolicy->distribution_size()));
+    parts_.hyperpolicy->distribution(parameters, dist);
+    sigma = dist.tail(dist.size() / 2).array().exp();
+  }
+  if (sigma.size() == 0) return {};
+  std::vector<double> sorted(sigma.data(), sigma.data() + sigma.size());
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  return {sorted.front(), median, sorted.back()};
 }
 
 Experiment::~Experiment() {

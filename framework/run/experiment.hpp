@@ -49,6 +49,15 @@ class Experiment {
   // "a-pois on analytic/cartpole-classic with gaussian/linear-policy"
   std::string description() const;
 
+  // progress.csv's columns after the common ones: sigma_min, sigma_median and sigma_max of
+  // the behavioural distribution when it is of the diagonal-gaussian family, then the
+  // algorithm's own.
+  const std::vector<ReportColumn>& progress_columns() const { return progress_columns_; }
+  // The behavioural distribution's deviations at `parameters` (the batch's): a
+  // hyperpolicy's per parameter; an action policy's per action dimension at the first
+  // state of `batch`'s episode 0 (which rank 0 holds). Empty without those columns.
+  std::vector<double> deviations(const Eigen::VectorXd& parameters, const Batch& batch);
+
  private:
   std::shared_ptr<Component> create(const ComponentChoice& choice, const Context& context) const;
 
@@ -61,6 +70,10 @@ class Experiment {
   std::shared_ptr<Algorithm> algorithm_;                // guarded; holds its library
   std::unique_ptr<Sampler> sampler_;
   Batch batch_;
+  std::vector<ReportColumn> progress_columns_;
+  bool reports_deviations_ = false;
+  std::shared_ptr<ActionPolicy> deviation_policy_;  // its own instance: the algorithm's keep their caches
+  Eigen::MatrixXd deviation_state_, deviation_distribution_;
 };
 
 }  // namespace pois

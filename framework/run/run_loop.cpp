@@ -1,7 +1,9 @@
 #include "run/run_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/count.hpp"
@@ -57,6 +59,38 @@ std::string infinite_diagnostics(const IterationReport& p, const ExtraColumns& e
     if (const auto* field = std::get_if<double IterationReport::*>(&c.field)) add(c.name, p.**field);
   for (std::size_t k = 0; k < extra.size() && k < p.columns.size(); ++k) add(extra[k].name, p.columns[k]);
   return text;
+}
+
+// The row's columns after the common ones (Experiment::progress_columns): the batch's
+// deviations, then the algorithm's own, each padded with NaN to its declared count.
+std::vector<double> row_columns(const Experiment& experiment, std::vector<double> deviations,
+                                std::vector<double> own) {
+  const std::size_t own_count = experiment.manifest().algorithm->columns.size();
+  own.resize(own_count, std::numeric_limits<double>::quiet_NaN());
+  deviations.resize(experiment.progress_columns().size() - own_count,
+                    std::numeric_limits<double>::quiet_NaN());
+  deviations.insert(deviations.end(), own.begin(), own.end());
+  return deviations;
+}
+
+// A "collapse" event (and the console's warning) when every deviation of the batch's
+// distribution is below run.collapse_warning: exploration has stopped, and a stochastic
+// evaluation acts as the mean. Returns whether it reported.
+template <class Emit>
+bool report_collapse(const Experiment& experiment, const IterationRecord& rec, const Emit& emit) {
+  const double threshold = experiment.manifest().run.collapse_warning;
+  const auto& names = experiment.progress_columns();
+  const auto max =
+      std::find_if(names.begin(), names.end(), [](const ReportColumn& c) { return c.name == "sigma_max"; });
+  if (!(threshold > 0.0) || max == names.end()) return false;
+  const double largest = rec.report.columns[static_cast<std::size_t>(max - names.begin())];
+  if (!(largest < threshold)) return false;
+  const bool action_based = experiment.manifest().algorithm->behaviour == Behaviour::action_based;
+  emit(rec.iteration, rec.wall_s, "collapse",
+       std::string("every deviation of the ") + (action_based ? "policy" : "hyperpolicy") + " is below " +
+           format_real(threshold) + " (run.collapse_warning; the largest is " + format_real(largest) +
+           "): exploration has stopped, and eval --stochastic acts as the mean");
+  return true;
 }
 
 RunSummary summary_of(Experiment& experiment, const RunOutcome& o) {
@@ -184,7 +218,8 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
   std::size_t first = 0;
   double wall_before = 0;  // of the run's earlier sessions
   ResumePoint resumed;
-  dir.set_extra_columns(experiment.manifest().algorithm->columns);
+  dir.set_extra_columns(experiment.progress_columns());
+  bool collapse_reported = false;  // once per session
   if (control.resume) {
     check_resumable(experiment, dir.path(), *control.resume);
     resumed =
@@ -269,6 +304,9 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       }
       current = it + 1;
       IterationRecord rec = sample(experiment, it, n_iterations, outcome);
+      // Of the distribution that collected the batch, before the update moves it.
+      std::vector<double> deviations =
+          experiment.deviations(experiment.algorithm().parameters(), experiment.batch());
       // A batch without finite returns has nothing to learn from: it ends the run.
       const bool finite =
           std::isfinite(rec.return_mean) && std::isfinite(rec.return_min) && std::isfinite(rec.return_max);
@@ -277,6 +315,7 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       const auto t0 = Clock::now();
       if (update) rec.report = update_iteration(experiment, control.communicator, current);
       rec.optimize_s = seconds_since(t0);
+      rec.report.columns = row_columns(experiment, std::move(deviations), std::move(rec.report.columns));
       rec.wall_s = wall();
       // Before its row: a row in progress.csv always has its batch file.
       if (run.save_batches) dir.write_batch(rec, experiment.batch(), experiment.manifest().algorithm->name);
@@ -289,9 +328,9 @@ RunOutcome run_experiment(Experiment& experiment, RunDirectory& dir, RunObserver
       if (p.rollbacks > 0)
         emit(rec.iteration, rec.wall_s, "rollback",
              count(p.rollbacks, "non-finite evaluation") + " rolled back");
-      if (const std::string inf = infinite_diagnostics(p, experiment.manifest().algorithm->columns);
-          !inf.empty())
+      if (const std::string inf = infinite_diagnostics(p, experiment.progress_columns()); !inf.empty())
         emit(rec.iteration, rec.wall_s, "non-finite", inf + " at the accepted point");
+      if (!collapse_reported) collapse_reported = report_collapse(experiment, rec, emit);
       if (observer) observer->on_iteration(rec);
       if (!finite) {
         outcome.status = "failed";

@@ -122,8 +122,9 @@ TEST(SettingsSchema, OneDeclarationGivesDefaultsReadingWritingAndTheNeutralList)
 TEST(SettingsSchema, RunSettingsComeFromTheirSchema) {
   const auto& s = run_settings_schema();
   EXPECT_EQ(&s.params(), &run_schema());
-  EXPECT_EQ(s.neutral_fields(), (std::vector<std::string>{"iterations", "threads", "lanes",
-                                                          "checkpoint_every", "output", "save_batches"}));
+  EXPECT_EQ(s.neutral_fields(),
+            (std::vector<std::string>{"iterations", "threads", "lanes", "checkpoint_every", "output",
+                                      "save_batches", "collapse_warning"}));
   const RunSettings d = s.read(Params::defaults(run_schema()));
   const RunSettings plain;
   EXPECT_EQ(d.seed, plain.seed);

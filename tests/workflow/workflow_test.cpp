@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "checkpoint/checkpoint.hpp"
+#include "run/progress_table.hpp"
 #include "workflow_support.hpp"
 
 namespace {
@@ -114,26 +115,28 @@ TEST_F(Workflow, ARunOfCommonColumnsOnlyResumesWithoutTheAlgorithmsOwn) {
   const fs::path whole = small_run("whole", 5, manifest);
   const fs::path part = small_run("part", 2, manifest);
   const std::vector<std::string> header = cells(lines(slurp(part / "progress.csv"))[0]);
-  ASSERT_GE(header.size(), 2u);
-  ASSERT_EQ(header[header.size() - 2], "clip_fraction");
-  ASSERT_EQ(header.back(), "approx_kl");
-  // Cut the last two cells of every line, as the file was written before.
+  const std::size_t common = pois::progress_columns().size();
+  ASSERT_EQ(header.size(), common + 5);  // sigma_min, sigma_median, sigma_max, clip_fraction, approx_kl
+  EXPECT_EQ(header[common], "sigma_min");
+  EXPECT_EQ(header.back(), "approx_kl");
+  // Keep the common cells of every line, as the file was written before.
   std::string older;
   for (const auto& line : lines(slurp(part / "progress.csv"))) {
-    const std::size_t cut = line.rfind(',', line.rfind(',') - 1);
-    older += line.substr(0, cut) + "\n";
+    std::size_t cut = 0;
+    for (std::size_t k = 0; k < common; ++k) cut = line.find(',', cut) + 1;
+    older += line.substr(0, cut - 1) + "\n";
   }
   std::ofstream(part / "progress.csv", std::ios::trunc) << older;
   Result r = run({"resume", part.string(), "--quiet", "--set", "run.iterations=5"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto resumed = lines(slurp(part / "progress.csv"));
   ASSERT_EQ(resumed.size(), 6u);
-  for (const auto& line : resumed) EXPECT_EQ(cells(line).size(), header.size() - 2) << line;
+  for (const auto& line : resumed) EXPECT_EQ(cells(line).size(), common) << line;
   // The common columns are those of the uninterrupted run.
   const auto expected = lines(slurp(whole / "progress.csv"));
   for (std::size_t i = 1; i < resumed.size(); ++i) {
     const auto got = cells(resumed[i]), want = cells(expected[i]);
-    for (std::size_t c = 0; c + 2 < header.size(); ++c) {
+    for (std::size_t c = 0; c < common; ++c) {
       if (header[c] == "wall_s" || header[c] == "sample_s" || header[c] == "optimize_s") continue;
       EXPECT_EQ(got[c], want[c]) << header[c] << " in row " << i;
     }
@@ -439,3 +442,39 @@ TEST_F(Workflow, PlotDrawsOneSeriesPerInput) {
 }
 
 }  // namespace
+
+// Issue 27, item 9: the deviations of the distribution that collected each batch are
+// progress.csv columns, and their collapse below run.collapse_warning is said once, in
+// events.jsonl and on the console.
+TEST_F(Workflow, DeviationsAreColumnsAndTheirCollapseIsSaidOnce) {
+  const fs::path d = dir_ / "collapse";
+  Result r = run({"run", ppois_manifest, "--out", d.string(), "--set", "run.iterations=3", "--set",
+                  "run.episodes=10", "--set", "run.threads=1", "--set", "run.collapse_warning=2"});
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto rows = lines(slurp(d / "progress.csv"));
+  const auto header = cells(rows[0]);
+  const auto at = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(at("sigma_max"), header.size());
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto row = cells(rows[i]);
+    const double lo = std::stod(row[at("sigma_min")]), mid = std::stod(row[at("sigma_median")]),
+                 hi = std::stod(row[at("sigma_max")]);
+    EXPECT_TRUE(lo > 0 && lo <= mid && mid <= hi) << rows[i];
+  }
+  // The hyperpolicy starts at sigma 1 (below 2): said at the first iteration, and only then.
+  EXPECT_EQ(std::stod(cells(rows[1])[at("sigma_max")]), 1.0);
+  const std::string events = slurp(d / "events.jsonl");
+  std::size_t said = 0;
+  for (const auto& e : lines(events)) said += e.find("\"kind\": \"collapse\"") != std::string::npos;
+  EXPECT_EQ(said, 1u) << events;
+  EXPECT_NE(r.out.find("warning: every deviation of the hyperpolicy is below 2"), std::string::npos) << r.out;
+
+  // Off with 0, and never said while the deviations stay above the threshold.
+  const fs::path quiet = dir_ / "no-collapse";
+  r = run({"run", ppois_manifest, "--out", quiet.string(), "--set", "run.iterations=2", "--set",
+           "run.episodes=10", "--set", "run.threads=1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(quiet / "events.jsonl").find("collapse"), std::string::npos);
+}
