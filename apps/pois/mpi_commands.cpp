@@ -1,4 +1,5 @@
 #include "mpi_commands.hpp"
+#include "distributed/packed_fields.hpp"
 
 #include <unistd.h>
 
@@ -46,23 +47,6 @@ struct ManifestText {
   std::string text, source, base, name;
 };
 
-std::string pack(const std::vector<std::string>& fields) {
-  std::string out;
-  for (const auto& f : fields) out += std::to_string(f.size()) + ":" + f;
-  return out;
-}
-
-std::vector<std::string> unpack(const std::string& bytes) {
-  std::vector<std::string> out;
-  for (std::size_t at = 0; at < bytes.size();) {
-    const std::size_t colon = bytes.find(':', at);
-    const std::size_t n = std::stoull(bytes.substr(at, colon - at));
-    out.push_back(bytes.substr(colon + 1, n));
-    at = colon + 1 + n;
-  }
-  return out;
-}
-
 ManifestText read_manifest(const std::string& manifest) {
   if (manifest.empty())
     return {default_manifest_text, std::string("<default experiment: ") + default_manifest_name + ".toml>",
@@ -97,10 +81,10 @@ std::unique_ptr<Loaded> load(const ManifestText& m, const std::vector<std::strin
 // Collective: each rank's setup result (0, or an exit code and its error). Rank 0 has
 // printed its own error; it prints the others'. Returns the exit code all ranks use.
 int agree_setup(Communicator& c, int code, const std::string& error) {
-  const std::vector<std::string> all = c.all_gather(pack({std::to_string(code), error}));
+  const std::vector<std::string> all = c.all_gather(pack_fields({std::to_string(code), error}));
   int worst = 0;
   for (std::size_t r = 0; r < all.size(); ++r) {
-    const std::vector<std::string> f = unpack(all[r]);
+    const std::vector<std::string> f = unpack_fields(all[r]);
     const int rc = std::stoi(f[0]);
     if (rc != 0 && r != 0 && c.rank() == 0 && worst == 0 && code == 0)
       std::cerr << "pois-mpi: rank " << r << ": " << f[1] << "\n";
@@ -113,9 +97,10 @@ int agree_setup(Communicator& c, int code, const std::string& error) {
 // Returns non-zero (the exit code) when rank 0 could not.
 int share(Communicator& c, int code, ManifestText& m, std::string& checkpoint_text) {
   std::string bytes =
-      c.rank() == 0 ? pack({std::to_string(code), m.text, m.source, m.base, m.name, checkpoint_text}) : "";
+      c.rank() == 0 ? pack_fields({std::to_string(code), m.text, m.source, m.base, m.name, checkpoint_text})
+                    : "";
   c.broadcast(bytes, 0);
-  const std::vector<std::string> f = unpack(bytes);
+  const std::vector<std::string> f = unpack_fields(bytes);
   m = {f[1], f[2], f[3], f[4]};
   checkpoint_text = f[5];
   return std::stoi(f[0]);

@@ -1,4 +1,5 @@
 #include "mpi_executor.hpp"
+#include "distributed/packed_fields.hpp"
 
 #include <mpi.h>
 
@@ -18,25 +19,6 @@ using campaign::RunEnd;
 namespace {
 
 enum Tag : int { tag_run = 401, tag_end = 402, tag_stop = 403, tag_quit = 404 };
-
-// Fields as "<length>:<bytes>" each.
-std::string pack(const std::vector<std::string>& fields) {
-  std::string out;
-  for (const auto& f : fields) out += std::to_string(f.size()) + ":" + f;
-  return out;
-}
-
-std::vector<std::string> unpack(const std::string& bytes) {
-  std::vector<std::string> out;
-  for (std::size_t at = 0; at < bytes.size();) {
-    const std::size_t colon = bytes.find(':', at);
-    if (colon == std::string::npos) throw std::runtime_error("a damaged campaign message");
-    const std::size_t n = std::stoull(bytes.substr(at, colon - at));
-    out.push_back(bytes.substr(colon + 1, n));
-    at = colon + 1 + n;
-  }
-  return out;
-}
 
 void send(const std::string& bytes, int to, int tag) {
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
@@ -66,14 +48,14 @@ std::string text(double v) {
 }
 
 std::string pack_end(const RunEnd& e) {
-  return pack({std::to_string(e.job), std::to_string(e.resumed), std::to_string(static_cast<int>(e.kind)),
-               std::to_string(e.code), text(e.wall_s), std::to_string(e.usage.ru_utime.tv_sec),
-               std::to_string(e.usage.ru_utime.tv_usec), std::to_string(e.usage.ru_stime.tv_sec),
-               std::to_string(e.usage.ru_stime.tv_usec)});
+  return pack_fields({std::to_string(e.job), std::to_string(e.resumed),
+                      std::to_string(static_cast<int>(e.kind)), std::to_string(e.code), text(e.wall_s),
+                      std::to_string(e.usage.ru_utime.tv_sec), std::to_string(e.usage.ru_utime.tv_usec),
+                      std::to_string(e.usage.ru_stime.tv_sec), std::to_string(e.usage.ru_stime.tv_usec)});
 }
 
 RunEnd unpack_end(const std::string& bytes) {
-  const auto f = unpack(bytes);
+  const auto f = unpack_fields(bytes);
   if (f.size() != 9) throw std::runtime_error("a damaged campaign message");
   RunEnd e;
   e.job = std::stoull(f[0]);
@@ -109,7 +91,7 @@ void MpiExecutor::start(std::uint64_t job, const ChildRun& run, const fs::path& 
     if (!busy_[static_cast<std::size_t>(r)]) {
       std::vector<std::string> fields{std::to_string(job), run.resume ? "1" : "0", log.string()};
       fields.insert(fields.end(), run.args.begin(), run.args.end());
-      send(pack(fields), r, tag_run);
+      send(pack_fields(fields), r, tag_run);
       busy_[static_cast<std::size_t>(r)] = true;
       return;
     }
@@ -149,7 +131,7 @@ void serve_campaign(const std::atomic<bool>& stop) {
       const std::string bytes = receive(probed);
       if (probed.MPI_TAG == tag_quit) return;
       if (probed.MPI_TAG != tag_run) continue;  // a stop for a run that has ended
-      const auto f = unpack(bytes);
+      const auto f = unpack_fields(bytes);
       ChildRun run;
       run.resume = f[1] == "1";
       run.args.assign(f.begin() + 3, f.end());
