@@ -47,7 +47,10 @@ AlgorithmSpec Ppo::spec() {
   a.settings = settings_schema().params();
   a.slots = {slots::gaussian_policy(),
              slots::critic("mlp", "critic V(s, t) for the advantages (GAE), fitted each batch")};
+  // Its own names for what the common columns mean for POIS (issue 27, item 1).
   a.columns = {
+      {"clipped_objective", "the clipped surrogate over the batch's steps at the accepted policy"},
+      {"clipped_objective_start", "the clipped surrogate at the behavioural policy (0 up to rounding)"},
       {"clip_fraction", "share of the batch's steps whose ratio at the accepted policy is clipped"},
       {"approx_kl", "mean of log pi_old - log pi_new over the batch's steps at the accepted policy"}};
   return a;
@@ -167,7 +170,8 @@ IterationReport Ppo::update(const Batch& b) {
   log_old_.resize(t);
   for (Eigen::Index c = sums_.first_column(); c < sums_.end_column(); ++c)
     log_old_(c) = gaussian::log_density(dist_.col(c).data(), b.actions.col(c).data(), a);
-  report.bound_start = objective(b);
+  const double objective_start = objective(b);
+  report.columns = {IterationReport::nan, objective_start};  // a rolled-back update keeps the start
 
   const Eigen::VectorXd theta0 = theta_;
   order_.resize(static_cast<std::size_t>(t));
@@ -231,9 +235,8 @@ IterationReport Ppo::update(const Batch& b) {
     theta_ = theta0;
     return report;
   }
-  report.bound = objective_after;
-  report.estimate = objective_after;
-  report.columns = accepted_diagnostics(b);
+  report.columns = accepted_diagnostics(b);  // [clipped_objective, clipped_objective_start, ...]
+  report.columns.insert(report.columns.begin(), {objective_after, objective_start});
   report.step_size = (theta_ - theta0).norm();
   report.offline_iterations = settings_.epochs;
   report.evaluations = steps;

@@ -53,9 +53,11 @@ double clipped_objective(const Eigen::MatrixXd& dist, const Eigen::MatrixXd& act
 class Ppo final : public Algorithm {
  public:
   static const SettingsSchema<PpoSettings>& settings_schema();
-  // Its own columns, at the accepted policy over the whole batch: clip_fraction (the share
-  // of steps whose probability ratio lies outside [1 - clip, 1 + clip]) and approx_kl (the
-  // mean of log pi_old - log pi_new over the steps).
+  // Its own columns (the common bound, bound_start and estimate stay empty: PPO has no
+  // bound): clipped_objective and clipped_objective_start, the clipped surrogate at the
+  // accepted and the behavioural policy; then, at the accepted policy over the whole batch,
+  // clip_fraction (the share of steps whose probability ratio lies outside [1 - clip,
+  // 1 + clip]) and approx_kl (the mean of log pi_old - log pi_new over the steps).
   static AlgorithmSpec spec();
   Ppo(const Params& settings, const AlgorithmComponents& components);
   Ppo(const PpoSettings& settings, const AlgorithmComponents& components);

@@ -44,7 +44,12 @@ AlgorithmSpec Trpo::spec() {
   a.slots = {slots::gaussian_policy(),
              slots::divergence("kl", "the trust region's KL (order 1) of the policy's family"),
              slots::critic("linear-feature", "critic V(s, t) for the advantages (GAE)")};
-  a.columns = {{"backtracks", "line-search candidates rejected (all of them when no step was taken)", true},
+  // Its own names for what the common columns mean for POIS: the surrogate is not a bound,
+  // the KL not a Renyi d2 (issue 27, item 1).
+  a.columns = {{"surrogate", "L(theta') = mean over the steps of ratio x advantage, at the accepted point"},
+               {"surrogate_start", "L at the behavioural theta (0 up to rounding)"},
+               {"kl", "mean KL(old || new) over the batch's states at the accepted point"},
+               {"backtracks", "line-search candidates rejected (all of them when no step was taken)", true},
                {"cg_residual", "|F x - g|^2 where the conjugate gradient stopped"}};
   return a;
 }
@@ -145,13 +150,15 @@ Eigen::VectorXd Trpo::search(IterationReport& report) {
                          gradient_, settings_.cg_iterations, 1e-10, x);
   if (cg.breakdown)
     report.events.push_back("conjugate gradient met a non-positive curvature; direction truncated");
-  report.columns = {0.0, cg.residual};
+  // [surrogate, surrogate_start, kl, backtracks, cg_residual]
+  constexpr double nan = IterationReport::nan;
+  report.columns = {nan, nan, nan, 0.0, cg.residual};
   Eigen::VectorXd fx;
   fisher_product(x, fx);
   const double shs = x.dot(fx);
   report.gradient_norm = std::sqrt(std::max(0.0, gradient_.dot(x)));
   const double l0 = surrogate(theta_);
-  report.bound_start = l0;
+  report.columns[1] = l0;
   report.evaluations = 1;
   if (!(shs > 0.0) || !std::isfinite(shs) || !x.allFinite()) {
     report.events.push_back("no natural direction (zero or non-finite gradient); policy unchanged");
@@ -164,21 +171,20 @@ Eigen::VectorXd Trpo::search(IterationReport& report) {
     const double l = surrogate(candidate);
     ++report.evaluations;
     if (std::isfinite(l) && std::isfinite(last_kl_) && l > l0 && last_kl_ <= settings_.max_kl) {
-      report.columns[0] = k;
-      report.bound = l;
-      report.estimate = l;
-      report.divergence = last_kl_;
+      report.columns[0] = l;
+      report.columns[2] = last_kl_;
+      report.columns[3] = k;
       report.step_size = fraction * scale;
       report.offline_iterations = 1;
       return candidate;
     }
     if (!std::isfinite(l) || !std::isfinite(last_kl_)) ++report.rollbacks;
   }
-  report.columns[0] = settings_.max_backtracks;
+  report.columns[0] = l0;
+  report.columns[2] = 0.0;
+  report.columns[3] = settings_.max_backtracks;
   report.events.push_back(
       "line search found no step that improves the surrogate within max_kl; policy unchanged");
-  report.bound = l0;
-  report.divergence = 0.0;
   report.step_size = 0.0;
   return theta_;
 }

@@ -34,9 +34,11 @@ struct TrpoSettings {
 class Trpo final : public Algorithm {
  public:
   static const SettingsSchema<TrpoSettings>& settings_schema();
-  // Its own columns: backtracks (line-search candidates rejected before the accepted one,
-  // or all of them when none was accepted), cg_residual (|F x - g|^2 where the conjugate
-  // gradient stopped).
+  // Its own columns (the common bound, bound_start, estimate and divergence stay empty:
+  // TRPO's surrogate is no bound, its KL no Renyi d2): surrogate and surrogate_start at the
+  // accepted and the behavioural theta, kl (mean KL of the accepted step), backtracks
+  // (line-search candidates rejected before the accepted one, or all of them when none was
+  // accepted), cg_residual (|F x - g|^2 where the conjugate gradient stopped).
   static AlgorithmSpec spec();
   Trpo(const Params& settings, const AlgorithmComponents& components);
   Trpo(const TrpoSettings& settings, const AlgorithmComponents& components);

@@ -270,8 +270,11 @@ TEST(Trpo, EveryAcceptedStepStaysWithinMaxKl) {
       Eigen::VectorXd values(b.observations.cols());
       fx.kl.evaluate(p, q, values);
       EXPECT_LE(values.mean(), settings.max_kl * (1 + 1e-12)) << "iteration " << it;
-      EXPECT_NEAR(values.mean(), r.divergence, 1e-12);
-      EXPECT_GT(r.bound, r.bound_start);
+      // Own columns: [surrogate, surrogate_start, kl, backtracks, cg_residual].
+      ASSERT_EQ(r.columns.size(), 5u);
+      EXPECT_NEAR(values.mean(), r.columns[2], 1e-12);
+      EXPECT_GT(r.columns[0], r.columns[1]);
+      EXPECT_TRUE(std::isnan(r.bound) && std::isnan(r.divergence) && std::isnan(r.estimate));
     }
   }
   EXPECT_GE(accepted, 10) << "TRPO hardly moved; the test would prove nothing";

@@ -116,7 +116,9 @@ TEST_F(Workflow, ARunOfCommonColumnsOnlyResumesWithoutTheAlgorithmsOwn) {
   const fs::path part = small_run("part", 2, manifest);
   const std::vector<std::string> header = cells(lines(slurp(part / "progress.csv"))[0]);
   const std::size_t common = pois::progress_columns().size();
-  ASSERT_EQ(header.size(), common + 5);  // sigma_min, sigma_median, sigma_max, clip_fraction, approx_kl
+  // sigma_min, sigma_median, sigma_max; clipped_objective, clipped_objective_start, clip_fraction,
+  // approx_kl
+  ASSERT_EQ(header.size(), common + 7);
   EXPECT_EQ(header[common], "sigma_min");
   EXPECT_EQ(header.back(), "approx_kl");
   // Keep the common cells of every line, as the file was written before.
@@ -132,6 +134,8 @@ TEST_F(Workflow, ARunOfCommonColumnsOnlyResumesWithoutTheAlgorithmsOwn) {
   const auto resumed = lines(slurp(part / "progress.csv"));
   ASSERT_EQ(resumed.size(), 6u);
   for (const auto& line : resumed) EXPECT_EQ(cells(line).size(), common) << line;
+  // What the resumed rows leave out is the algorithm's own: the common columns, empty for
+  // PPO's bound, are compared below.
   // The common columns are those of the uninterrupted run.
   const auto expected = lines(slurp(whole / "progress.csv"));
   for (std::size_t i = 1; i < resumed.size(); ++i) {
