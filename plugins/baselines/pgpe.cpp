@@ -13,15 +13,15 @@ namespace pois {
 
 const SettingsSchema<PgpeSettings>& Pgpe::settings_schema() {
   using S = PgpeSettings;
-  static const SettingsSchema<S> schema = [] {
-    SettingsSchema<S> s;
-    s.choice("baseline", &S::baseline,
-             {{"optimal", BaselineKind::optimal}, {"mean", BaselineKind::mean}, {"none", BaselineKind::none}},
-             "per-component variance-minimising baseline, the batch mean return, or none")
-        .boolean("symmetric", &S::symmetric,
-                 "symmetric sampling: antithetic pairs theta = mu +- eps (needs even N)");
-    return s;
-  }();
+  static const SettingsSchema<S> schema =
+      SettingsSchema<S>()
+          .choice("baseline", &S::baseline,
+                  {{"optimal", BaselineKind::optimal},
+                   {"mean", BaselineKind::mean},
+                   {"none", BaselineKind::none}},
+                  "per-component variance-minimising baseline, the batch mean return, or none")
+          .boolean("symmetric", &S::symmetric,
+                   "symmetric sampling: antithetic pairs theta = mu +- eps (needs even N)");
   return schema;
 }
 

@@ -16,28 +16,26 @@ namespace pois {
 
 const SettingsSchema<PpoSettings>& Ppo::settings_schema() {
   using S = PpoSettings;
-  static const SettingsSchema<S> schema = [] {
-    SettingsSchema<S> s;
-    s.real("clip", &S::clip, "epsilon of the clipped ratio, clip(r, 1 - epsilon, 1 + epsilon)")
-        .range(0.0, 1.0, true, true)
-        .integer("epochs", &S::epochs, "passes over each batch")
-        .range(1, 1e4)
-        .integer("minibatch", &S::minibatch, "time steps per Adam step")
-        .range(1, 1e8)
-        .real("learning_rate", &S::learning_rate, "Adam step size")
-        .greater_than(0.0)
-        .real("adam_beta1", &S::adam_beta1, "Adam: decay of the first-moment estimate")
-        .range(0.0, 1.0, false, true)
-        .real("adam_beta2", &S::adam_beta2, "Adam: decay of the second-moment estimate")
-        .range(0.0, 1.0, false, true)
-        .real("adam_epsilon", &S::adam_epsilon, "Adam: added to the root of the second moment")
-        .greater_than(0.0)
-        .real("gae_lambda", &S::gae_lambda, "lambda of generalised advantage estimation")
-        .range(0.0, 1.0, false, false)
-        .boolean("normalize_advantages", &S::normalize_advantages,
-                 "standardise the advantages of each batch");
-    return s;
-  }();
+  static const SettingsSchema<S> schema =
+      SettingsSchema<S>()
+          .real("clip", &S::clip, "epsilon of the clipped ratio, clip(r, 1 - epsilon, 1 + epsilon)")
+          .range(0.0, 1.0, true, true)
+          .integer("epochs", &S::epochs, "passes over each batch")
+          .range(1, 1e4)
+          .integer("minibatch", &S::minibatch, "time steps per Adam step")
+          .range(1, 1e8)
+          .real("learning_rate", &S::learning_rate, "Adam step size")
+          .greater_than(0.0)
+          .real("adam_beta1", &S::adam_beta1, "Adam: decay of the first-moment estimate")
+          .range(0.0, 1.0, false, true)
+          .real("adam_beta2", &S::adam_beta2, "Adam: decay of the second-moment estimate")
+          .range(0.0, 1.0, false, true)
+          .real("adam_epsilon", &S::adam_epsilon, "Adam: added to the root of the second moment")
+          .greater_than(0.0)
+          .real("gae_lambda", &S::gae_lambda, "lambda of generalised advantage estimation")
+          .range(0.0, 1.0, false, false)
+          .boolean("normalize_advantages", &S::normalize_advantages,
+                   "standardise the advantages of each batch");
   return schema;
 }
 

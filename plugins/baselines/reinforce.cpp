@@ -19,20 +19,19 @@ namespace pois {
 
 const SettingsSchema<ReinforceSettings>& Reinforce::settings_schema() {
   using S = ReinforceSettings;
-  static const SettingsSchema<S> schema = [] {
-    SettingsSchema<S> s;
-    s.choice("estimator", &S::estimator,
-             {{"gpomdp", GradientEstimator::gpomdp}, {"reinforce", GradientEstimator::reinforce}},
-             "G(PO)MDP (each reward weighted by the scores before it) or REINFORCE (by the whole episode's)")
-        .choice("baseline", &S::baseline,
-                {{"optimal", BaselineKind::optimal},
-                 {"mean", BaselineKind::mean},
-                 {"none", BaselineKind::none},
-                 {"value", BaselineKind::value}},
-                "per-component variance-minimising baseline, the batch mean, none, or the [value_function] "
-                "critic");
-    return s;
-  }();
+  static const SettingsSchema<S> schema =
+      SettingsSchema<S>()
+          .choice(
+              "estimator", &S::estimator,
+              {{"gpomdp", GradientEstimator::gpomdp}, {"reinforce", GradientEstimator::reinforce}},
+              "G(PO)MDP (each reward weighted by the scores before it) or REINFORCE (by the whole episode's)")
+          .choice("baseline", &S::baseline,
+                  {{"optimal", BaselineKind::optimal},
+                   {"mean", BaselineKind::mean},
+                   {"none", BaselineKind::none},
+                   {"value", BaselineKind::value}},
+                  "per-component variance-minimising baseline, the batch mean, none, or the [value_function] "
+                  "critic");
   return schema;
 }
 

@@ -15,25 +15,23 @@ namespace pois {
 
 const SettingsSchema<TrpoSettings>& Trpo::settings_schema() {
   using S = TrpoSettings;
-  static const SettingsSchema<S> schema = [] {
-    SettingsSchema<S> s;
-    s.real("max_kl", &S::max_kl, "trust region: mean KL(old || new) over the batch's states at most")
-        .greater_than(0.0)
-        .integer("cg_iterations", &S::cg_iterations, "conjugate-gradient iterations for F^-1 g")
-        .range(1, 1e4)
-        .real("cg_damping", &S::cg_damping, "ridge added to the Fisher in the products")
-        .at_least(0.0)
-        .real("backtrack_ratio", &S::backtrack_ratio,
-              "line search: step multiplied by this after each rejection")
-        .range(0.0, 1.0, true, true)
-        .integer("max_backtracks", &S::max_backtracks, "line search: candidates tried at most")
-        .range(1, 1e4)
-        .real("gae_lambda", &S::gae_lambda, "lambda of generalised advantage estimation")
-        .range(0.0, 1.0, false, false)
-        .boolean("normalize_advantages", &S::normalize_advantages,
-                 "standardise the advantages of each batch");
-    return s;
-  }();
+  static const SettingsSchema<S> schema =
+      SettingsSchema<S>()
+          .real("max_kl", &S::max_kl, "trust region: mean KL(old || new) over the batch's states at most")
+          .greater_than(0.0)
+          .integer("cg_iterations", &S::cg_iterations, "conjugate-gradient iterations for F^-1 g")
+          .range(1, 1e4)
+          .real("cg_damping", &S::cg_damping, "ridge added to the Fisher in the products")
+          .at_least(0.0)
+          .real("backtrack_ratio", &S::backtrack_ratio,
+                "line search: step multiplied by this after each rejection")
+          .range(0.0, 1.0, true, true)
+          .integer("max_backtracks", &S::max_backtracks, "line search: candidates tried at most")
+          .range(1, 1e4)
+          .real("gae_lambda", &S::gae_lambda, "lambda of generalised advantage estimation")
+          .range(0.0, 1.0, false, false)
+          .boolean("normalize_advantages", &S::normalize_advantages,
+                   "standardise the advantages of each batch");
   return schema;
 }
 

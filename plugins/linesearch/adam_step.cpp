@@ -8,18 +8,16 @@ namespace pois::linesearch_plugin {
 
 const SettingsSchema<AdamStepSettings>& AdamStep::settings() {
   using S = AdamStepSettings;
-  static const SettingsSchema<S> schema = [] {
-    SettingsSchema<S> s;
-    s.real("learning_rate", &S::learning_rate, "Adam step size")
-        .greater_than(0.0)
-        .real("beta1", &S::beta1, "decay of the first-moment estimate")
-        .range(0.0, 1.0, false, true)
-        .real("beta2", &S::beta2, "decay of the second-moment estimate")
-        .range(0.0, 1.0, false, true)
-        .real("epsilon", &S::epsilon, "added to the root of the second moment")
-        .greater_than(0.0);
-    return s;
-  }();
+  static const SettingsSchema<S> schema =
+      SettingsSchema<S>()
+          .real("learning_rate", &S::learning_rate, "Adam step size")
+          .greater_than(0.0)
+          .real("beta1", &S::beta1, "decay of the first-moment estimate")
+          .range(0.0, 1.0, false, true)
+          .real("beta2", &S::beta2, "decay of the second-moment estimate")
+          .range(0.0, 1.0, false, true)
+          .real("epsilon", &S::epsilon, "added to the root of the second moment")
+          .greater_than(0.0);
   return schema;
 }
 

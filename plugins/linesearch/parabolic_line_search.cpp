@@ -8,16 +8,14 @@ namespace pois::linesearch_plugin {
 
 const SettingsSchema<ParabolicSettings>& ParabolicLineSearch::settings() {
   using S = ParabolicSettings;
-  static const SettingsSchema<S> schema = [] {
-    SettingsSchema<S> s;
-    s.real("eta", &S::eta, "expansion factor of the predicted gain (> 1)")
-        .greater_than(1.0)
-        .real("tolerance", &S::tolerance, "stop when the gain improves by at most this")
-        .at_least(0.0)
-        .integer("max_iterations", &S::max_iterations, "surrogate evaluations per step at most")
-        .range(1, 1e6);
-    return s;
-  }();
+  static const SettingsSchema<S> schema =
+      SettingsSchema<S>()
+          .real("eta", &S::eta, "expansion factor of the predicted gain (> 1)")
+          .greater_than(1.0)
+          .real("tolerance", &S::tolerance, "stop when the gain improves by at most this")
+          .at_least(0.0)
+          .integer("max_iterations", &S::max_iterations, "surrogate evaluations per step at most")
+          .range(1, 1e6);
   return schema;
 }
 

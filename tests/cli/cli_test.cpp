@@ -318,28 +318,46 @@ TEST_F(Cli, PlainLinesWhenNotATerminalAndQuietSilencesThem) {
   EXPECT_NE(q.out.find("complete: 4 iterations"), std::string::npos) << q.out;
 }
 
-TEST_F(Cli, LiveLineOnATerminal) {
-  auto m = write("walk.toml", walk_manifest());
-  const std::string out = (dir_ / "live").string();
+namespace {
+
+// `pois run MANIFEST --out OUT` on a pseudo-terminal, with `variable`=1 set when given:
+// everything it wrote there, and its exit status (-1: it did not exit).
+struct TerminalRun {
+  int code = -1;
+  std::string text;
+};
+TerminalRun run_on_terminal(const std::string& manifest, const std::string& out,
+                            const char* variable = nullptr) {
+  TerminalRun r;
   int master = -1;
   const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
-  ASSERT_GE(pid, 0);
+  if (pid < 0) return r;
   if (pid == 0) {
-    ::execl(pois.c_str(), pois.c_str(), "run", m.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+    if (variable) ::setenv(variable, "1", 1);
+    ::execl(pois.c_str(), pois.c_str(), "run", manifest.c_str(), "--out", out.c_str(),
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::string text;
   char buf[4096];
   for (;;) {
     const ssize_t n = ::read(master, buf, sizeof buf);
     if (n <= 0) break;  // EIO once the child has exited
-    text.append(buf, static_cast<std::size_t>(n));
+    r.text.append(buf, static_cast<std::size_t>(n));
   }
   int status = 0;
   ::waitpid(pid, &status, 0);
   ::close(master);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
+  return r;
+}
+
+}  // namespace
+
+TEST_F(Cli, LiveLineOnATerminal) {
+  auto m = write("walk.toml", walk_manifest());
+  const TerminalRun run = run_on_terminal(m.string(), (dir_ / "live").string());
+  const std::string& text = run.text;
+  EXPECT_EQ(run.code, 0) << text;
   // Each iteration rewrites the same line: carriage return and erase, no newline between.
   EXPECT_NE(text.find("\r\033[Kiter 1/4"), std::string::npos) << text;
   const auto fourth = text.find("\r\033[Kiter 4/4");
@@ -359,28 +377,9 @@ TEST_F(Cli, PlainLinesUnderAnMpiLauncherEvenOnATerminal) {
   auto m = write("walk.toml", walk_manifest());
   for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
     SCOPED_TRACE(variable);
-    const std::string out = (dir_ / variable).string();
-    int master = -1;
-    const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      ::setenv(variable, "1", 1);
-      ::execl(pois.c_str(), pois.c_str(), "run", m.c_str(), "--out", out.c_str(),
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    std::string text;
-    char buf[4096];
-    for (;;) {
-      const ssize_t n = ::read(master, buf, sizeof buf);
-      if (n <= 0) break;  // EIO once the child has exited
-      text.append(buf, static_cast<std::size_t>(n));
-    }
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    ::close(master);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+    const TerminalRun run = run_on_terminal(m.string(), (dir_ / variable).string(), variable);
+    const std::string& text = run.text;
+    EXPECT_EQ(run.code, 0) << text;
     EXPECT_EQ(text.find('\033'), std::string::npos) << text;
     // One line per iteration (the terminal turns "\n" into "\r\n").
     for (const char* line : {"iter 1/4", "iter 2/4", "iter 3/4", "iter 4/4"})
